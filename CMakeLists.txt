@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(dobcsim VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Distributed simulation of disturbance-observer-based control over Fast DDS")
+
+# Tests, benchmarks and the sample scenarios are built only when dobcsim is the top-level project.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" DOBCSIM_IS_TOP_LEVEL)
+option(DOBCSIM_BUILD_TESTS "Build dobcsim's tests" ${DOBCSIM_IS_TOP_LEVEL})
+option(DOBCSIM_BUILD_BENCH "Build dobcsim's benchmarks" ${DOBCSIM_IS_TOP_LEVEL})
+option(DOBCSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+if(DOBCSIM_IS_TOP_LEVEL)
+  # All executables in one folder, so the runner finds the services beside itself.
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+include(DobcsimWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where executables look for their data (QoS profiles, plot scripts) when run from the build tree;
+# installed executables look in ../share/dobcsim relative to themselves first.
+set(DOBCSIM_SOURCE_SHARE_DIR "${PROJECT_SOURCE_DIR}")
+set(DOBCSIM_INSTALL_SHARE_DIR "${CMAKE_INSTALL_FULL_DATADIR}/dobcsim")
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(services)
+
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/config)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/scenarios)
+install(PROGRAMS scripts/dobcsim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(DOBCSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DOBCSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

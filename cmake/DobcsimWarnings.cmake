@@ -1,0 +1,8 @@
+# dobcsim_set_warnings(<target>): the project's warning set, applied per target (never globally).
+function(dobcsim_set_warnings target)
+  target_compile_options(${target} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                                   -Wnon-virtual-dtor -Wold-style-cast -Wdouble-promotion
+                                   -Wformat=2 -Wimplicit-fallthrough>
+    $<$<BOOL:${DOBCSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+endfunction()

@@ -1,0 +1,29 @@
+# dobcsim::core — the numerical core: models, sampled-data simulation, observers, control laws, Riccati,
+# scenario loading, recording and metrics. No Fast DDS header is included here.
+add_library(dobcsim_core
+  src/nonlinear_term.cpp
+  src/plant_model.cpp
+  src/exosystem.cpp
+  src/cvode_integrator.cpp
+  src/plant_stepper.cpp
+  src/disturbance_observer.cpp
+  src/control_law.cpp
+  src/riccati.cpp
+  src/config_node.cpp
+  src/readers.cpp
+  src/scenario.cpp
+  src/metrics.cpp
+  src/reference.cpp
+)
+add_library(dobcsim::core ALIAS dobcsim_core)
+target_include_directories(dobcsim_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(dobcsim_core PUBLIC cxx_std_20)
+target_link_libraries(dobcsim_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+set_target_properties(dobcsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+dobcsim_set_warnings(dobcsim_core)

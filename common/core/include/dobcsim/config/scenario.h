@@ -1,0 +1,110 @@
+#pragma once
+// A scenario: everything a run needs, loaded once from YAML, checked at load, and written back out
+// ("resolved", with includes merged and defaults filled in) next to the results. Every component process
+// loads the same resolved file, so every component sees the same numbers.
+//
+// Sections (docs/scenarios.md has the full reference):
+//   name, description
+//   time:        step h [s] > 0, duration T [s] (T/h must be a whole number of steps)
+//   plant:       A0, B0, F01, f01 (terms), U1, C0, D0, F02, f02, U2, x0, integrator
+//   disturbance: W, V, w0, lookahead (steps the generator may run ahead of the plant)
+//   observers:   name → {kind: disturbance, L, w_hat0, discretization}
+//   controllers: name → {law: dobc | robust | state_feedback, K | (epsilon, Q, D, E), observer, strength}
+//   metrics:     window_start [s], estimate_window [s]
+//   run:         start_timeout, stall_timeout, resend_period [s] (wall-clock supervision only)
+//   derived:     written by the runner (the robust gain and its certificate); ignored when read
+#include "dobcsim/config/config_node.h"
+#include "dobcsim/control/riccati.h"
+#include "dobcsim/estimation/disturbance_observer.h"
+#include "dobcsim/model/plant_model.h"
+#include "dobcsim/sim/cvode_integrator.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dobcsim::config {
+
+struct TimeSettings {
+  double step = 0.001;      ///< h [s]
+  double duration = 20.0;   ///< T [s]
+  std::uint64_t steps = 0;  ///< N = T/h sample intervals; samples k = 0..N
+  double time_of(std::uint64_t k) const { return static_cast<double>(k) * step; }  ///< t_k = k h
+};
+
+struct PlantSettings {
+  model::PlantModel model;
+  Eigen::VectorXd x0;
+  sim::IntegratorOptions integrator;
+};
+
+struct DisturbanceSettings {
+  Eigen::MatrixXd W;
+  Eigen::MatrixXd V;
+  Eigen::VectorXd w0;  ///< w(0)
+  int lookahead = 16;  ///< samples the generator may publish ahead of the plant
+};
+
+enum class ObserverKind { Disturbance };
+
+struct ObserverSettings {
+  std::string name;
+  ObserverKind kind = ObserverKind::Disturbance;
+  Eigen::MatrixXd L;       ///< q×n
+  Eigen::VectorXd w_hat0;  ///< ŵ(0), default 0
+  estimation::Discretization discretization = estimation::Discretization::ZeroOrderHold;
+};
+
+enum class ControllerLaw { Dobc, Robust, StateFeedback };
+
+struct ControllerSettings {
+  std::string name;
+  ControllerLaw law = ControllerLaw::Dobc;
+  Eigen::MatrixXd K;         ///< m×n; for robust, the Petersen–Hollot K_r computed at load
+  std::string observer;      ///< the observer whose d̂ a DOBC law uses
+  int strength = 100;        ///< ownership strength: the live controller with the highest strength drives the plant
+  std::optional<control::RobustDesign> robust;      ///< law == Robust
+  std::optional<control::RobustGainResult> robust_result;
+  bool needs_estimate() const { return law == ControllerLaw::Dobc; }
+};
+
+struct MetricsSettings {
+  double window_start = 5.0;     ///< peak and RMS of x over [window_start, T] [s]
+  double estimate_window = 5.0;  ///< max |d − d̂| over [T − estimate_window, T] [s]
+};
+
+struct RunSettings {
+  double start_timeout = 30.0;  ///< [s] wall clock allowed for all components to start and match
+  double stall_timeout = 10.0;  ///< [s] wall clock without progress before a component is declared stuck
+  double resend_period = 0.05;  ///< [s] wall clock before a waiting component re-sends its last sample
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;  ///< the file it was loaded from
+  TimeSettings time;
+  PlantSettings plant;
+  DisturbanceSettings disturbance;
+  std::vector<ObserverSettings> observers;
+  std::vector<ControllerSettings> controllers;
+  MetricsSettings metrics;
+  RunSettings run;
+
+  const ObserverSettings& observer(const std::string& name) const;      ///< throws std::out_of_range
+  const ControllerSettings& controller(const std::string& name) const;  ///< throws std::out_of_range
+};
+
+/// Loads, merges includes, validates and resolves (computes the robust gains). Throws ConfigError.
+Scenario load_scenario(const std::string& path);
+Scenario parse_scenario(const ConfigNode& root, const std::string& source);
+/// The resolved scenario as YAML: loading it gives back the same Scenario, bit for bit.
+void write_scenario(const Scenario& scenario, std::ostream& out);
+
+std::string to_string(ControllerLaw law);
+
+}  // namespace dobcsim::config

@@ -1,0 +1,47 @@
+#pragma once
+// The figures a run is judged by, computed from the samples of a recording (the same function serves the
+// distributed run, the in-process run and the continuous-time reference, so they are compared like for like).
+//
+//   per state x_i:   peak |x_i| and RMS of x_i over the samples t_k ∈ [window_start, T); also peak |x_i| over [0, T)
+//   control u_j:     peak |u_j| and RMS over the same window
+//   per observer:    max |d − d̂| over t_k ∈ [T − estimate_window, T) (max over the components of d)
+#include <Eigen/Core>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace dobcsim::record {
+
+/// Sampled signals of one run: entry k of every vector is sample k (t_k = t[k]).
+struct Recording {
+  std::vector<double> t;
+  std::vector<Eigen::VectorXd> x;
+  std::vector<Eigen::VectorXd> u;
+  std::vector<Eigen::VectorXd> d;
+  std::map<std::string, std::vector<Eigen::VectorXd>> d_hat;  ///< per observer
+};
+
+struct SignalFigures {
+  double peak_abs = 0.0;      ///< over the window
+  double rms = 0.0;           ///< over the window
+  double peak_abs_all = 0.0;  ///< over the whole run
+};
+
+struct Metrics {
+  double window_start = 0.0;
+  double window_end = 0.0;
+  double estimate_window_start = 0.0;
+  std::size_t samples = 0;
+  std::vector<SignalFigures> states;
+  std::vector<SignalFigures> inputs;
+  std::map<std::string, double> max_estimate_error;  ///< per observer, over the estimate window
+};
+
+/// Throws std::invalid_argument if the recording is empty or its vectors have different lengths.
+Metrics compute_metrics(const Recording& recording, double duration, double window_start, double estimate_window);
+
+/// The metrics as pretty JSON (stable key order, shortest round-trip numbers).
+std::string metrics_json(const Metrics& metrics, const std::string& scenario_name);
+
+}  // namespace dobcsim::record

@@ -1,0 +1,49 @@
+#pragma once
+// Sampled-data plant: advances model (1) over one sample interval [t_k, t_{k+1}] with the control u_k held
+// (zero-order hold) and the disturbance d(t) = V w(t) evaluated continuously inside the interval.
+//
+// CVODE integrates the augmented state z = [x; w]:
+//   ẋ = A0 x + F01 f01(x, t) + B0 (u_k + V w)
+//   ẇ = W w
+// re-initialised at t_k with w(t_k) = w_k from the exosystem segment (W, V, w_k) that the disturbance
+// generator published for step k. So the plant sees the continuous disturbance, not a held sample, and
+// knows nothing of the exosystem beyond the segment it is given.
+#include "dobcsim/model/plant_model.h"
+#include "dobcsim/sim/cvode_integrator.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+
+namespace dobcsim::sim {
+
+/// The exosystem over one interval: w(t_k + τ) = e^{Wτ} w_k, d = V w.
+struct ExosystemSegment {
+  Eigen::MatrixXd W;
+  Eigen::MatrixXd V;
+  Eigen::VectorXd w;  ///< w(t_k)
+};
+
+class PlantStepper {
+ public:
+  PlantStepper(model::PlantModel model, IntegratorOptions options);
+
+  const model::PlantModel& model() const { return model_; }
+
+  /// x(t1) from x(t0) = x0 under u held on [t0, t1] and the segment's disturbance. Throws
+  /// std::invalid_argument on a size mismatch and std::runtime_error if CVODE fails.
+  Eigen::VectorXd step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
+                       const Eigen::Ref<const Eigen::VectorXd>& u, const ExosystemSegment& segment);
+
+  long rhs_evaluations() const { return integrator_ ? integrator_->rhs_evaluations() : 0; }
+
+ private:
+  model::PlantModel model_;
+  IntegratorOptions options_;
+  // Inputs of the interval being integrated; read by the RHS.
+  Eigen::VectorXd u_;
+  ExosystemSegment segment_;
+  std::unique_ptr<CvodeIntegrator> integrator_;  // recreated when the segment's size changes
+};
+
+}  // namespace dobcsim::sim

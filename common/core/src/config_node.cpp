@@ -1,0 +1,181 @@
+#include "dobcsim/config/config_node.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace dobcsim::config {
+namespace fs = std::filesystem;
+
+std::string SourceLocation::str() const {
+  std::string out = file ? *file : std::string("<scenario>");
+  if (line > 0) out += ":" + std::to_string(line) + ":" + std::to_string(column);
+  return out;
+}
+
+ConfigError::ConfigError(const SourceLocation& where, const std::string& key, const std::string& message)
+    : std::runtime_error(where.str() + ": " + (key.empty() ? std::string() : key + ": ") + message),
+      where_(where),
+      key_(key) {}
+
+const ConfigNode* ConfigNode::find(const std::string& key) const {
+  for (const auto& [k, v] : entries_) {
+    if (k == key) return &v;
+  }
+  return nullptr;
+}
+
+std::string ConfigNode::brief() const {
+  switch (kind_) {
+    case Kind::Null: return "null";
+    case Kind::Scalar: return "'" + text_ + "'";
+    case Kind::Sequence: {
+      std::string out = "[";
+      for (std::size_t i = 0; i < items_.size() && i < 4; ++i) out += (i ? ", " : "") + items_[i].brief();
+      return out + (items_.size() > 4 ? ", ...]" : "]");
+    }
+    case Kind::Map: return "{...}";
+  }
+  return "?";
+}
+
+void ConfigNode::fail(const std::string& message) const { throw ConfigError(where_, path_, message); }
+
+struct NodeBuilder {
+  std::set<fs::path> active;  // files being loaded, for cycle detection
+
+  static std::string child_path(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+
+  static ConfigNode convert(const YAML::Node& y, const std::shared_ptr<const std::string>& file, const std::string& path) {
+    ConfigNode n;
+    n.where_ = SourceLocation{file, y.Mark().line + 1, y.Mark().column + 1};
+    n.path_ = path;
+    switch (y.Type()) {
+      case YAML::NodeType::Undefined:
+      case YAML::NodeType::Null: n.kind_ = ConfigNode::Kind::Null; break;
+      case YAML::NodeType::Scalar:
+        n.kind_ = ConfigNode::Kind::Scalar;
+        n.text_ = y.Scalar();
+        break;
+      case YAML::NodeType::Sequence: {
+        n.kind_ = ConfigNode::Kind::Sequence;
+        std::size_t i = 1;
+        for (const auto& item : y) n.items_.push_back(convert(item, file, path + "[" + std::to_string(i++) + "]"));
+        break;
+      }
+      case YAML::NodeType::Map:
+        n.kind_ = ConfigNode::Kind::Map;
+        for (const auto& kv : y) {
+          if (!kv.first.IsScalar()) {
+            throw ConfigError(SourceLocation{file, kv.first.Mark().line + 1, kv.first.Mark().column + 1}, path,
+                              "map keys must be plain words");
+          }
+          const std::string key = kv.first.Scalar();
+          if (n.find(key) != nullptr) {
+            throw ConfigError(SourceLocation{file, kv.first.Mark().line + 1, kv.first.Mark().column + 1},
+                              child_path(path, key), "duplicate key");
+          }
+          n.entries_.emplace_back(key, convert(kv.second, file, child_path(path, key)));
+        }
+        break;
+    }
+    return n;
+  }
+
+  // Overlays `top` onto `base`: maps merge key by key, everything else is replaced.
+  static void merge(ConfigNode& base, const ConfigNode& top) {
+    if (!(base.is_map() && top.is_map())) {
+      base = top;
+      return;
+    }
+    for (const auto& [key, value] : top.entries_) {
+      bool merged = false;
+      for (auto& [bk, bv] : base.entries_) {
+        if (bk == key) {
+          merge(bv, value);
+          merged = true;
+          break;
+        }
+      }
+      if (!merged) base.entries_.emplace_back(key, value);
+    }
+    base.where_ = top.where_;
+  }
+
+  ConfigNode load_text(const std::string& text, const std::shared_ptr<const std::string>& file, const fs::path& dir) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(SourceLocation{file, e.mark.line + 1, e.mark.column + 1}, "", "malformed YAML: " + e.msg);
+    }
+    ConfigNode doc = convert(root, file, "");
+    if (doc.is_null()) doc.kind_ = ConfigNode::Kind::Map;  // an empty file is an empty map
+    if (!doc.is_map()) doc.fail("a scenario file must be a map of sections, found " + doc.brief());
+    return expand_includes(std::move(doc), dir);
+  }
+
+  ConfigNode expand_includes(ConfigNode doc, const fs::path& dir) {
+    const ConfigNode* inc = doc.find("include");
+    if (inc == nullptr) return doc;
+    std::vector<const ConfigNode*> files;
+    if (inc->is_scalar()) {
+      files.push_back(inc);
+    } else if (inc->is_sequence()) {
+      for (const auto& item : inc->items_) {
+        if (!item.is_scalar()) item.fail("expected a file name, found " + item.brief());
+        files.push_back(&item);
+      }
+    } else {
+      inc->fail("expected a file name or a list of file names, found " + inc->brief());
+    }
+    ConfigNode merged;
+    merged.kind_ = ConfigNode::Kind::Map;
+    merged.where_ = doc.where_;
+    for (const ConfigNode* f : files) {
+      const fs::path p = dir / f->text_;
+      if (!fs::exists(p)) f->fail("included file '" + p.string() + "' does not exist");
+      merge(merged, load(p, f));
+    }
+    ConfigNode own = doc;
+    std::erase_if(own.entries_, [](const auto& kv) { return kv.first == "include"; });
+    merge(merged, own);
+    return merged;
+  }
+
+  ConfigNode load(const fs::path& path, const ConfigNode* included_from) {
+    const fs::path canonical = fs::weakly_canonical(path);
+    if (active.count(canonical) != 0) {
+      included_from->fail("include cycle: '" + path.string() + "' includes itself");
+    }
+    std::ifstream in(path);
+    if (!in) {
+      if (included_from != nullptr) included_from->fail("cannot read included file '" + path.string() + "'");
+      throw std::runtime_error("cannot read scenario file '" + path.string() + "'");
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    active.insert(canonical);
+    auto file = std::make_shared<const std::string>(path.string());
+    ConfigNode out = load_text(ss.str(), file, path.parent_path());
+    active.erase(canonical);
+    return out;
+  }
+};
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  NodeBuilder builder;
+  return builder.load(fs::path(path), nullptr);
+}
+
+ConfigNode ConfigNode::parse(const std::string& text, const std::string& name) {
+  NodeBuilder builder;
+  return builder.load_text(text, std::make_shared<const std::string>(name), fs::current_path());
+}
+
+}  // namespace dobcsim::config

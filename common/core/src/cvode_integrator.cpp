@@ -1,0 +1,158 @@
+#include "dobcsim/sim/cvode_integrator.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <stdexcept>
+
+namespace dobcsim::sim {
+namespace {
+// Deleters for the C handles; each owns exactly one SUNDIALS object.
+struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
+struct VectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
+struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
+struct LinSolDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
+struct NonlinSolDeleter { void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); } };
+struct CvodeDeleter { void operator()(void* mem) const { CVodeFree(&mem); } };
+
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name != nullptr ? name : std::to_string(flag);
+  std::free(name);
+  return out;
+}
+}  // namespace
+
+struct CvodeIntegrator::Impl {
+  Eigen::Index n;
+  Rhs rhs;
+  IntegratorOptions options;
+  std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter> ctx;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> y;
+  std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> A;
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinSolDeleter> ls;
+  std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinSolDeleter> nls;
+  std::unique_ptr<void, CvodeDeleter> mem;
+  std::exception_ptr rhs_error;
+  std::string last_message;
+  double t = 0.0;
+  long evaluations = 0;
+
+  static int rhs_callback(realtype t, N_Vector z, N_Vector zdot, void* user) noexcept {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> zin(N_VGetArrayPointer(z), self->n);
+      Eigen::Map<Eigen::VectorXd> zout(N_VGetArrayPointer(zdot), self->n);
+      self->rhs(t, zin, zout);
+      ++self->evaluations;
+      if (!zout.allFinite()) {
+        throw std::runtime_error("the right-hand side is not finite at t = " + std::to_string(t));
+      }
+      return 0;
+    } catch (...) {
+      self->rhs_error = std::current_exception();
+      return -1;  // unrecoverable: CVODE stops and advance_to() rethrows
+    }
+  }
+
+  static void error_callback(int, const char* module, const char* function, char* msg, void* user) noexcept {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      self->last_message = std::string(module) + "::" + function + ": " + msg;
+    } catch (...) {
+    }
+  }
+
+  void check(int flag, const char* what) const {
+    if (flag < 0) {
+      throw std::runtime_error(std::string("CVODE ") + what + " failed: " + flag_name(flag) +
+                               (last_message.empty() ? "" : " (" + last_message + ")"));
+    }
+  }
+};
+
+CvodeIntegrator::CvodeIntegrator(Eigen::Index dimension, Rhs rhs, IntegratorOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  if (dimension <= 0) throw std::invalid_argument("CVODE: dimension must be positive");
+  if (!(options.rtol > 0.0) || !(options.atol > 0.0)) throw std::invalid_argument("CVODE: tolerances must be > 0");
+  auto& im = *impl_;
+  im.n = dimension;
+  im.rhs = std::move(rhs);
+  im.options = options;
+
+  SUNContext raw_ctx = nullptr;
+  if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+  im.ctx.reset(raw_ctx);
+  im.y.reset(N_VNew_Serial(static_cast<sunindextype>(dimension), im.ctx.get()));
+  if (!im.y) throw std::runtime_error("N_VNew_Serial failed");
+  N_VConst(0.0, im.y.get());
+
+  const int lmm = options.method == IntegrationMethod::Bdf ? CV_BDF : CV_ADAMS;
+  im.mem.reset(CVodeCreate(lmm, im.ctx.get()));
+  if (!im.mem) throw std::runtime_error("CVodeCreate failed");
+  void* mem = im.mem.get();
+  im.check(CVodeSetErrHandlerFn(mem, &Impl::error_callback, &im), "SetErrHandlerFn");
+  im.check(CVodeInit(mem, &Impl::rhs_callback, 0.0, im.y.get()), "Init");
+  im.check(CVodeSetUserData(mem, &im), "SetUserData");
+  im.check(CVodeSStolerances(mem, options.rtol, options.atol), "SStolerances");
+  im.check(CVodeSetMaxNumSteps(mem, options.max_steps), "SetMaxNumSteps");
+  if (options.method == IntegrationMethod::Bdf) {
+    const auto nn = static_cast<sunindextype>(dimension);
+    im.A.reset(SUNDenseMatrix(nn, nn, im.ctx.get()));
+    im.ls.reset(SUNLinSol_Dense(im.y.get(), im.A.get(), im.ctx.get()));
+    if (!im.A || !im.ls) throw std::runtime_error("CVODE dense linear solver creation failed");
+    im.check(CVodeSetLinearSolver(mem, im.ls.get(), im.A.get()), "SetLinearSolver");
+  } else {
+    im.nls.reset(SUNNonlinSol_FixedPoint(im.y.get(), 0, im.ctx.get()));
+    if (!im.nls) throw std::runtime_error("CVODE fixed-point solver creation failed");
+    im.check(CVodeSetNonlinearSolver(mem, im.nls.get()), "SetNonlinearSolver");
+  }
+}
+
+CvodeIntegrator::~CvodeIntegrator() {
+  // Destroy the integrator before the objects it refers to (reverse of creation order).
+  if (impl_) {
+    impl_->mem.reset();
+    impl_->nls.reset();
+    impl_->ls.reset();
+    impl_->A.reset();
+    impl_->y.reset();
+    impl_->ctx.reset();
+  }
+}
+
+Eigen::Index CvodeIntegrator::dimension() const { return impl_->n; }
+double CvodeIntegrator::time() const { return impl_->t; }
+long CvodeIntegrator::rhs_evaluations() const { return impl_->evaluations; }
+
+void CvodeIntegrator::reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& z0) {
+  auto& im = *impl_;
+  if (z0.size() != im.n) throw std::invalid_argument("CVODE reset: state has the wrong size");
+  if (!z0.allFinite()) throw std::runtime_error("CVODE reset: initial state is not finite");
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(im.y.get()), im.n) = z0;
+  im.check(CVodeReInit(im.mem.get(), t0, im.y.get()), "ReInit");
+  im.t = t0;
+}
+
+Eigen::VectorXd CvodeIntegrator::advance_to(double t1) {
+  auto& im = *impl_;
+  if (!(t1 > im.t)) throw std::invalid_argument("CVODE advance_to: t1 must be after the current time");
+  im.rhs_error = nullptr;
+  im.last_message.clear();
+  im.check(CVodeSetStopTime(im.mem.get(), t1), "SetStopTime");
+  realtype reached = im.t;
+  const int flag = CVode(im.mem.get(), t1, im.y.get(), &reached, CV_NORMAL);
+  if (im.rhs_error) std::rethrow_exception(im.rhs_error);
+  im.check(flag, "integration");
+  im.t = reached;
+  return Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(im.y.get()), im.n);
+}
+
+}  // namespace dobcsim::sim

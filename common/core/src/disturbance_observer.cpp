@@ -1,0 +1,72 @@
+#include "dobcsim/estimation/disturbance_observer.h"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <stdexcept>
+
+namespace dobcsim::estimation {
+
+DisturbanceObserver::DisturbanceObserver(const model::PlantModel& plant, Eigen::MatrixXd W, Eigen::MatrixXd V,
+                                         Eigen::MatrixXd L, double h, Discretization discretization)
+    : plant_(plant), W_(std::move(W)), V_(std::move(V)), L_(std::move(L)), h_(h) {
+  const auto n = plant_.states();
+  const auto m = plant_.inputs();
+  const auto q = W_.rows();
+  const auto q1 = plant_.f01.dimension();
+  if (W_.cols() != q || q == 0) throw std::invalid_argument("observer: W must be square and non-empty");
+  if (V_.rows() != m || V_.cols() != q) throw std::invalid_argument("observer: V must be (columns of B0)×(rows of W)");
+  if (L_.rows() != q || L_.cols() != n) {
+    throw std::invalid_argument("observer: L is " + std::to_string(L_.rows()) + "×" + std::to_string(L_.cols()) +
+                                ", expected " + std::to_string(q) + "×" + std::to_string(n) +
+                                " (rows of W × states)");
+  }
+  if (!(h_ > 0.0)) throw std::invalid_argument("observer: the sample step must be > 0");
+  model::require_finite(L_, "L");
+
+  // M = W + L B0 V;  v̇ = M v + G ξ,  ξ = [x; u; f01],  G = [L A0 − M L,  L B0,  L F01]
+  M_ = W_ + L_ * plant_.B0 * V_;
+  G_.resize(q, n + m + q1);
+  G_ << L_ * plant_.A0 - M_ * L_, L_ * plant_.B0, L_ * plant_.F01;
+
+  if (discretization == Discretization::ZeroOrderHold) {
+    const auto cols = G_.cols();
+    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(q + cols, q + cols);
+    block.topLeftCorner(q, q) = M_ * h_;
+    block.topRightCorner(q, cols) = G_ * h_;
+    const Eigen::MatrixXd e = block.exp();
+    Phi_ = e.topLeftCorner(q, q);
+    Gamma_ = e.topRightCorner(q, cols);
+  } else {
+    Phi_ = Eigen::MatrixXd::Identity(q, q) + h_ * M_;
+    Gamma_ = h_ * G_;
+  }
+}
+
+Eigen::VectorXd DisturbanceObserver::initial_v(const Eigen::Ref<const Eigen::VectorXd>& x0,
+                                               const Eigen::Ref<const Eigen::VectorXd>& w_hat0) const {
+  return w_hat0 + L_ * x0;
+}
+
+Eigen::VectorXd DisturbanceObserver::v_dot(double t, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                           const Eigen::Ref<const Eigen::VectorXd>& x,
+                                           const Eigen::Ref<const Eigen::VectorXd>& u) const {
+  // v̇ = (W + L B0 V)(v − L x) + L (A0 x + B0 u + F01 f01(x, t))
+  Eigen::VectorXd drift = plant_.A0 * x + plant_.B0 * u;
+  if (!plant_.f01.empty()) drift += plant_.F01 * plant_.f01(t, x);
+  return M_ * (v - L_ * x) + L_ * drift;
+}
+
+Eigen::VectorXd DisturbanceObserver::next_v(double t_k, const Eigen::Ref<const Eigen::VectorXd>& v_k,
+                                            const Eigen::Ref<const Eigen::VectorXd>& x_k,
+                                            const Eigen::Ref<const Eigen::VectorXd>& u_k) const {
+  const auto n = plant_.states();
+  const auto m = plant_.inputs();
+  Eigen::VectorXd xi(G_.cols());
+  xi.head(n) = x_k;
+  xi.segment(n, m) = u_k;
+  if (plant_.f01.dimension() > 0) xi.tail(plant_.f01.dimension()) = plant_.f01(t_k, x_k);
+  // v_{k+1} = Φ v_k + Γ ξ_k
+  return Phi_ * v_k + Gamma_ * xi;
+}
+
+}  // namespace dobcsim::estimation

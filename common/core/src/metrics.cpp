@@ -1,0 +1,84 @@
+#include "dobcsim/record/metrics.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dobcsim::record {
+namespace {
+std::vector<SignalFigures> figures(const std::vector<double>& t, const std::vector<Eigen::VectorXd>& s, double from) {
+  if (s.empty()) return {};
+  const auto dim = s.front().size();
+  std::vector<SignalFigures> out(static_cast<std::size_t>(dim));
+  std::vector<double> sum_sq(static_cast<std::size_t>(dim), 0.0);
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const bool in_window = t[k] >= from - 1e-12;
+    count += in_window ? 1 : 0;
+    for (Eigen::Index i = 0; i < dim; ++i) {
+      const double a = std::abs(s[k][i]);
+      auto& f = out[static_cast<std::size_t>(i)];
+      f.peak_abs_all = std::max(f.peak_abs_all, a);
+      if (in_window) {
+        f.peak_abs = std::max(f.peak_abs, a);
+        sum_sq[static_cast<std::size_t>(i)] += a * a;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].rms = count ? std::sqrt(sum_sq[i] / static_cast<double>(count)) : 0.0;
+  return out;
+}
+
+nlohmann::ordered_json to_json(const SignalFigures& f) {
+  return {{"peak_abs", f.peak_abs}, {"rms", f.rms}, {"peak_abs_all", f.peak_abs_all}};
+}
+}  // namespace
+
+Metrics compute_metrics(const Recording& r, double duration, double window_start, double estimate_window) {
+  const auto n = r.t.size();
+  if (n == 0) throw std::invalid_argument("metrics: the recording is empty");
+  if (r.x.size() != n || r.u.size() != n || r.d.size() != n) throw std::invalid_argument("metrics: ragged recording");
+  Metrics m;
+  m.samples = n;
+  m.window_start = window_start;
+  m.window_end = duration;
+  m.estimate_window_start = duration - estimate_window;
+  m.states = figures(r.t, r.x, window_start);
+  m.inputs = figures(r.t, r.u, window_start);
+  for (const auto& [name, d_hat] : r.d_hat) {
+    if (d_hat.size() != n) throw std::invalid_argument("metrics: ragged estimate of " + name);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (r.t[k] >= m.estimate_window_start - 1e-12) worst = std::max(worst, (r.d[k] - d_hat[k]).cwiseAbs().maxCoeff());
+    }
+    m.max_estimate_error[name] = worst;
+  }
+  return m;
+}
+
+std::string metrics_json(const Metrics& m, const std::string& scenario_name) {
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario_name;
+  j["samples"] = m.samples;
+  j["window"] = {m.window_start, m.window_end};
+  auto& states = j["states"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < m.states.size(); ++i) {
+    auto f = to_json(m.states[i]);
+    f["name"] = "x" + std::to_string(i + 1);
+    states.push_back(f);
+  }
+  auto& inputs = j["inputs"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < m.inputs.size(); ++i) {
+    auto f = to_json(m.inputs[i]);
+    f["name"] = "u" + std::to_string(i + 1);
+    inputs.push_back(f);
+  }
+  auto& est = j["estimates"] = nlohmann::ordered_json::object();
+  for (const auto& [name, e] : m.max_estimate_error) {
+    est[name] = {{"max_abs_error", e}, {"window", {m.estimate_window_start, m.window_end}}};
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace dobcsim::record

@@ -1,0 +1,42 @@
+#include "dobcsim/sim/plant_stepper.h"
+
+#include <stdexcept>
+
+namespace dobcsim::sim {
+
+PlantStepper::PlantStepper(model::PlantModel model, IntegratorOptions options)
+    : model_(std::move(model)), options_(options) {
+  model_.validate();
+}
+
+Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
+                                   const Eigen::Ref<const Eigen::VectorXd>& u, const ExosystemSegment& segment) {
+  const auto n = model_.states();
+  const auto m = model_.inputs();
+  const auto q = segment.W.rows();
+  if (x0.size() != n) throw std::invalid_argument("plant step: x has the wrong size");
+  if (u.size() != m) throw std::invalid_argument("plant step: u has the wrong size");
+  if (segment.W.cols() != q || segment.w.size() != q || segment.V.cols() != q || segment.V.rows() != m) {
+    throw std::invalid_argument("plant step: the disturbance segment's W, V, w do not fit the plant");
+  }
+  u_ = u;
+  segment_ = segment;
+  if (!integrator_ || integrator_->dimension() != n + q) {
+    integrator_ = std::make_unique<CvodeIntegrator>(
+        n + q,
+        [this, n, q](double t, const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> zdot) {
+          const auto x = z.head(n);
+          const auto w = z.tail(q);
+          // ẋ = A0 x + F01 f01(x,t) + B0 (u_k + V w);  ẇ = W w
+          model_.derivative(t, x, u_, segment_.V * w, zdot.head(n));
+          zdot.tail(q).noalias() = segment_.W * w;
+        },
+        options_);
+  }
+  Eigen::VectorXd z0(n + q);
+  z0 << x0, segment.w;
+  integrator_->reset(t0, z0);
+  return integrator_->advance_to(t1).head(n);
+}
+
+}  // namespace dobcsim::sim

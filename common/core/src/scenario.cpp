@@ -1,0 +1,498 @@
+#include "dobcsim/config/scenario.h"
+
+#include "dobcsim/config/readers.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <limits>
+#include <ostream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace dobcsim::config {
+namespace {
+
+std::string format_eigenvalues(const Eigen::VectorXcd& eigs) {
+  std::string out;
+  for (Eigen::Index i = 0; i < eigs.size(); ++i) {
+    std::ostringstream os;
+    os.precision(6);
+    os << eigs[i].real() << (eigs[i].imag() < 0 ? "-" : "+") << std::abs(eigs[i].imag()) << "j";
+    out += (i ? ", " : "") + os.str();
+  }
+  return out;
+}
+
+Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) { return Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues(); }
+bool hurwitz(const Eigen::MatrixXd& M) { return eigenvalues(M).real().maxCoeff() < 0.0; }
+
+void check_name(const ConfigNode& node, const std::string& name) {
+  static const std::regex ok("^[A-Za-z][A-Za-z0-9_-]{0,62}$");
+  for (const char* reserved : {"plant", "disturbance", "runner"}) {
+    if (name == reserved) node.fail("name '" + name + "' is reserved for the " + reserved + "; choose another");
+  }
+  if (!std::regex_match(name, ok)) {
+    node.fail("name '" + name + "' is not valid; expected a letter then letters, digits, '_' or '-' (at most 63)");
+  }
+}
+
+TimeSettings parse_time(const ConfigNode& node) {
+  MapReader r(node, {"step", "duration"});
+  TimeSettings t;
+  t.step = as_double_in(r.required("step"), 0.0, 3600.0, true);
+  t.duration = as_double_in(r.required("duration"), 0.0, 1e7, true);
+  const double n = std::round(t.duration / t.step);
+  if (std::abs(n * t.step - t.duration) > 1e-9 * t.duration || n < 1) {
+    r.required("duration").fail("duration " + format_double(t.duration) + " s is not a whole number of steps of " +
+                                format_double(t.step) + " s");
+  }
+  t.steps = static_cast<std::uint64_t>(n);
+  r.finish();
+  return t;
+}
+
+model::NonlinearTerm parse_term(const ConfigNode& node, int q, int n) {
+  MapReader r(node, {"kind", "component", "state", "amplitude", "omega", "phase", "limit"});
+  model::NonlinearTerm term;
+  const auto& kind_node = r.required("kind");
+  const auto kind = model::term_kind_from_string(as_string(kind_node));
+  if (!kind) kind_node.fail("unknown term kind " + kind_node.brief() + " (expected one of: " + model::term_kind_names() + ")");
+  term.kind = *kind;
+  if (q == 0) node.fail("a nonlinear term needs a column of its F matrix to enter through; F has no columns");
+  term.component = static_cast<int>(as_int(r.required("component"), 1, q)) - 1;
+  term.state = static_cast<int>(as_int(r.required("state"), 1, n)) - 1;
+  if (const auto* a = r.optional("amplitude")) term.amplitude = as_double(*a);
+  const bool timed = term.kind == model::TermKind::SinTimeState;
+  if (const auto* w = r.optional("omega")) {
+    if (!timed) w->fail("only sin_time_state terms take omega");
+    term.omega = as_double(*w);
+  } else if (timed) {
+    r.required("omega");
+  }
+  if (const auto* p = r.optional("phase")) {
+    if (!timed) p->fail("only sin_time_state terms take phase");
+    term.phase = as_double(*p);
+  }
+  if (const auto* l = r.optional("limit")) {
+    if (term.kind != model::TermKind::Saturation) l->fail("only saturation terms take limit");
+    term.limit = as_double_in(*l, 0.0, 1e300, true);
+  } else if (term.kind == model::TermKind::Saturation) {
+    r.required("limit");
+  }
+  r.finish();
+  return term;
+}
+
+// One nonlinear channel: F (rows × q), f (q terms), U (q × n) with Assumption 1 checked by sampling.
+void parse_nonlinearity(const MapReader& r, const char* F_key, const char* f_key, const char* U_key, Eigen::Index rows,
+                        Eigen::Index n, Eigen::MatrixXd& F, model::NonlinearFunction& f, Eigen::MatrixXd& U) {
+  F = Eigen::MatrixXd::Zero(rows, 0);
+  if (const auto* node = r.optional(F_key)) F = as_matrix(*node, rows, -1);
+  const auto q = F.cols();
+  std::vector<model::NonlinearTerm> terms;
+  if (const auto* node = r.optional(f_key)) {
+    if (!node->is_sequence()) node->fail("expected a list of terms, found " + node->brief());
+    if (r.optional(F_key) == nullptr) node->fail(std::string("needs ") + F_key + ", the matrix it enters through");
+    for (const auto& item : node->items()) terms.push_back(parse_term(item, static_cast<int>(q), static_cast<int>(n)));
+  }
+  f = model::NonlinearFunction(static_cast<int>(q), std::move(terms));
+  U = Eigen::MatrixXd::Zero(q, n);
+  if (const auto* node = r.optional(U_key)) {
+    U = as_matrix(*node, q, n);
+  } else if (!f.empty()) {
+    r.required(U_key);
+  }
+  if (const auto v = model::lipschitz_violation(f, U)) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "does not bound " << f_key << " as Assumption 1 requires: at t = " << v->t << ", ‖f(x1) − f(x2)‖ = " << v->lhs
+       << " > ‖" << U_key << "(x1 − x2)‖ = " << v->rhs;
+    (r.optional(U_key) ? *r.optional(U_key) : r.node()).fail(os.str());
+  }
+}
+
+PlantSettings parse_plant(const ConfigNode& node) {
+  MapReader r(node, {"A0", "B0", "F01", "f01", "U1", "C0", "D0", "F02", "f02", "U2", "x0", "integrator"});
+  PlantSettings p;
+  auto& m = p.model;
+  const auto& a0 = r.required("A0");
+  m.A0 = as_matrix(a0);
+  const auto n = m.A0.rows();
+  if (m.A0.cols() != n || n == 0) a0.fail("must be square and non-empty, is " + std::to_string(n) + "×" + std::to_string(m.A0.cols()));
+  m.B0 = as_matrix(r.required("B0"), n, -1);
+  if (m.B0.cols() == 0) r.required("B0").fail("has no columns: the plant has no input");
+  const auto inputs = m.B0.cols();
+  parse_nonlinearity(r, "F01", "f01", "U1", n, n, m.F01, m.f01, m.U1);
+  m.C0 = Eigen::MatrixXd::Identity(n, n);
+  if (const auto* c = r.optional("C0")) m.C0 = as_matrix(*c, -1, n);
+  const auto p_out = m.C0.rows();
+  m.D0 = Eigen::MatrixXd::Zero(p_out, inputs);
+  if (const auto* d = r.optional("D0")) m.D0 = as_matrix(*d, p_out, inputs);
+  parse_nonlinearity(r, "F02", "f02", "U2", p_out, n, m.F02, m.f02, m.U2);
+  p.x0 = as_vector(r.required("x0"), n);
+  if (const auto* integ = r.optional("integrator")) {
+    MapReader ir(*integ, {"method", "rtol", "atol", "max_steps"});
+    if (const auto* meth = ir.optional("method")) {
+      p.integrator.method = as_choice(*meth, {"bdf", "adams"}) == "bdf" ? sim::IntegrationMethod::Bdf : sim::IntegrationMethod::Adams;
+    }
+    if (const auto* v = ir.optional("rtol")) p.integrator.rtol = as_double_in(*v, 0.0, 0.1, true);
+    if (const auto* v = ir.optional("atol")) p.integrator.atol = as_double_in(*v, 0.0, 1.0, true);
+    if (const auto* v = ir.optional("max_steps")) p.integrator.max_steps = as_int(*v, 1, 100000000);
+    ir.finish();
+  }
+  r.finish();
+  try {
+    m.validate();
+  } catch (const std::invalid_argument& e) {
+    node.fail(e.what());
+  }
+  return p;
+}
+
+DisturbanceSettings parse_disturbance(const ConfigNode& node, Eigen::Index inputs) {
+  MapReader r(node, {"W", "V", "w0", "lookahead"});
+  DisturbanceSettings d;
+  const auto& w_node = r.required("W");
+  d.W = as_matrix(w_node);
+  if (d.W.rows() != d.W.cols() || d.W.rows() == 0) w_node.fail("must be square and non-empty");
+  const auto q = d.W.rows();
+  d.V = as_matrix(r.required("V"));
+  require_shape(r.required("V"), d.V, inputs, q, "(columns of B0: d enters with u) × (rows of W)");
+  d.w0 = as_vector(r.required("w0"), q);
+  if (const auto* l = r.optional("lookahead")) d.lookahead = static_cast<int>(as_int(*l, 1, 1024));
+  r.finish();
+  return d;
+}
+
+ObserverSettings parse_observer(const std::string& name, const ConfigNode& node, const Scenario& s) {
+  check_name(node, name);
+  MapReader r(node, {"kind", "L", "w_hat0", "discretization"});
+  ObserverSettings o;
+  o.name = name;
+  if (const auto* k = r.optional("kind")) as_choice(*k, {"disturbance"});
+  const auto n = s.plant.model.states();
+  const auto q = s.disturbance.W.rows();
+  const auto& l_node = r.required("L");
+  o.L = as_matrix(l_node);
+  require_shape(l_node, o.L, q, n, "rows of W × states");
+  o.w_hat0 = Eigen::VectorXd::Zero(q);
+  if (const auto* w = r.optional("w_hat0")) o.w_hat0 = as_vector(*w, q);
+  if (const auto* d = r.optional("discretization")) {
+    o.discretization = as_choice(*d, {"zoh", "euler"}) == "zoh" ? estimation::Discretization::ZeroOrderHold
+                                                                : estimation::Discretization::ForwardEuler;
+  }
+  r.finish();
+  // (14): ė_w = (W + L B0 V) e_w must decay, or d̂ never converges.
+  const Eigen::MatrixXd M = s.disturbance.W + o.L * s.plant.model.B0 * s.disturbance.V;
+  if (!hurwitz(M)) {
+    l_node.fail("W + L B0 V is not Hurwitz (eigenvalues " + format_eigenvalues(eigenvalues(M)) +
+                "): the estimation error would not decay");
+  }
+  return o;
+}
+
+ControllerSettings parse_controller(const std::string& name, const ConfigNode& node, const Scenario& s) {
+  check_name(node, name);
+  MapReader r(node, {"law", "K", "observer", "strength", "epsilon", "Q", "D", "E"});
+  ControllerSettings c;
+  c.name = name;
+  const auto& plant = s.plant.model;
+  const auto n = plant.states();
+  const auto m = plant.inputs();
+  const std::string law = as_choice(r.required("law"), {"dobc", "robust", "state_feedback"});
+  c.law = law == "dobc" ? ControllerLaw::Dobc : law == "robust" ? ControllerLaw::Robust : ControllerLaw::StateFeedback;
+  if (const auto* st = r.optional("strength")) c.strength = static_cast<int>(as_int(*st, 0, std::numeric_limits<int>::max()));
+  if (c.law == ControllerLaw::Robust) {
+    for (const char* k : {"K", "observer"}) {
+      if (const auto* bad = r.optional(k)) bad->fail(std::string("a robust controller computes its gain; '") + k + "' does not apply");
+    }
+    control::RobustDesign design;
+    const auto& eps_node = r.required("epsilon");
+    design.epsilon = as_double_in(eps_node, 0.0, 1e6, true);
+    design.Q = Eigen::MatrixXd::Identity(n, n);
+    if (const auto* q = r.optional("Q")) design.Q = as_matrix(*q, n, n);
+    design.D = as_matrix(r.required("D"), n, -1);
+    design.E = as_matrix(r.required("E"), -1, n);
+    try {
+      c.robust_result = control::petersen_hollot_gain(plant.A0, plant.B0, design);
+    } catch (const control::RiccatiError& e) {
+      const auto range = control::petersen_hollot_epsilon_range(plant.A0, plant.B0, design);
+      std::ostringstream os;
+      os << e.what() << "; expected an ε for which a stabilising P > 0 exists: "
+         << (range.found ? "on this plant that is about " + format_double(range.lo) + " ≤ ε < " + format_double(range.hi)
+                         : std::string("none was found in [1e-6, 1e3]"));
+      eps_node.fail(os.str());
+    } catch (const std::invalid_argument& e) {
+      node.fail(e.what());
+    }
+    c.K = c.robust_result->K;
+    c.robust = design;
+  } else {
+    for (const char* k : {"epsilon", "Q", "D", "E"}) {
+      if (const auto* bad = r.optional(k)) bad->fail(std::string("'") + k + "' applies only to law: robust");
+    }
+    const auto& k_node = r.required("K");
+    c.K = as_matrix(k_node);
+    require_shape(k_node, c.K, m, n, "columns of B0 × states");
+    if (!hurwitz(plant.A0 + plant.B0 * c.K)) {
+      k_node.fail("A0 + B0 K is not Hurwitz (eigenvalues " + format_eigenvalues(eigenvalues(plant.A0 + plant.B0 * c.K)) +
+                  "): this gain does not stabilise the nominal plant");
+    }
+    if (c.law == ControllerLaw::Dobc) {
+      if (const auto* o = r.optional("observer")) {
+        c.observer = as_string(*o);
+        bool found = false;
+        for (const auto& obs : s.observers) found = found || obs.name == c.observer;
+        if (!found) o->fail("no observer named '" + c.observer + "' in this scenario");
+      } else if (s.observers.size() == 1) {
+        c.observer = s.observers.front().name;
+      } else {
+        node.fail(s.observers.empty() ? "a dobc controller needs an observer, and the scenario has none"
+                                      : "a dobc controller must name its observer (the scenario has several)");
+      }
+    } else if (const auto* o = r.optional("observer")) {
+      o->fail("only a dobc controller uses an observer");
+    }
+  }
+  r.finish();
+  return c;
+}
+
+void emit_matrix(YAML::Emitter& e, const Eigen::MatrixXd& m) {
+  if (m.rows() == 0 || m.cols() == 0) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "zeros" << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << m.rows() << m.cols() << YAML::EndSeq << YAML::EndMap;
+    return;
+  }
+  e << YAML::BeginSeq;
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index c = 0; c < m.cols(); ++c) e << format_double(m(r, c));
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndSeq;
+}
+
+void emit_vector(YAML::Emitter& e, const Eigen::VectorXd& v) {
+  e << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < v.size(); ++i) e << format_double(v[i]);
+  e << YAML::EndSeq;
+}
+
+void emit_terms(YAML::Emitter& e, const model::NonlinearFunction& f) {
+  e << YAML::BeginSeq;
+  for (const auto& t : f.terms()) {
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "kind" << YAML::Value << std::string(model::to_string(t.kind));
+    e << YAML::Key << "component" << YAML::Value << t.component + 1;
+    e << YAML::Key << "state" << YAML::Value << t.state + 1;
+    e << YAML::Key << "amplitude" << YAML::Value << format_double(t.amplitude);
+    if (t.kind == model::TermKind::SinTimeState) {
+      e << YAML::Key << "omega" << YAML::Value << format_double(t.omega);
+      e << YAML::Key << "phase" << YAML::Value << format_double(t.phase);
+    }
+    if (t.kind == model::TermKind::Saturation) e << YAML::Key << "limit" << YAML::Value << format_double(t.limit);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+}
+
+template <class T>
+void kv(YAML::Emitter& e, const char* key, const T& value) {
+  e << YAML::Key << key << YAML::Value << value;
+}
+void kvd(YAML::Emitter& e, const char* key, double value) { kv(e, key, format_double(value)); }
+void kvm(YAML::Emitter& e, const char* key, const Eigen::MatrixXd& m) {
+  e << YAML::Key << key << YAML::Value;
+  emit_matrix(e, m);
+}
+
+}  // namespace
+
+std::string to_string(ControllerLaw law) {
+  switch (law) {
+    case ControllerLaw::Dobc: return "dobc";
+    case ControllerLaw::Robust: return "robust";
+    case ControllerLaw::StateFeedback: return "state_feedback";
+  }
+  return "?";
+}
+
+const ObserverSettings& Scenario::observer(const std::string& n) const {
+  for (const auto& o : observers) {
+    if (o.name == n) return o;
+  }
+  throw std::out_of_range("the scenario has no observer named '" + n + "'");
+}
+
+const ControllerSettings& Scenario::controller(const std::string& n) const {
+  for (const auto& c : controllers) {
+    if (c.name == n) return c;
+  }
+  throw std::out_of_range("the scenario has no controller named '" + n + "'");
+}
+
+Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
+  MapReader top(root, {"name", "description", "time", "plant", "disturbance", "observers", "controllers", "metrics", "run",
+                       "derived"});
+  Scenario s;
+  s.source = source;
+  const auto& name_node = top.required("name");
+  s.name = as_string(name_node);
+  check_name(name_node, s.name);
+  if (const auto* d = top.optional("description")) s.description = as_string(*d);
+  s.time = parse_time(top.required("time"));
+  s.plant = parse_plant(top.required("plant"));
+  s.disturbance = parse_disturbance(top.required("disturbance"), s.plant.model.inputs());
+  if (const auto* obs = top.optional("observers")) {
+    if (!obs->is_map()) obs->fail("expected a map of observer name → settings, found " + obs->brief());
+    for (const auto& [name, node] : obs->entries()) s.observers.push_back(parse_observer(name, node, s));
+  }
+  const auto& ctl = top.required("controllers");
+  if (!ctl.is_map() || ctl.entries().empty()) ctl.fail("expected a map of controller name → settings with at least one entry");
+  for (const auto& [name, node] : ctl.entries()) {
+    for (const auto& o : s.observers) {
+      if (o.name == name) node.fail("name '" + name + "' is used by an observer too; component names must be unique");
+    }
+    s.controllers.push_back(parse_controller(name, node, s));
+  }
+  if (const auto* m = top.optional("metrics")) {
+    MapReader r(*m, {"window_start", "estimate_window"});
+    if (const auto* v = r.optional("window_start")) s.metrics.window_start = as_double_in(*v, 0.0, s.time.duration);
+    if (const auto* v = r.optional("estimate_window")) s.metrics.estimate_window = as_double_in(*v, 0.0, s.time.duration, true);
+    r.finish();
+  }
+  if (const auto* run = top.optional("run")) {
+    MapReader r(*run, {"start_timeout", "stall_timeout", "resend_period"});
+    if (const auto* v = r.optional("start_timeout")) s.run.start_timeout = as_double_in(*v, 0.0, 3600.0, true);
+    if (const auto* v = r.optional("stall_timeout")) s.run.stall_timeout = as_double_in(*v, 0.0, 3600.0, true);
+    if (const auto* v = r.optional("resend_period")) s.run.resend_period = as_double_in(*v, 1e-4, 10.0);
+    r.finish();
+  }
+  top.finish();
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) { return parse_scenario(ConfigNode::load_file(path), path); }
+
+void write_scenario(const Scenario& s, std::ostream& out) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  kv(e, "name", s.name);
+  if (!s.description.empty()) kv(e, "description", s.description);
+  e << YAML::Key << "time" << YAML::Value << YAML::BeginMap;
+  kvd(e, "step", s.time.step);
+  kvd(e, "duration", s.time.duration);
+  e << YAML::EndMap;
+
+  const auto& m = s.plant.model;
+  e << YAML::Key << "plant" << YAML::Value << YAML::BeginMap;
+  kvm(e, "A0", m.A0);
+  kvm(e, "B0", m.B0);
+  if (m.F01.cols() > 0) {
+    kvm(e, "F01", m.F01);
+    e << YAML::Key << "f01" << YAML::Value;
+    emit_terms(e, m.f01);
+    kvm(e, "U1", m.U1);
+  }
+  kvm(e, "C0", m.C0);
+  kvm(e, "D0", m.D0);
+  if (m.F02.cols() > 0) {
+    kvm(e, "F02", m.F02);
+    e << YAML::Key << "f02" << YAML::Value;
+    emit_terms(e, m.f02);
+    kvm(e, "U2", m.U2);
+  }
+  e << YAML::Key << "x0" << YAML::Value;
+  emit_vector(e, s.plant.x0);
+  e << YAML::Key << "integrator" << YAML::Value << YAML::BeginMap;
+  kv(e, "method", std::string(s.plant.integrator.method == sim::IntegrationMethod::Bdf ? "bdf" : "adams"));
+  kvd(e, "rtol", s.plant.integrator.rtol);
+  kvd(e, "atol", s.plant.integrator.atol);
+  kv(e, "max_steps", s.plant.integrator.max_steps);
+  e << YAML::EndMap << YAML::EndMap;
+
+  e << YAML::Key << "disturbance" << YAML::Value << YAML::BeginMap;
+  kvm(e, "W", s.disturbance.W);
+  kvm(e, "V", s.disturbance.V);
+  e << YAML::Key << "w0" << YAML::Value;
+  emit_vector(e, s.disturbance.w0);
+  kv(e, "lookahead", s.disturbance.lookahead);
+  e << YAML::EndMap;
+
+  if (!s.observers.empty()) {
+    e << YAML::Key << "observers" << YAML::Value << YAML::BeginMap;
+    for (const auto& o : s.observers) {
+      e << YAML::Key << o.name << YAML::Value << YAML::BeginMap;
+      kv(e, "kind", std::string("disturbance"));
+      kvm(e, "L", o.L);
+      e << YAML::Key << "w_hat0" << YAML::Value;
+      emit_vector(e, o.w_hat0);
+      kv(e, "discretization",
+         std::string(o.discretization == estimation::Discretization::ZeroOrderHold ? "zoh" : "euler"));
+      e << YAML::EndMap;
+    }
+    e << YAML::EndMap;
+  }
+
+  e << YAML::Key << "controllers" << YAML::Value << YAML::BeginMap;
+  for (const auto& c : s.controllers) {
+    e << YAML::Key << c.name << YAML::Value << YAML::BeginMap;
+    kv(e, "law", to_string(c.law));
+    kv(e, "strength", c.strength);
+    if (c.robust) {
+      kvd(e, "epsilon", c.robust->epsilon);
+      kvm(e, "Q", c.robust->Q);
+      kvm(e, "D", c.robust->D);
+      kvm(e, "E", c.robust->E);
+    } else {
+      kvm(e, "K", c.K);
+      if (!c.observer.empty()) kv(e, "observer", c.observer);
+    }
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+
+  e << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
+  kvd(e, "window_start", s.metrics.window_start);
+  kvd(e, "estimate_window", s.metrics.estimate_window);
+  e << YAML::EndMap;
+  e << YAML::Key << "run" << YAML::Value << YAML::BeginMap;
+  kvd(e, "start_timeout", s.run.start_timeout);
+  kvd(e, "stall_timeout", s.run.stall_timeout);
+  kvd(e, "resend_period", s.run.resend_period);
+  e << YAML::EndMap;
+
+  // Informational: what load_scenario computed. Ignored when this file is read back.
+  e << YAML::Key << "derived" << YAML::Value << YAML::BeginMap;
+  kv(e, "steps", s.time.steps);
+  kv(e, "eig_A0", format_eigenvalues(eigenvalues(m.A0)));
+  for (const auto& c : s.controllers) {
+    e << YAML::Key << ("controller_" + c.name) << YAML::Value << YAML::BeginMap;
+    kvm(e, "K", c.K);
+    kv(e, "eig_A0_plus_B0K", format_eigenvalues(eigenvalues(m.A0 + m.B0 * c.K)));
+    if (c.robust_result) {
+      kvm(e, "P", c.robust_result->P);
+      kvd(e, "relative_residual", c.robust_result->relative_residual);
+      kvd(e, "min_eigenvalue_P", c.robust_result->min_eigenvalue_P);
+    }
+    e << YAML::EndMap;
+  }
+  for (const auto& o : s.observers) {
+    e << YAML::Key << ("observer_" + o.name) << YAML::Value << YAML::BeginMap;
+    kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L * m.B0 * s.disturbance.V)));
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  if (!e.good()) throw std::runtime_error("writing the resolved scenario failed: " + e.GetLastError());
+  out << "# Resolved scenario written by dobcsim: includes merged, defaults filled in, gains computed.\n"
+      << "# Loading this file reproduces the run exactly. The 'derived' section is informational.\n"
+      << e.c_str() << "\n";
+}
+
+}  // namespace dobcsim::config

@@ -1,0 +1,24 @@
+# dobcsim::runtime — messages, the transport interface and the in-memory bus, the component life cycle,
+# the four services, the recorder and the runner. Transport-agnostic: no Fast DDS header is included here.
+add_library(dobcsim_runtime
+  src/messages.cpp
+  src/inbox.cpp
+  src/in_memory_bus.cpp
+  src/wiring.cpp
+  src/component.cpp
+  src/plant_service.cpp
+  src/disturbance_service.cpp
+  src/observer_service.cpp
+  src/controller_service.cpp
+  src/service_factory.cpp
+  src/recorder.cpp
+  src/launcher.cpp
+  src/runner.cpp
+)
+add_library(dobcsim::runtime ALIAS dobcsim_runtime)
+target_include_directories(dobcsim_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dobcsim_runtime PUBLIC dobcsim::core Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+set_target_properties(dobcsim_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+dobcsim_set_warnings(dobcsim_runtime)

@@ -1,0 +1,81 @@
+#pragma once
+// The life cycle shared by the plant, disturbance generator, observer and controller services.
+//
+//   starting → ready (endpoints created, heartbeat running) → running (first RunUntil) ⇄ paused → done
+//   any state → failed (an exception in the logic, a rejected sample); Stop → exit 0; Abort → exit 2.
+//
+// One thread (the caller of run()) takes events from the endpoint's inbox and calls the service's handlers;
+// no service logic runs in transport threads. Status (state, last step, endpoint matches) is published on
+// every change and every `status_period` as a heartbeat. If nothing arrives for `resend_period` while the
+// component has published something, it re-sends its latest output (on_resend): this is how the lockstep
+// recovers from a sample lost during discovery. Receivers ignore samples for steps they have completed,
+// so a re-sent sample is harmless. The wall clock is used for these timeouts only, never for results.
+#include "dobcsim/runtime/endpoint.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+namespace dobcsim::runtime {
+
+struct ComponentOptions {
+  std::chrono::milliseconds status_period{200};
+  std::chrono::duration<double> resend_period{0.05};  ///< first re-send; doubles up to 1 s while nothing arrives
+};
+
+/// Process exit codes of the services.
+enum ExitCode : int { kExitDone = 0, kExitFailed = 1, kExitAborted = 2, kExitUsage = 64 };
+
+class Component {
+ public:
+  Component(std::string name, Role role, Endpoint& endpoint, ComponentOptions options);
+  virtual ~Component() = default;
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  /// Runs the event loop until Stop, Abort, a failure or request_stop(); returns an ExitCode.
+  int run();
+  /// Thread-safe and async-signal-safe-adjacent (it only pushes an event): ends run() with kExitAborted.
+  void request_stop();
+
+  const std::string& name() const { return name_; }
+  ComponentState state() const { return state_; }
+  std::uint64_t step() const { return step_; }
+
+ protected:
+  /// A data sample (any topic but RunCommand, which the base handles).
+  virtual void handle(const Delivery& delivery) = 0;
+  virtual void on_run_until(std::uint64_t until_step, const RunCommand& command) = 0;
+  /// A matched writer lost liveliness.
+  virtual void on_writer_lost(const WriterLost&) {}
+  /// Re-send the latest output(s); called after resend_period without input.
+  virtual void on_resend() = 0;
+
+  void publish(const Message& message);
+  void set_state(ComponentState state, std::string message = {});
+  void set_step(std::uint64_t step) { step_ = step; }
+  void set_strength(std::int32_t strength) { strength_ = strength; }
+  /// Marks that this component has output worth re-sending.
+  void mark_published() { has_output_ = true; }
+  Endpoint& endpoint() { return endpoint_; }
+
+ private:
+  void publish_status();
+  void dispatch(const Event& event);
+
+  std::string name_;
+  Role role_;
+  Endpoint& endpoint_;
+  ComponentOptions options_;
+  ComponentState state_ = ComponentState::Starting;
+  std::string state_message_;
+  std::uint64_t step_ = 0;
+  std::int32_t strength_ = 0;
+  std::uint64_t last_command_seq_ = 0;
+  bool has_output_ = false;
+  bool finished_ = false;
+  int exit_code_ = kExitDone;
+};
+
+}  // namespace dobcsim::runtime

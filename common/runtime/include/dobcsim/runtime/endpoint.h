@@ -1,0 +1,93 @@
+#pragma once
+// A component's connection to the others: a DDS DomainParticipant in the distributed build
+// (dobcsim::dds::DdsEndpoint), or a port on an InMemoryBus when every component runs in one process.
+// Services are written against this interface only, so the same code runs both ways.
+//
+// Incoming samples, rejections and liveliness changes arrive as Events in the endpoint's Inbox, in arrival
+// order; the component's own thread takes them out. Nothing is processed in the transport's threads.
+#include "dobcsim/runtime/messages.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace dobcsim::runtime {
+
+/// A sample that arrived, with the identity of the writer that sent it.
+struct Delivery {
+  Message message;
+  std::string writer;
+};
+/// A sample that arrived but was refused (non-finite value, wrong shape); never reaches the component logic.
+struct Rejected {
+  Topic topic = Topic::Status;
+  std::string writer;
+  std::string reason;
+};
+/// A matched writer stopped asserting its liveliness (for example it was killed).
+struct WriterLost {
+  Topic topic = Topic::Status;
+  std::string writer;
+};
+/// Events raised inside the process (a signal, a child process that exited).
+struct LocalEvent {
+  enum class Kind { StopRequested, ChildExited } kind = Kind::StopRequested;
+  std::string name;
+  int code = 0;  ///< exit status (ChildExited) or signal number
+  std::string text;
+};
+using Event = std::variant<Delivery, Rejected, WriterLost, LocalEvent>;
+
+/// A thread-safe FIFO of events; many producers, one consumer.
+class Inbox {
+ public:
+  void push(Event event);
+  /// The oldest event, waiting until `deadline` at most; std::nullopt on timeout.
+  std::optional<Event> pop_until(std::chrono::steady_clock::time_point deadline);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<Event> events_;
+};
+
+/// Which topics an endpoint writes and reads.
+struct EndpointSpec {
+  std::string name;
+  std::vector<Topic> writes;
+  std::vector<Topic> reads;
+  std::int32_t ownership_strength = 0;  ///< of its dobcsim/control writer, if it has one
+};
+
+class Endpoint {
+ public:
+  virtual ~Endpoint() = default;
+  Endpoint() = default;
+  Endpoint(const Endpoint&) = delete;
+  Endpoint& operator=(const Endpoint&) = delete;
+
+  /// Sends to every matched reader of the message's topic. The topic must be in spec().writes. Throws
+  /// std::invalid_argument for a non-finite sample (nothing is sent) and std::runtime_error if sending fails.
+  virtual void publish(const Message& message) = 0;
+  /// Current matched-peer counts of every reader and writer.
+  virtual std::vector<EndpointMatch> matches() const = 0;
+  /// Waits (at most `timeout`) until every matched reader acknowledged what was sent on `topic`.
+  virtual void flush(Topic topic, std::chrono::milliseconds timeout) = 0;
+  /// Tells readers that this endpoint's writer on `topic` is alive (MANUAL_BY_TOPIC liveliness).
+  virtual void assert_liveliness(Topic topic) = 0;
+
+  const EndpointSpec& spec() const { return spec_; }
+  Inbox& inbox() { return inbox_; }
+
+ protected:
+  explicit Endpoint(EndpointSpec spec) : spec_(std::move(spec)) {}
+  EndpointSpec spec_;
+  Inbox inbox_;
+};
+
+}  // namespace dobcsim::runtime

@@ -1,0 +1,112 @@
+#pragma once
+// The messages components exchange, as the numerical core sees them (Eigen, no DDS). Each corresponds to
+// one IDL type in idl/dobcsim.idl and one topic; the DDS adapter converts between the two in exactly one
+// place per message (common/dds/src/convert.cpp). docs/protocol.md describes the protocol.
+//
+// Step convention: sample k is at t_k = k h, k = 0..N. The plant publishes PlantOutput k (x_k and the input
+// u_{k−1} it held over [t_{k−1}, t_k)); observers answer with Estimate k; controllers with ControlCommand k;
+// the plant then integrates [t_k, t_{k+1}] with u_k and the exosystem segment k (Disturbance k).
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace dobcsim::runtime {
+
+enum class Topic : std::uint8_t { PlantOutput, Disturbance, Estimate, Control, RunCommand, Status };
+inline constexpr Topic kAllTopics[] = {Topic::PlantOutput, Topic::Disturbance, Topic::Estimate,
+                                       Topic::Control,     Topic::RunCommand,  Topic::Status};
+/// The DDS topic name, e.g. "dobcsim/plant/output".
+std::string_view topic_name(Topic topic);
+
+struct StepStamp {
+  std::uint64_t step = 0;  ///< k
+  double t = 0.0;          ///< t_k [s]
+};
+
+/// dobcsim/plant/output — published by the plant at every sample.
+struct PlantOutput {
+  StepStamp stamp;
+  Eigen::VectorXd x;          ///< x_k (the simulated truth; full-state observers and the recorder use it)
+  Eigen::VectorXd y;          ///< y_k = C0 x_k + F02 f02(x_k, t_k) + D0 d_k
+  Eigen::VectorXd u_applied;  ///< u_{k−1}, held over [t_{k−1}, t_k); empty at k = 0
+  std::string u_source;       ///< the controller whose command that was ("" at k = 0)
+};
+
+/// dobcsim/disturbance — published by the disturbance generator, up to `lookahead` samples ahead.
+/// Over [t_k, t_{k+1}) the disturbance is d(t_k + τ) = V e^{Wτ} w_k: the plant integrates it continuously.
+struct Disturbance {
+  StepStamp stamp;
+  Eigen::VectorXd w;  ///< w_k
+  Eigen::VectorXd d;  ///< d_k = V w_k
+  Eigen::MatrixXd W;
+  Eigen::MatrixXd V;
+};
+
+/// dobcsim/estimate — published by each observer at every sample.
+struct Estimate {
+  StepStamp stamp;
+  std::string observer;
+  Eigen::VectorXd d_hat;  ///< d̂_k
+  Eigen::VectorXd w_hat;  ///< ŵ_k
+  Eigen::VectorXd x_hat;  ///< x̂_k (full-order observers only; empty otherwise)
+};
+
+/// dobcsim/control — published by each controller at every sample it computes.
+struct ControlCommand {
+  StepStamp stamp;
+  std::string controller;
+  std::int32_t strength = 0;
+  Eigen::VectorXd u;  ///< u_k
+};
+
+enum class RunCommandKind : std::uint8_t { RunUntil, Stop, Abort };
+
+/// dobcsim/run/command — published by the runner. RunUntil(S): the plant may publish samples k < S.
+struct RunCommand {
+  std::uint64_t seq = 0;  ///< increases with every new command; repeats are the same command
+  RunCommandKind kind = RunCommandKind::RunUntil;
+  std::uint64_t until_step = 0;
+  struct Member {
+    std::string name;
+    std::int32_t strength = 0;
+  };
+  std::vector<Member> controllers;  ///< the controllers the plant may take commands from
+  std::string reason;
+};
+
+enum class Role : std::uint8_t { Plant, Disturbance, Observer, Controller, Runner };
+std::string_view role_name(Role role);
+
+enum class ComponentState : std::uint8_t { Starting, Ready, Running, Paused, Done, Failed };
+std::string_view state_name(ComponentState state);
+
+struct EndpointMatch {
+  Topic topic = Topic::Status;
+  bool writer = false;
+  std::int32_t matched = 0;  ///< peers currently matched
+};
+
+/// dobcsim/run/status — each component's state, published on change and as a heartbeat.
+struct Status {
+  std::string name;
+  Role role = Role::Plant;
+  ComponentState state = ComponentState::Starting;
+  std::uint64_t step = 0;  ///< the last sample this component completed
+  std::int32_t strength = 0;
+  std::int32_t pid = 0;
+  std::vector<EndpointMatch> matches;
+  std::string message;  ///< why it failed, or what it waits for
+};
+
+using Message = std::variant<PlantOutput, Disturbance, Estimate, ControlCommand, RunCommand, Status>;
+Topic topic_of(const Message& message);
+
+/// Throws std::invalid_argument naming the first non-finite field ("x[2] = nan"). Used on every sample that
+/// arrives from a topic and on every sample before it is published.
+void require_finite(const Message& message);
+
+}  // namespace dobcsim::runtime

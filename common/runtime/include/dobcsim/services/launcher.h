@@ -1,0 +1,95 @@
+#pragma once
+// Starting and stopping the components of a run: as OS processes (ProcessLauncher, the distributed run over
+// Fast DDS) or as threads on an in-memory bus (ThreadLauncher, the in-process run of the same service code).
+// Either way, a component's end is reported to the runner's inbox as LocalEvent{ChildExited, name, code, text}.
+#include "dobcsim/config/scenario.h"
+#include "dobcsim/runtime/in_memory_bus.h"
+#include "dobcsim/services/service_factory.h"
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace dobcsim::services {
+
+class Launcher {
+ public:
+  virtual ~Launcher() = default;
+  virtual void start(const PlannedComponent& component) = 0;
+  /// Asks every running component to stop, waits up to `grace`, then kills what is left; returns when all ended.
+  virtual void stop_all(std::chrono::milliseconds grace) = 0;
+  /// Ends one component at once (SIGKILL for a process).
+  virtual void kill(const std::string& name) = 0;
+  /// "pid 1234" or "thread"; empty if unknown.
+  virtual std::string describe(const std::string& name) const = 0;
+};
+
+struct ProcessOptions {
+  std::filesystem::path bin_dir;        ///< where dobcsim-plant etc. are
+  std::filesystem::path scenario_file;  ///< the resolved scenario every component loads
+  int domain = 0;
+  std::filesystem::path qos_file;       ///< empty: the components' default
+  std::filesystem::path log_dir;        ///< stdout and stderr of each component go to <log_dir>/<name>.log
+};
+
+/// The executable that runs a role: "dobcsim-plant", "dobcsim-disturbance", "dobcsim-observer", "dobcsim-controller".
+std::string executable_name(runtime::Role role);
+
+class ProcessLauncher final : public Launcher {
+ public:
+  /// Throws std::runtime_error naming every missing or non-executable program before anything is started.
+  ProcessLauncher(ProcessOptions options, const std::vector<PlannedComponent>& components, runtime::Inbox& events);
+  ~ProcessLauncher() override;
+  void start(const PlannedComponent& component) override;
+  void stop_all(std::chrono::milliseconds grace) override;
+  void kill(const std::string& name) override;
+  std::string describe(const std::string& name) const override;
+
+ private:
+  struct Child {
+    pid_t pid = -1;
+    std::thread reaper;
+    bool exited = false;
+  };
+  ProcessOptions options_;
+  runtime::Inbox& events_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<Child>> children_;
+};
+
+class ThreadLauncher final : public Launcher {
+ public:
+  ThreadLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events);
+  ~ThreadLauncher() override;
+  void start(const PlannedComponent& component) override;
+  void stop_all(std::chrono::milliseconds grace) override;
+  void kill(const std::string& name) override;
+  std::string describe(const std::string& name) const override;
+
+ private:
+  struct Worker {
+    std::unique_ptr<runtime::Endpoint> endpoint;
+    std::unique_ptr<runtime::Component> component;
+    std::thread thread;
+    std::mutex mutex;       // guards finished and the endpoint's lifetime against request_stop()
+    bool finished = false;
+    void stop();
+  };
+  const config::Scenario& scenario_;
+  runtime::InMemoryBus& bus_;
+  runtime::Inbox& events_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<Worker>> workers_;
+};
+
+/// "exited with code 3", "was killed by signal 9 (KILL)" for a waitpid() status.
+std::string describe_wait_status(int status);
+
+}  // namespace dobcsim::services

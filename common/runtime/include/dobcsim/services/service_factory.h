@@ -1,0 +1,35 @@
+#pragma once
+// Builds the service object for a role: the one place that maps (role, name) to a class, used by the
+// executables' mains and by the in-process runner alike.
+#include "dobcsim/config/scenario.h"
+#include "dobcsim/runtime/component.h"
+#include "dobcsim/runtime/wiring.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dobcsim::services {
+
+/// A component a run launches: its role and name (the scenario's name for observers and controllers).
+struct PlannedComponent {
+  runtime::Role role = runtime::Role::Plant;
+  std::string name;
+  bool needs_estimate = false;
+  std::int32_t strength = 0;
+  runtime::EndpointSpec endpoint() const { return runtime::endpoint_spec(role, name, needs_estimate, strength); }
+};
+
+/// Plant, disturbance generator, every observer and every controller of the scenario, in that order.
+std::vector<PlannedComponent> plan_components(const config::Scenario& scenario);
+/// The component named `name` with role `role` in the scenario; throws std::invalid_argument naming the
+/// names that exist if there is none.
+PlannedComponent find_component(const config::Scenario& scenario, runtime::Role role, const std::string& name);
+
+std::unique_ptr<runtime::Component> make_service(const config::Scenario& scenario, const PlannedComponent& component,
+                                                 runtime::Endpoint& endpoint, runtime::ComponentOptions options);
+
+/// ComponentOptions from the scenario's run section.
+runtime::ComponentOptions component_options(const config::Scenario& scenario);
+
+}  // namespace dobcsim::services

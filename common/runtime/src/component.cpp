@@ -1,0 +1,123 @@
+#include "dobcsim/runtime/component.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <exception>
+
+namespace dobcsim::runtime {
+using Clock = std::chrono::steady_clock;
+
+Component::Component(std::string name, Role role, Endpoint& endpoint, ComponentOptions options)
+    : name_(std::move(name)), role_(role), endpoint_(endpoint), options_(options) {}
+
+void Component::request_stop() { endpoint_.inbox().push(LocalEvent{LocalEvent::Kind::StopRequested, name_, 0, "stop requested"}); }
+
+void Component::publish(const Message& message) {
+  endpoint_.publish(message);
+  mark_published();
+}
+
+void Component::set_state(ComponentState state, std::string message) {
+  if (state == state_ && message == state_message_) return;
+  state_ = state;
+  state_message_ = std::move(message);
+  publish_status();
+}
+
+void Component::publish_status() {
+  Status s;
+  s.name = name_;
+  s.role = role_;
+  s.state = state_;
+  s.step = step_;
+  s.strength = strength_;
+  s.pid = static_cast<std::int32_t>(::getpid());
+  s.matches = endpoint_.matches();
+  s.message = state_message_;
+  endpoint_.publish(s);
+}
+
+void Component::dispatch(const Event& event) {
+  if (const auto* d = std::get_if<Delivery>(&event)) {
+    if (const auto* cmd = std::get_if<RunCommand>(&d->message)) {
+      if (cmd->seq <= last_command_seq_) return;  // a repeat of a command already acted on
+      last_command_seq_ = cmd->seq;
+      switch (cmd->kind) {
+        case RunCommandKind::RunUntil: on_run_until(cmd->until_step, *cmd); break;
+        case RunCommandKind::Stop:
+          finished_ = true;
+          exit_code_ = kExitDone;
+          break;
+        case RunCommandKind::Abort:
+          finished_ = true;
+          exit_code_ = kExitAborted;
+          state_message_ = "aborted by the runner: " + cmd->reason;
+          break;
+      }
+      return;
+    }
+    handle(*d);
+  } else if (const auto* r = std::get_if<Rejected>(&event)) {
+    throw std::runtime_error("rejected a sample on " + std::string(topic_name(r->topic)) + " from writer " + r->writer +
+                             ": " + r->reason);
+  } else if (const auto* w = std::get_if<WriterLost>(&event)) {
+    on_writer_lost(*w);
+  } else if (const auto* l = std::get_if<LocalEvent>(&event)) {
+    if (l->kind == LocalEvent::Kind::StopRequested) {
+      finished_ = true;
+      exit_code_ = kExitAborted;
+      state_message_ = l->text;
+    }
+  }
+}
+
+int Component::run() {
+  const auto resend_first = std::chrono::duration_cast<Clock::duration>(options_.resend_period);
+  const auto resend_max = std::max<Clock::duration>(resend_first, std::chrono::seconds(1));
+  auto resend_after = resend_first;
+  try {
+    set_state(ComponentState::Ready);
+    auto next_status = Clock::now() + options_.status_period;
+    auto last_input = Clock::now();
+    while (!finished_) {
+      const auto resend_at = last_input + resend_after;
+      const auto deadline = has_output_ ? std::min(next_status, resend_at) : next_status;
+      if (auto event = endpoint_.inbox().pop_until(deadline)) {
+        dispatch(*event);
+        const auto* d = std::get_if<Delivery>(&*event);
+        if (d != nullptr && !std::holds_alternative<RunCommand>(d->message)) {
+          last_input = Clock::now();
+          resend_after = resend_first;
+        }
+      }
+      const auto now = Clock::now();
+      if (has_output_ && now >= last_input + resend_after) {
+        on_resend();
+        last_input = now;
+        resend_after = std::min(resend_after * 2, resend_max);
+      }
+      if (now >= next_status) {
+        publish_status();
+        next_status = now + options_.status_period;
+      }
+    }
+    if (exit_code_ == kExitDone) state_ = ComponentState::Done;
+    publish_status();
+  } catch (const std::exception& e) {
+    exit_code_ = kExitFailed;
+    state_ = ComponentState::Failed;
+    state_message_ = e.what();
+    try {
+      publish_status();
+    } catch (...) {
+    }
+  }
+  try {
+    endpoint_.flush(Topic::Status, std::chrono::milliseconds(500));
+  } catch (...) {
+  }
+  return exit_code_;
+}
+
+}  // namespace dobcsim::runtime

@@ -1,0 +1,196 @@
+#include "dobcsim/services/launcher.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <stdexcept>
+
+namespace dobcsim::services {
+namespace fs = std::filesystem;
+using runtime::LocalEvent;
+using runtime::Role;
+
+std::string executable_name(Role role) {
+  switch (role) {
+    case Role::Plant: return "dobcsim-plant";
+    case Role::Disturbance: return "dobcsim-disturbance";
+    case Role::Observer: return "dobcsim-observer";
+    case Role::Controller: return "dobcsim-controller";
+    case Role::Runner: return "dobcsim-run";
+  }
+  return "?";
+}
+
+std::string describe_wait_status(int status) {
+  if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* abbrev = sigabbrev_np(sig);
+    return "was killed by signal " + std::to_string(sig) + (abbrev ? std::string(" (SIG") + abbrev + ")" : std::string());
+  }
+  return "ended with status " + std::to_string(status);
+}
+
+ProcessLauncher::ProcessLauncher(ProcessOptions options, const std::vector<PlannedComponent>& components,
+                                 runtime::Inbox& events)
+    : options_(std::move(options)), events_(events) {
+  std::string missing;
+  for (const auto& c : components) {
+    const fs::path exe = options_.bin_dir / executable_name(c.role);
+    if (::access(exe.c_str(), X_OK) != 0) missing += (missing.empty() ? "" : ", ") + exe.string();
+  }
+  if (!missing.empty()) {
+    throw std::runtime_error("cannot start the run: missing or not executable: " + missing +
+                             " (build the project, or pass --bin-dir with the folder that holds the dobcsim executables)");
+  }
+  fs::create_directories(options_.log_dir);
+}
+
+ProcessLauncher::~ProcessLauncher() { stop_all(std::chrono::milliseconds(2000)); }
+
+void ProcessLauncher::start(const PlannedComponent& c) {
+  const fs::path exe = options_.bin_dir / executable_name(c.role);
+  std::vector<std::string> args = {exe.string(), "--scenario", options_.scenario_file.string(), "--domain",
+                                   std::to_string(options_.domain)};
+  if (c.role == Role::Observer || c.role == Role::Controller) {
+    args.insert(args.end(), {"--name", c.name});
+  }
+  if (!options_.qos_file.empty()) args.insert(args.end(), {"--qos", options_.qos_file.string()});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const fs::path log = options_.log_dir / (c.name + ".log");
+
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    // Child: die with the runner, write to the log, then become the service.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+    }
+    const int null = ::open("/dev/null", O_RDONLY);
+    if (null >= 0) ::dup2(null, STDIN_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  auto child = std::make_unique<Child>();
+  child->pid = pid;
+  Child* raw = child.get();
+  {
+    std::lock_guard lock(mutex_);
+    children_[c.name] = std::move(child);
+  }
+  raw->reaper = std::thread([this, raw, pid, name = c.name] {
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    {
+      std::lock_guard lock(mutex_);
+      raw->exited = true;
+    }
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    events_.push(LocalEvent{LocalEvent::Kind::ChildExited, name, code, describe_wait_status(status)});
+  });
+}
+
+void ProcessLauncher::stop_all(std::chrono::milliseconds grace) {
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [name, c] : children_) {
+      if (!c->exited) ::kill(c->pid, SIGTERM);
+    }
+  }
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  for (;;) {
+    bool all = true;
+    {
+      std::lock_guard lock(mutex_);
+      for (auto& [name, c] : children_) all = all && c->exited;
+    }
+    if (all) break;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      std::lock_guard lock(mutex_);
+      for (auto& [name, c] : children_) {
+        if (!c->exited) ::kill(c->pid, SIGKILL);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::lock_guard lock(mutex_);
+  for (auto& [name, c] : children_) {
+    if (c->reaper.joinable()) c->reaper.join();
+  }
+}
+
+void ProcessLauncher::kill(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  const auto it = children_.find(name);
+  if (it != children_.end() && !it->second->exited) ::kill(it->second->pid, SIGKILL);
+}
+
+std::string ProcessLauncher::describe(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  const auto it = children_.find(name);
+  return it == children_.end() ? std::string() : "pid " + std::to_string(it->second->pid);
+}
+
+ThreadLauncher::ThreadLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events)
+    : scenario_(scenario), bus_(bus), events_(events) {}
+
+ThreadLauncher::~ThreadLauncher() { stop_all(std::chrono::milliseconds(2000)); }
+
+void ThreadLauncher::start(const PlannedComponent& c) {
+  auto w = std::make_unique<Worker>();
+  w->endpoint = bus_.connect(c.endpoint());
+  w->component = make_service(scenario_, c, *w->endpoint, component_options(scenario_));
+  Worker* raw = w.get();
+  w->thread = std::thread([this, raw, name = c.name] {
+    const int code = raw->component->run();
+    {
+      std::lock_guard wl(raw->mutex);
+      raw->finished = true;
+      raw->endpoint.reset();  // leave the bus: readers see the writer go, as with a process that ends
+    }
+    events_.push(LocalEvent{LocalEvent::Kind::ChildExited, name, code, "exited with code " + std::to_string(code)});
+  });
+  std::lock_guard lock(mutex_);
+  workers_[c.name] = std::move(w);
+}
+
+void ThreadLauncher::Worker::stop() {
+  std::lock_guard lock(mutex);
+  if (!finished) component->request_stop();
+}
+
+void ThreadLauncher::stop_all(std::chrono::milliseconds) {
+  std::lock_guard lock(mutex_);
+  for (auto& [name, w] : workers_) w->stop();
+  for (auto& [name, w] : workers_) {
+    if (w->thread.joinable()) w->thread.join();
+  }
+}
+
+void ThreadLauncher::kill(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  const auto it = workers_.find(name);
+  if (it != workers_.end()) it->second->stop();
+}
+
+std::string ThreadLauncher::describe(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  return workers_.count(name) ? "thread" : std::string();
+}
+
+}  // namespace dobcsim::services

@@ -1,0 +1,108 @@
+#include "dobcsim/services/plant_service.h"
+
+#include <stdexcept>
+
+namespace dobcsim::services {
+using namespace runtime;
+
+PlantService::PlantService(const config::Scenario& scenario, Endpoint& endpoint, ComponentOptions options)
+    : Component("plant", Role::Plant, endpoint, options),
+      time_(scenario.time),
+      stepper_(scenario.plant.model, scenario.plant.integrator),
+      x_(scenario.plant.x0) {}
+
+std::optional<std::string> PlantService::owner() const {
+  const RunCommand::Member* best = nullptr;
+  for (const auto& m : members_) {
+    if (lost_.count(m.name) != 0) continue;
+    if (best == nullptr || m.strength > best->strength || (m.strength == best->strength && m.name < best->name)) best = &m;
+  }
+  if (best == nullptr) return std::nullopt;
+  return best->name;
+}
+
+void PlantService::handle(const Delivery& delivery) {
+  const auto m = stepper_.model().inputs();
+  if (const auto* c = std::get_if<ControlCommand>(&delivery.message)) {
+    writer_owner_[delivery.writer] = c->controller;
+    if (c->stamp.step < k_ || c->stamp.step >= time_.steps) return;  // stale, or beyond the last interval
+    if (c->u.size() != m) {
+      throw std::invalid_argument("control command from '" + c->controller + "' at step " + std::to_string(c->stamp.step) +
+                                  " has " + std::to_string(c->u.size()) + " entries, expected " + std::to_string(m));
+    }
+    commands_[c->stamp.step][c->controller] = *c;
+  } else if (const auto* d = std::get_if<Disturbance>(&delivery.message)) {
+    if (d->stamp.step < k_) return;
+    if (d->d.size() != m || d->V.rows() != m || d->W.rows() != d->w.size()) {
+      throw std::invalid_argument("disturbance segment " + std::to_string(d->stamp.step) + " does not fit the plant (" +
+                                  std::to_string(m) + " disturbance inputs)");
+    }
+    segments_.emplace(d->stamp.step, *d);
+  }
+  advance();
+}
+
+void PlantService::on_run_until(std::uint64_t until_step, const RunCommand& command) {
+  until_ = until_step;
+  members_ = command.controllers;
+  advance();
+}
+
+void PlantService::on_writer_lost(const WriterLost& lost) {
+  if (lost.topic != Topic::Control) return;
+  const auto it = writer_owner_.find(lost.writer);
+  if (it == writer_owner_.end()) return;
+  lost_.insert(it->second);
+  advance();
+}
+
+void PlantService::on_resend() {
+  if (k_ > 0 || published_) publish(last_output_);
+}
+
+void PlantService::advance() {
+  const auto N = time_.steps;
+  while (k_ <= N) {
+    if (!published_) {
+      if (k_ >= until_) {
+        set_state(ComponentState::Paused, "held before step " + std::to_string(k_));
+        return;
+      }
+      const auto seg = segments_.find(k_);
+      if (seg == segments_.end()) return;
+      last_output_.stamp = {k_, time_.time_of(k_)};
+      last_output_.x = x_;
+      last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, seg->second.d);
+      last_output_.u_applied = u_prev_;
+      last_output_.u_source = u_prev_source_;
+      publish(last_output_);
+      published_ = true;
+      set_step(k_);
+      if (k_ == N) {
+        set_state(ComponentState::Done, "all " + std::to_string(N) + " steps integrated");
+        return;
+      }
+      set_state(ComponentState::Running);
+    }
+    const auto who = owner();
+    if (!who) {
+      set_state(ComponentState::Running, "no live controller to take commands from");
+      return;
+    }
+    const auto cmds = commands_.find(k_);
+    if (cmds == commands_.end()) return;
+    const auto cmd = cmds->second.find(*who);
+    if (cmd == cmds->second.end()) return;
+    const auto& seg = segments_.at(k_);
+    x_ = stepper_.step(time_.time_of(k_), time_.time_of(k_ + 1), x_, cmd->second.u, {seg.W, seg.V, seg.w});
+    if (!x_.allFinite()) throw std::runtime_error("the plant state is not finite after step " + std::to_string(k_));
+    u_prev_ = cmd->second.u;
+    u_prev_source_ = *who;
+    segments_.erase(segments_.begin(), segments_.upper_bound(k_));
+    commands_.erase(commands_.begin(), commands_.upper_bound(k_));
+    ++k_;
+    published_ = false;
+  }
+}
+
+}  // namespace dobcsim::services

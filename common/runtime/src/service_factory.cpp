@@ -1,0 +1,51 @@
+#include "dobcsim/services/service_factory.h"
+
+#include "dobcsim/services/controller_service.h"
+#include "dobcsim/services/disturbance_service.h"
+#include "dobcsim/services/observer_service.h"
+#include "dobcsim/services/plant_service.h"
+
+#include <stdexcept>
+
+namespace dobcsim::services {
+using runtime::Role;
+
+std::vector<PlannedComponent> plan_components(const config::Scenario& s) {
+  std::vector<PlannedComponent> out;
+  out.push_back({Role::Plant, "plant", false, 0});
+  out.push_back({Role::Disturbance, "disturbance", false, 0});
+  for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0});
+  for (const auto& c : s.controllers) out.push_back({Role::Controller, c.name, c.needs_estimate(), c.strength});
+  return out;
+}
+
+PlannedComponent find_component(const config::Scenario& s, Role role, const std::string& name) {
+  std::string known;
+  for (const auto& c : plan_components(s)) {
+    if (c.role != role) continue;
+    if (c.name == name || (role == Role::Plant || role == Role::Disturbance)) return c;
+    known += (known.empty() ? "" : ", ") + c.name;
+  }
+  throw std::invalid_argument("scenario '" + s.name + "' has no " + std::string(runtime::role_name(role)) + " named '" +
+                              name + "'" + (known.empty() ? std::string(" (it has none)") : " (it has: " + known + ")"));
+}
+
+std::unique_ptr<runtime::Component> make_service(const config::Scenario& s, const PlannedComponent& c,
+                                                 runtime::Endpoint& endpoint, runtime::ComponentOptions options) {
+  switch (c.role) {
+    case Role::Plant: return std::make_unique<PlantService>(s, endpoint, options);
+    case Role::Disturbance: return std::make_unique<DisturbanceService>(s, endpoint, options);
+    case Role::Observer: return std::make_unique<ObserverService>(s, c.name, endpoint, options);
+    case Role::Controller: return std::make_unique<ControllerService>(s, c.name, endpoint, options);
+    case Role::Runner: break;
+  }
+  throw std::invalid_argument("the runner is not a service");
+}
+
+runtime::ComponentOptions component_options(const config::Scenario& s) {
+  runtime::ComponentOptions o;
+  o.resend_period = std::chrono::duration<double>(s.run.resend_period);
+  return o;
+}
+
+}  // namespace dobcsim::services

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# dobcsim_add_gtest(<name> SOURCES ... LIBS ...): one test executable, its cases registered with ctest.
+function(dobcsim_add_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  dobcsim_set_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()
+
+dobcsim_add_gtest(core_tests
+  SOURCES core/nonlinear_term_test.cpp core/exosystem_test.cpp core/plant_stepper_test.cpp
+          core/disturbance_observer_test.cpp core/riccati_test.cpp core/metrics_test.cpp
+  LIBS dobcsim::core LABELS unit)
+dobcsim_add_gtest(config_tests
+  SOURCES config/scenario_test.cpp
+  LIBS dobcsim::core LABELS unit)
+dobcsim_add_gtest(runtime_tests
+  SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp
+  LIBS dobcsim::runtime LABELS integration)

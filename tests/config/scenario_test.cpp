@@ -1,0 +1,187 @@
+#include "dobcsim/config/readers.h"
+#include "dobcsim/config/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace dobcsim::config {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kA4d = std::string(DOBCSIM_SOURCE_DIR) + "/scenarios/a4d/";
+
+// A scenario file in a fresh temporary folder; a4d.yaml is copied next to it so that includes work.
+class ScenarioFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("dobcsim-config-test-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    fs::copy_file(kA4d + "a4d.yaml", dir_ / "a4d.yaml", fs::copy_options::overwrite_existing);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  // The message of the ConfigError that loading `text` raises; fails the test if it loads.
+  std::string error_of(const std::string& text) {
+    const auto path = write("s.yaml", text);
+    try {
+      load_scenario(path);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "loaded without error:\n" << text;
+    return {};
+  }
+  fs::path dir_;
+};
+
+const char* kDobcTail = R"(
+name: t
+controllers:
+  dobc: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]], observer: dob}
+)";
+
+TEST_F(ScenarioFiles, PaperScenariosLoad) {
+  const auto dobc = load_scenario(kA4d + "dobc.yaml");
+  EXPECT_EQ(dobc.time.steps, 20000u);
+  EXPECT_EQ(dobc.plant.model.states(), 4);
+  EXPECT_DOUBLE_EQ(dobc.plant.model.f01.terms().at(0).omega, 10 * std::numbers::pi);
+  EXPECT_EQ(dobc.controller("dobc").observer, "dob");
+  const auto robust = load_scenario(kA4d + "robust.yaml");
+  const auto& c = robust.controller("robust");
+  ASSERT_TRUE(c.robust_result.has_value());
+  EXPECT_EQ(c.K.rows(), 1);
+  EXPECT_GT(c.robust_result->min_eigenvalue_P, 0.0);
+}
+
+TEST_F(ScenarioFiles, ResolvedScenarioRoundTripsBitForBit) {
+  for (const char* f : {"dobc.yaml", "robust.yaml"}) {
+    const auto s = load_scenario(kA4d + f);
+    std::ostringstream once;
+    write_scenario(s, once);
+    const auto again = parse_scenario(ConfigNode::parse(once.str(), "resolved"), "resolved");
+    std::ostringstream twice;
+    write_scenario(again, twice);
+    EXPECT_EQ(once.str(), twice.str()) << f;
+    EXPECT_EQ((s.controllers[0].K - again.controllers[0].K).norm(), 0.0);
+    EXPECT_EQ((s.plant.model.A0 - again.plant.model.A0).norm(), 0.0);
+  }
+}
+
+TEST_F(ScenarioFiles, MalformedYamlNamesFileAndLine) {
+  const auto msg = error_of("include: a4d.yaml\nname: t\ncontrollers:\n  dobc: {law: dobc, K: [[1, 2]\n");
+  EXPECT_NE(msg.find("s.yaml:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("malformed YAML"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, UnknownKeyIsNamedWithTheExpectedOnes) {
+  const auto msg = error_of(std::string("include: a4d.yaml\nplant: {gain: 3}\n") + kDobcTail);
+  EXPECT_NE(msg.find("s.yaml:2:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("plant.gain"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown key 'gain'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("A0"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, WrongMatrixSizeSaysWhatWasExpected) {
+  const auto msg = error_of(std::string("include: a4d.yaml\nplant: {B0: [[1], [2], [3]]}\n") + kDobcTail);
+  EXPECT_NE(msg.find("plant.B0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("3×1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected 4×"), std::string::npos) << msg;
+  const auto ragged = error_of(std::string("include: a4d.yaml\ndisturbance: {W: [[0, 5], [-5]]}\n") + kDobcTail);
+  EXPECT_NE(ragged.find("disturbance.W[2]"), std::string::npos) << ragged;
+}
+
+TEST_F(ScenarioFiles, NonFiniteNumbersAreRefused) {
+  for (const char* bad : {".nan", ".inf", "-.inf"}) {
+    const auto msg = error_of(std::string("include: a4d.yaml\nplant: {x0: [0.2, ") + bad + ", 0.3, -0.2]}\n" + kDobcTail);
+    EXPECT_NE(msg.find("plant.x0[2]"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("not finite"), std::string::npos) << msg;
+  }
+  const auto text = error_of(std::string("include: a4d.yaml\ntime: {step: fast, duration: 1}\n") + kDobcTail);
+  EXPECT_NE(text.find("time.step"), std::string::npos) << text;
+  EXPECT_NE(text.find("expected a number"), std::string::npos) << text;
+}
+
+TEST_F(ScenarioFiles, EpsilonWithoutStabilisingSolutionReportsTheRange) {
+  const auto msg = error_of(R"(include: a4d.yaml
+name: t
+controllers:
+  robust: {law: robust, epsilon: 0.5, D: {transpose: [[0, 0, 50, 0]]}, E: [[0, 1, 0, 0]]}
+)");
+  EXPECT_NE(msg.find("controllers.robust.epsilon"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("0.5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("0.382"), std::string::npos) << msg;  // the solvable range
+}
+
+TEST_F(ScenarioFiles, UnstableGainAndObserverAreRefused) {
+  const auto k = error_of(R"(include: a4d.yaml
+name: t
+controllers:
+  dobc: {law: dobc, K: [[0, 0, 0, -5]], observer: dob}
+)");
+  EXPECT_NE(k.find("controllers.dobc.K"), std::string::npos) << k;
+  EXPECT_NE(k.find("not Hurwitz"), std::string::npos) << k;
+  const auto l = error_of(std::string("include: a4d.yaml\nobservers: {dob: {L: [[0, -1, 0, 0], [0, -1, 0, 0]]}}\n") + kDobcTail);
+  EXPECT_NE(l.find("observers.dob.L"), std::string::npos) << l;
+  EXPECT_NE(l.find("W + L B0 V is not Hurwitz"), std::string::npos) << l;
+}
+
+TEST_F(ScenarioFiles, ALooseLipschitzWeightIsRefused) {
+  const auto msg = error_of(std::string("include: a4d.yaml\nplant: {U1: [[0,0,0,0],[0,0,0,0],[0,0.5,0,0],[0,0,0,0]]}\n") + kDobcTail);
+  EXPECT_NE(msg.find("plant.U1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Assumption 1"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, MissingIncludeAndCycleAreReported) {
+  const auto missing = error_of("include: nowhere.yaml\n");
+  EXPECT_NE(missing.find("nowhere.yaml"), std::string::npos) << missing;
+  write("loop.yaml", "include: s.yaml\n");
+  const auto cycle = error_of("include: loop.yaml\n");
+  EXPECT_NE(cycle.find("cycle"), std::string::npos) << cycle;
+}
+
+TEST_F(ScenarioFiles, DurationMustBeWholeSteps) {
+  const auto msg = error_of(std::string("include: a4d.yaml\ntime: {step: 0.003, duration: 1}\n") + kDobcTail);
+  EXPECT_NE(msg.find("time.duration"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("whole number of steps"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, DuplicateKeysAndReservedNames) {
+  const auto dup = error_of("include: a4d.yaml\nname: a\nname: b\n");
+  EXPECT_NE(dup.find("duplicate key"), std::string::npos) << dup;
+  const auto reserved = error_of(R"(include: a4d.yaml
+name: t
+controllers:
+  plant: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]], observer: dob}
+)");
+  EXPECT_NE(reserved.find("reserved"), std::string::npos) << reserved;
+}
+
+TEST(Readers, NumbersAndPiForms) {
+  double v = 0;
+  ASSERT_TRUE(parse_number("10*pi", v));
+  EXPECT_DOUBLE_EQ(v, 10 * std::numbers::pi);
+  ASSERT_TRUE(parse_number("pi/2", v));
+  EXPECT_DOUBLE_EQ(v, std::numbers::pi / 2);
+  ASSERT_TRUE(parse_number("-2.5*pi", v));
+  EXPECT_DOUBLE_EQ(v, -2.5 * std::numbers::pi);
+  ASSERT_TRUE(parse_number("1e-3", v));
+  EXPECT_DOUBLE_EQ(v, 1e-3);
+  EXPECT_FALSE(parse_number("ten", v));
+  EXPECT_FALSE(parse_number("pi pi", v));
+  for (double x : {0.1, 1.0 / 3.0, 1e-300, -123456.789, 5e-324}) {
+    double back = 0;
+    ASSERT_TRUE(parse_number(format_double(x), back));
+    EXPECT_EQ(back, x);
+  }
+}
+
+}  // namespace
+}  // namespace dobcsim::config

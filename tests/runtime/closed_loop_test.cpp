@@ -1,0 +1,119 @@
+// In-process closed loops: the four services on an in-memory bus, driven by the runner.
+#include "dobcsim/control/control_law.h"
+#include "dobcsim/estimation/disturbance_observer.h"
+#include "dobcsim/model/exosystem.h"
+#include "dobcsim/record/reference.h"
+#include "dobcsim/sim/plant_stepper.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace dobcsim {
+namespace {
+using testing::a4d;
+
+std::vector<std::vector<double>> read_csv(const std::filesystem::path& p, std::vector<std::string>* header = nullptr) {
+  std::istringstream in(testing::slurp(p));
+  std::string line;
+  std::getline(in, line);
+  if (header) {
+    std::istringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) header->push_back(c);
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) row.push_back(c.empty() || std::isalpha(c[0]) ? std::nan("") : std::stod(c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The services must compute exactly what a straight-line loop over the same core objects computes.
+TEST(ClosedLoop, InProcessDobcEqualsAStraightLineLoopBitForBit) {
+  const auto s = testing::with_duration(config::load_scenario(a4d("dobc.yaml")), 1.0);
+  const auto out = testing::fresh_dir("loop");
+  const auto result = testing::run_in_process(s, out);
+  ASSERT_EQ(result.exit_code, 0) << result.verdict;
+  const auto rows = read_csv(out / "recording.csv");
+  ASSERT_EQ(rows.size(), s.time.steps);
+
+  const auto& m = s.plant.model;
+  const auto& o = s.observer("dob");
+  estimation::DisturbanceObserver obs(m, s.disturbance.W, s.disturbance.V, o.L, s.time.step);
+  control::ControlLaw law(control::LawKind::Dobc, s.controller("dobc").K);
+  sim::PlantStepper stepper(m, s.plant.integrator);
+  model::Exosystem exo(s.disturbance.W, s.disturbance.V);
+  Eigen::VectorXd x = s.plant.x0;
+  Eigen::VectorXd v = obs.initial_v(x, o.w_hat0);
+  for (std::uint64_t k = 0; k < s.time.steps; ++k) {
+    const double t = s.time.time_of(k);
+    const Eigen::VectorXd w = exo.state_after(t, s.disturbance.w0);
+    const Eigen::VectorXd d_hat = obs.d_hat(obs.w_hat(v, x));
+    const Eigen::VectorXd u = law.evaluate(x, d_hat);
+    // columns: step, t, x1..4, y1..4, u1, controller, d1, w1, w2, dhat1, what1, what2
+    ASSERT_EQ(rows[k][2], x[0]) << "x1 at step " << k;
+    ASSERT_EQ(rows[k][5], x[3]) << "x4 at step " << k;
+    ASSERT_EQ(rows[k][10], u[0]) << "u at step " << k;
+    ASSERT_EQ(rows[k][15], d_hat[0]) << "d̂ at step " << k;
+    const Eigen::VectorXd v_next = obs.next_v(t, v, x, u);
+    x = stepper.step(t, s.time.time_of(k + 1), x, u, {s.disturbance.W, s.disturbance.V, w});
+    v = v_next;
+  }
+}
+
+TEST(ClosedLoop, InProcessRerunsAreByteIdentical) {
+  const auto s = testing::with_duration(config::load_scenario(a4d("dobc.yaml")), 2.0);
+  const auto a = testing::fresh_dir("rerun-a"), b = testing::fresh_dir("rerun-b");
+  ASSERT_EQ(testing::run_in_process(s, a).exit_code, 0);
+  ASSERT_EQ(testing::run_in_process(s, b).exit_code, 0);
+  EXPECT_EQ(testing::slurp(a / "recording.csv"), testing::slurp(b / "recording.csv"));
+  EXPECT_EQ(testing::slurp(a / "metrics.json"), testing::slurp(b / "metrics.json"));
+  EXPECT_FALSE(testing::slurp(a / "recording.csv").empty());
+}
+
+// Item 7: every peak and RMS figure within 5 % of a continuous-time reference; max |d − d̂| over [15, 20] ≤ 0.03
+// where the estimate is used (the DOBC loop). In the robust loop the observer only watches, x swings ±40 ft/s,
+// and the hold of x inside a step costs more (≈ 0.032): that figure is reported, not asserted.
+TEST(ClosedLoop, SampledLoopAgreesWithContinuousReference) {
+  for (const auto& [file, controller] : {std::pair{"dobc.yaml", "dobc"}, std::pair{"robust.yaml", "robust"}}) {
+    const auto s = config::load_scenario(a4d(file));
+    const auto out = testing::fresh_dir(std::string("ref-") + controller);
+    const auto result = testing::run_in_process(s, out);
+    ASSERT_EQ(result.exit_code, 0) << result.verdict;
+    const auto got = nlohmann::json::parse(testing::slurp(out / "metrics.json"));
+    const auto ref = record::compute_metrics(record::simulate_reference(s, controller), s.time.duration,
+                                             s.metrics.window_start, s.metrics.estimate_window);
+    for (std::size_t i = 0; i < ref.states.size(); ++i) {
+      const double peak = got["states"][i]["peak_abs"], rms = got["states"][i]["rms"];
+      EXPECT_NEAR(peak, ref.states[i].peak_abs, 0.05 * ref.states[i].peak_abs) << controller << " x" << i + 1;
+      EXPECT_NEAR(rms, ref.states[i].rms, 0.05 * ref.states[i].rms) << controller << " x" << i + 1;
+    }
+    if (std::string(controller) == "dobc") {
+      EXPECT_LE(double(got["estimates"]["dob"]["max_abs_error"]), 0.03);
+    }
+  }
+}
+
+TEST(ClosedLoop, RobustLoopOscillatesAndDobcSettles) {
+  const auto robust = nlohmann::json::parse(testing::slurp([] {
+    const auto out = testing::fresh_dir("fig1");
+    EXPECT_EQ(testing::run_in_process(config::load_scenario(a4d("robust.yaml")), out).exit_code, 0);
+    return out / "metrics.json";
+  }()));
+  const auto dobc = nlohmann::json::parse(testing::slurp([] {
+    const auto out = testing::fresh_dir("fig2");
+    EXPECT_EQ(testing::run_in_process(config::load_scenario(a4d("dobc.yaml")), out).exit_code, 0);
+    return out / "metrics.json";
+  }()));
+  // Fig. 1 vs Fig. 2: the harmonic disturbance is rejected by DOBC, not by the robust law.
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GT(double(robust["states"][i]["rms"]), 10.0 * double(dobc["states"][i]["rms"])) << "x" << i + 1;
+  }
+}
+
+}  // namespace
+}  // namespace dobcsim

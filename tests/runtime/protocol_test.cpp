@@ -1,0 +1,204 @@
+// The lockstep protocol, one service at a time, driven from a test endpoint on an in-memory bus.
+#include "dobcsim/services/disturbance_service.h"
+#include "dobcsim/services/plant_service.h"
+#include "dobcsim/services/service_factory.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+namespace dobcsim {
+namespace {
+using namespace runtime;
+using namespace std::chrono_literals;
+
+// Runs one service in a thread; the test talks to it through `driver`.
+class ServiceHarness {
+ public:
+  ServiceHarness(const config::Scenario& s, Role role, const std::string& name, std::vector<Topic> driver_writes,
+                 std::vector<Topic> driver_reads)
+      : scenario_(s) {
+    driver_ = bus_.connect(EndpointSpec{"driver", std::move(driver_writes), std::move(driver_reads), 0});
+    const auto planned = services::find_component(s, role, name);
+    endpoint_ = bus_.connect(planned.endpoint());
+    ComponentOptions opts;
+    opts.resend_period = std::chrono::duration<double>(0.02);
+    service_ = services::make_service(scenario_, planned, *endpoint_, opts);
+    thread_ = std::thread([this] { exit_code_ = service_->run(); });
+  }
+  ~ServiceHarness() {
+    service_->request_stop();
+    thread_.join();
+  }
+  void send(const Message& m) { driver_->publish(m); }
+  /// The next message of type T (skipping others), or nullopt after `timeout`.
+  template <class T>
+  std::optional<T> next(std::chrono::milliseconds timeout = 2000ms) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (auto ev = driver_->inbox().pop_until(deadline)) {
+      if (const auto* d = std::get_if<Delivery>(&*ev)) {
+        if (const auto* m = std::get_if<T>(&d->message)) return *m;
+      }
+    }
+    return std::nullopt;
+  }
+  /// True if a PlantOutput for a step after `k` arrives within `window` (re-sends of k or earlier are skipped).
+  bool output_after(std::uint64_t k, std::chrono::milliseconds window) {
+    const auto deadline = std::chrono::steady_clock::now() + window;
+    while (auto ev = driver_->inbox().pop_until(deadline)) {
+      if (const auto* d = std::get_if<Delivery>(&*ev)) {
+        if (const auto* m = std::get_if<PlantOutput>(&d->message); m && m->stamp.step > k) return true;
+      }
+    }
+    return false;
+  }
+  /// The next PlantOutput for a step after `k`.
+  std::optional<PlantOutput> output_beyond(std::uint64_t k) {
+    for (auto o = next<PlantOutput>(); o; o = next<PlantOutput>()) {
+      if (o->stamp.step > k) return o;
+    }
+    return std::nullopt;
+  }
+  int exit_code() const { return exit_code_; }
+
+ private:
+  config::Scenario scenario_;
+  InMemoryBus bus_;
+  std::unique_ptr<Endpoint> driver_;
+  std::unique_ptr<Endpoint> endpoint_;
+  std::unique_ptr<Component> service_;
+  std::thread thread_;
+  int exit_code_ = -1;
+};
+
+RunCommand run_until(std::uint64_t seq, std::uint64_t until, std::vector<RunCommand::Member> members) {
+  RunCommand c;
+  c.seq = seq;
+  c.kind = RunCommandKind::RunUntil;
+  c.until_step = until;
+  c.controllers = std::move(members);
+  return c;
+}
+
+ControlCommand command(std::uint64_t k, const std::string& who, double u) {
+  ControlCommand c;
+  c.stamp = {k, static_cast<double>(k) * 0.001};
+  c.controller = who;
+  c.u = Eigen::VectorXd::Constant(1, u);
+  return c;
+}
+
+class PlantProtocol : public ::testing::Test {
+ protected:
+  config::Scenario s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 0.01);
+  InMemoryBus unused_bus_;
+  std::unique_ptr<Endpoint> unused_ = unused_bus_.connect(EndpointSpec{"unused", {}, {}, 0});
+  services::DisturbanceService gen_for_segments{s, *unused_, {}};  // only its pure segment(k) is used
+};
+
+TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) {
+  ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand}, {Topic::PlantOutput});
+  h.send(gen_for_segments.segment(0));
+  EXPECT_FALSE(h.next<PlantOutput>(100ms)) << "published before the runner released it";
+  ASSERT_TRUE(h.next<PlantOutput>(0ms) == std::nullopt);
+  h.send(run_until(1, 2, {{"weak", 10}, {"strong", 20}}));
+  const auto out0 = h.next<PlantOutput>();
+  ASSERT_TRUE(out0);
+  EXPECT_EQ(out0->stamp.step, 0u);
+  EXPECT_EQ(out0->x, s.plant.x0);
+  EXPECT_EQ(out0->u_applied.size(), 0);
+  h.send(gen_for_segments.segment(1));
+  h.send(command(0, "weak", 1.0));
+  h.send(command(0, "stranger", 2.0));  // not a member: ignored
+  EXPECT_FALSE(h.output_after(0, 100ms)) << "stepped without the owner's command";
+  h.send(command(0, "strong", 3.0));
+  const auto out1 = h.output_beyond(0);
+  ASSERT_TRUE(out1);
+  EXPECT_EQ(out1->stamp.step, 1u);
+  EXPECT_EQ(out1->u_source, "strong");
+  EXPECT_EQ(out1->u_applied[0], 3.0);
+  // Held at RunUntil(2): step 1's command integrates, but sample 2 is not published until released.
+  h.send(gen_for_segments.segment(2));
+  h.send(command(1, "strong", 0.0));
+  EXPECT_FALSE(h.output_after(1, 150ms)) << "published past the hold";
+  h.send(run_until(2, 100, {{"weak", 10}, {"strong", 20}}));
+  const auto out2 = h.output_beyond(1);
+  ASSERT_TRUE(out2);
+  EXPECT_EQ(out2->stamp.step, 2u);
+}
+
+TEST_F(PlantProtocol, ReSendsItsLatestSampleWhileWaiting) {
+  ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand}, {Topic::PlantOutput});
+  h.send(gen_for_segments.segment(0));
+  h.send(run_until(1, 100, {{"c", 1}}));
+  const auto first = h.next<PlantOutput>();
+  ASSERT_TRUE(first);
+  const auto again = h.next<PlantOutput>(500ms);  // nobody answered: the same sample comes again
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->stamp.step, first->stamp.step);
+  EXPECT_EQ(again->x, first->x);
+}
+
+TEST_F(PlantProtocol, WrongSizedCommandFailsThePlantWithAMessage) {
+  ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand},
+                   {Topic::PlantOutput, Topic::Status});
+  h.send(gen_for_segments.segment(0));
+  h.send(run_until(1, 100, {{"c", 1}}));
+  ControlCommand bad = command(0, "c", 1.0);
+  bad.u = Eigen::VectorXd::Zero(3);
+  h.send(bad);
+  for (auto st = h.next<Status>(); st; st = h.next<Status>()) {
+    if (st->state == ComponentState::Failed) {
+      EXPECT_NE(st->message.find("has 3 entries, expected 1"), std::string::npos) << st->message;
+      return;
+    }
+  }
+  FAIL() << "the plant did not report a failure";
+}
+
+TEST(DisturbanceProtocol, RunsAheadByTheLookaheadAndNoFurther) {
+  auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
+  s.disturbance.lookahead = 4;
+  ServiceHarness h(s, Role::Disturbance, "disturbance", {Topic::PlantOutput, Topic::RunCommand}, {Topic::Disturbance});
+  h.send(run_until(1, 1000, {}));
+  for (std::uint64_t k = 0; k <= 4; ++k) {
+    const auto d = h.next<Disturbance>();
+    ASSERT_TRUE(d);
+    EXPECT_EQ(d->stamp.step, k);
+  }
+  PlantOutput p;
+  p.stamp = {0, 0.0};
+  p.x = s.plant.x0;
+  h.send(p);
+  const auto d5 = h.next<Disturbance>();
+  ASSERT_TRUE(d5);
+  EXPECT_EQ(d5->stamp.step, 5u);
+  // w_k = e^{W t_k} w(0) exactly: the harmonic closed form at t_5 = 0.005.
+  EXPECT_NEAR(d5->w[0], std::cos(5.0 * 0.005), 1e-15);
+  EXPECT_NEAR(d5->w[1], -std::sin(5.0 * 0.005), 1e-15);
+}
+
+TEST(ObserverProtocol, StartsAtTheFirstSampleItSeesAndIgnoresStaleOnes) {
+  const auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
+  ServiceHarness h(s, Role::Observer, "dob", {Topic::PlantOutput, Topic::RunCommand}, {Topic::Estimate});
+  PlantOutput p;
+  p.stamp = {7, 0.007};
+  p.x = s.plant.x0;
+  p.u_applied = Eigen::VectorXd::Zero(1);
+  h.send(p);
+  const auto e7 = h.next<Estimate>();
+  ASSERT_TRUE(e7);
+  EXPECT_EQ(e7->stamp.step, 7u);
+  EXPECT_EQ(e7->w_hat, s.observer("dob").w_hat0);  // ŵ starts at ŵ(0)
+  p.stamp = {3, 0.003};
+  h.send(p);
+  p.stamp = {8, 0.008};
+  h.send(p);
+  const auto e8 = h.next<Estimate>();
+  ASSERT_TRUE(e8);
+  EXPECT_EQ(e8->stamp.step, 8u);
+}
+
+}  // namespace
+}  // namespace dobcsim

@@ -1,0 +1,52 @@
+#pragma once
+// Helpers for runtime tests: scenarios shortened for speed, and in-process runs.
+#include "dobcsim/config/scenario.h"
+#include "dobcsim/runtime/in_memory_bus.h"
+#include "dobcsim/services/runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace dobcsim::testing {
+
+inline std::string source_dir() { return DOBCSIM_SOURCE_DIR; }
+inline std::string a4d(const std::string& file) { return source_dir() + "/scenarios/a4d/" + file; }
+
+/// The scenario at `path` with its duration replaced (a whole number of steps).
+inline config::Scenario with_duration(config::Scenario s, double duration) {
+  s.time.duration = duration;
+  s.time.steps = static_cast<std::uint64_t>(std::llround(duration / s.time.step));
+  return s;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh, empty temporary folder named after the running test.
+inline std::filesystem::path fresh_dir(const std::string& tag) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  auto dir = std::filesystem::temp_directory_path() /
+             ("dobcsim-" + tag + "-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// Runs every component of `s` in this process over an InMemoryBus; outputs go to `out`.
+inline services::RunResult run_in_process(const config::Scenario& s, const std::filesystem::path& out) {
+  runtime::InMemoryBus bus;
+  auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
+  services::ThreadLauncher launcher(s, bus, ep->inbox());
+  services::Runner runner(s, *ep, launcher, {out, false});
+  return runner.run();
+}
+
+}  // namespace dobcsim::testing
