@@ -1,0 +1,21 @@
+# The executables: four services and the runner. Each main is thin; the logic lives in the libraries.
+add_library(dobcsim_cli STATIC common/service_main.cpp common/signals.cpp)
+add_library(dobcsim::cli ALIAS dobcsim_cli)
+target_link_libraries(dobcsim_cli PUBLIC dobcsim::dds dobcsim::runtime CLI11::CLI11)
+dobcsim_set_warnings(dobcsim_cli)
+
+foreach(svc plant disturbance observer controller)
+  add_executable(dobcsim-${svc} ${svc}/main.cpp)
+  target_link_libraries(dobcsim-${svc} PRIVATE dobcsim::cli)
+  dobcsim_set_warnings(dobcsim-${svc})
+  install(TARGETS dobcsim-${svc} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+
+add_executable(dobcsim-run runner/main.cpp)
+target_link_libraries(dobcsim-run PRIVATE dobcsim::cli nlohmann_json::nlohmann_json)
+target_compile_definitions(dobcsim-run PRIVATE DOBCSIM_SOURCE_SHARE_DIR="${DOBCSIM_SOURCE_SHARE_DIR}")
+dobcsim_set_warnings(dobcsim-run)
+install(TARGETS dobcsim-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The plotting script sits beside the executables in the build tree too, so the runner finds it the same way.
+configure_file(${PROJECT_SOURCE_DIR}/scripts/dobcsim-plot ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/dobcsim-plot COPYONLY)

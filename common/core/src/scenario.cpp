@@ -163,7 +163,7 @@ DisturbanceSettings parse_disturbance(const ConfigNode& node, Eigen::Index input
   d.V = as_matrix(r.required("V"));
   require_shape(r.required("V"), d.V, inputs, q, "(columns of B0: d enters with u) × (rows of W)");
   d.w0 = as_vector(r.required("w0"), q);
-  if (const auto* l = r.optional("lookahead")) d.lookahead = static_cast<int>(as_int(*l, 1, 1024));
+  if (const auto* l = r.optional("lookahead")) d.lookahead = static_cast<int>(as_int(*l, 1, 256));
   r.finish();
   return d;
 }

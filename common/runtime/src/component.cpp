@@ -61,8 +61,8 @@ void Component::dispatch(const Event& event) {
   } else if (const auto* r = std::get_if<Rejected>(&event)) {
     throw std::runtime_error("rejected a sample on " + std::string(topic_name(r->topic)) + " from writer " + r->writer +
                              ": " + r->reason);
-  } else if (const auto* w = std::get_if<WriterLost>(&event)) {
-    on_writer_lost(*w);
+  } else if (const auto* w = std::get_if<WriterLiveliness>(&event)) {
+    on_writer_liveliness(*w);
   } else if (const auto* l = std::get_if<LocalEvent>(&event)) {
     if (l->kind == LocalEvent::Kind::StopRequested) {
       finished_ = true;
@@ -78,11 +78,15 @@ int Component::run() {
   auto resend_after = resend_first;
   try {
     set_state(ComponentState::Ready);
+    const auto& writes = endpoint_.spec().writes;
+    const bool asserts = std::find(writes.begin(), writes.end(), Topic::Control) != writes.end();
     auto next_status = Clock::now() + options_.status_period;
+    auto next_liveliness = Clock::now();
     auto last_input = Clock::now();
     while (!finished_) {
       const auto resend_at = last_input + resend_after;
-      const auto deadline = has_output_ ? std::min(next_status, resend_at) : next_status;
+      auto deadline = has_output_ ? std::min(next_status, resend_at) : next_status;
+      if (asserts) deadline = std::min(deadline, next_liveliness);
       if (auto event = endpoint_.inbox().pop_until(deadline)) {
         dispatch(*event);
         const auto* d = std::get_if<Delivery>(&*event);
@@ -96,6 +100,10 @@ int Component::run() {
         on_resend();
         last_input = now;
         resend_after = std::min(resend_after * 2, resend_max);
+      }
+      if (asserts && now >= next_liveliness) {
+        endpoint_.assert_liveliness(Topic::Control);
+        next_liveliness = now + options_.liveliness_period;
       }
       if (now >= next_status) {
         publish_status();

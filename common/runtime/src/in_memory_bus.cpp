@@ -51,7 +51,7 @@ void InMemoryBus::disconnect(const Port* port) {
   // Readers of a departing writer learn that it is gone, as DDS liveliness would tell them.
   for (Port* p : ports_) {
     for (Topic t : port->spec().writes) {
-      if (contains(p->spec().reads, t)) p->receive(WriterLost{t, port->spec().name});
+      if (contains(p->spec().reads, t)) p->receive(WriterLiveliness{t, port->spec().name, false});
     }
   }
 }

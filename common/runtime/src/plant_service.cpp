@@ -48,11 +48,15 @@ void PlantService::on_run_until(std::uint64_t until_step, const RunCommand& comm
   advance();
 }
 
-void PlantService::on_writer_lost(const WriterLost& lost) {
-  if (lost.topic != Topic::Control) return;
-  const auto it = writer_owner_.find(lost.writer);
+void PlantService::on_writer_liveliness(const WriterLiveliness& change) {
+  if (change.topic != Topic::Control) return;
+  const auto it = writer_owner_.find(change.writer);
   if (it == writer_owner_.end()) return;
-  lost_.insert(it->second);
+  if (change.alive) {
+    lost_.erase(it->second);
+  } else {
+    lost_.insert(it->second);
+  }
   advance();
 }
 

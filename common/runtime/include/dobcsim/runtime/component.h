@@ -22,6 +22,7 @@ namespace dobcsim::runtime {
 struct ComponentOptions {
   std::chrono::milliseconds status_period{200};
   std::chrono::duration<double> resend_period{0.05};  ///< first re-send; doubles up to 1 s while nothing arrives
+  std::chrono::milliseconds liveliness_period{50};     ///< MANUAL_BY_TOPIC assertion of the control writer (lease 200 ms)
 };
 
 /// Process exit codes of the services.
@@ -47,8 +48,8 @@ class Component {
   /// A data sample (any topic but RunCommand, which the base handles).
   virtual void handle(const Delivery& delivery) = 0;
   virtual void on_run_until(std::uint64_t until_step, const RunCommand& command) = 0;
-  /// A matched writer lost liveliness.
-  virtual void on_writer_lost(const WriterLost&) {}
+  /// A matched writer lost (or regained) liveliness.
+  virtual void on_writer_liveliness(const WriterLiveliness&) {}
   /// Re-send the latest output(s); called after resend_period without input.
   virtual void on_resend() = 0;
 

@@ -29,10 +29,12 @@ struct Rejected {
   std::string writer;
   std::string reason;
 };
-/// A matched writer stopped asserting its liveliness (for example it was killed).
-struct WriterLost {
+/// A matched writer stopped asserting its liveliness (alive = false: for example it was killed) or
+/// started again (alive = true).
+struct WriterLiveliness {
   Topic topic = Topic::Status;
   std::string writer;
+  bool alive = false;
 };
 /// Events raised inside the process (a signal, a child process that exited).
 struct LocalEvent {
@@ -41,7 +43,7 @@ struct LocalEvent {
   int code = 0;  ///< exit status (ChildExited) or signal number
   std::string text;
 };
-using Event = std::variant<Delivery, Rejected, WriterLost, LocalEvent>;
+using Event = std::variant<Delivery, Rejected, WriterLiveliness, LocalEvent>;
 
 /// A thread-safe FIFO of events; many producers, one consumer.
 class Inbox {

@@ -10,7 +10,7 @@
 // owner's command for k is there, integrate [t_k, t_{k+1}] with u_k held (sim::PlantStepper) and go to k + 1.
 // Owner rule: of the controllers the runner listed that are still alive, the one with the highest ownership
 // strength (ties: the name that sorts first). Commands from others are kept for the record but not applied.
-// A controller is dropped when its writer loses liveliness; the plant then waits for the next owner.
+// A controller is dropped while its writer has lost liveliness; the plant then waits for the next owner.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/sim/plant_stepper.h"
@@ -32,7 +32,7 @@ class PlantService final : public runtime::Component {
  private:
   void handle(const runtime::Delivery& delivery) override;
   void on_run_until(std::uint64_t until_step, const runtime::RunCommand& command) override;
-  void on_writer_lost(const runtime::WriterLost& lost) override;
+  void on_writer_liveliness(const runtime::WriterLiveliness& change) override;
   void on_resend() override;
   void advance();
 

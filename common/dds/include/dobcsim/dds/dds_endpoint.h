@@ -1,0 +1,32 @@
+#pragma once
+// The Fast DDS adapter: a runtime::Endpoint backed by one DomainParticipant, with one DataWriter per topic it
+// writes and one DataReader per topic it reads, QoS from the XML profile file (config/dds/dobcsim_qos.xml,
+// topic profiles named after the topics). This header includes no Fast DDS header, so only the adapter's own
+// sources pay for Fast DDS at compile time.
+//
+// Readers' listeners take samples, convert them to the core's messages (convert.cpp, one function per message,
+// where non-finite values are rejected), and push them into the endpoint's inbox with the writer's GUID; they
+// never throw and do no control work. Liveliness changes on dobcsim/control arrive as WriterLiveliness events.
+#include "dobcsim/runtime/endpoint.h"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace dobcsim::dds {
+
+struct DdsOptions {
+  int domain = 0;                        ///< DDS domain id, 0..232; one per concurrent run
+  std::filesystem::path qos_file;        ///< empty: the installed or source-tree config/dds/dobcsim_qos.xml
+  std::string participant_profile = "dobcsim.loopback";  ///< or "dobcsim.network" (containers)
+};
+
+/// Creates the participant and its entities. Throws std::runtime_error naming what could not be created (the
+/// profile file, a profile, the participant, a topic, a writer or reader).
+std::unique_ptr<runtime::Endpoint> make_dds_endpoint(runtime::EndpointSpec spec, const DdsOptions& options);
+
+/// The QoS file used when none is given: $DOBCSIM_QOS_FILE, else <prefix>/share/dobcsim/config/dds/dobcsim_qos.xml
+/// next to the executable, else the source tree's. Throws if none exists.
+std::filesystem::path default_qos_file();
+
+}  // namespace dobcsim::dds

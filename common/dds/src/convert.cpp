@@ -1,0 +1,146 @@
+#include "convert.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace dobcsim::dds {
+using namespace runtime;
+
+namespace {
+Eigen::VectorXd vec(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+std::vector<double> seq(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+Eigen::MatrixXd mat(const msg::Matrix& m, const char* what) {
+  if (static_cast<std::size_t>(m.rows()) * m.cols() != m.data().size()) {
+    throw std::invalid_argument(std::string(what) + " has " + std::to_string(m.data().size()) + " entries for a " +
+                                std::to_string(m.rows()) + "×" + std::to_string(m.cols()) + " matrix");
+  }
+  Eigen::MatrixXd out(m.rows(), m.cols());
+  for (std::uint32_t r = 0; r < m.rows(); ++r) {
+    for (std::uint32_t c = 0; c < m.cols(); ++c) out(r, c) = m.data()[static_cast<std::size_t>(r) * m.cols() + c];
+  }
+  return out;
+}
+void mat(const Eigen::MatrixXd& m, msg::Matrix& out) {
+  out.rows(static_cast<std::uint32_t>(m.rows()));
+  out.cols(static_cast<std::uint32_t>(m.cols()));
+  out.data().resize(static_cast<std::size_t>(m.size()));
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) out.data()[static_cast<std::size_t>(r * m.cols() + c)] = m(r, c);
+  }
+}
+StepStamp stamp(const msg::StepStamp& s) { return {s.step(), s.t()}; }
+void stamp(const StepStamp& s, msg::StepStamp& out) {
+  out.step(s.step);
+  out.t(s.t);
+}
+template <class T>
+T checked(T m) {
+  require_finite(m);
+  return m;
+}
+}  // namespace
+
+PlantOutput to_core(const msg::PlantOutput& m) {
+  return checked(PlantOutput{stamp(m.stamp()), vec(m.x()), vec(m.y()), vec(m.u_applied()), m.u_source()});
+}
+void to_dds(const PlantOutput& m, msg::PlantOutput& out) {
+  stamp(m.stamp, out.stamp());
+  out.x(seq(m.x));
+  out.y(seq(m.y));
+  out.u_applied(seq(m.u_applied));
+  out.u_source(m.u_source);
+}
+
+Disturbance to_core(const msg::Disturbance& m) {
+  Disturbance d{stamp(m.stamp()), vec(m.w()), vec(m.d()), mat(m.W(), "W"), mat(m.V(), "V")};
+  if (d.W.rows() != d.W.cols() || d.w.size() != d.W.rows() || d.V.cols() != d.W.rows() || d.d.size() != d.V.rows()) {
+    throw std::invalid_argument("the shapes of w, d, W and V do not agree");
+  }
+  return checked(std::move(d));
+}
+void to_dds(const Disturbance& m, msg::Disturbance& out) {
+  stamp(m.stamp, out.stamp());
+  out.w(seq(m.w));
+  out.d(seq(m.d));
+  mat(m.W, out.W());
+  mat(m.V, out.V());
+}
+
+Estimate to_core(const msg::Estimate& m) {
+  return checked(Estimate{stamp(m.stamp()), m.observer(), vec(m.d_hat()), vec(m.w_hat()), vec(m.x_hat())});
+}
+void to_dds(const Estimate& m, msg::Estimate& out) {
+  stamp(m.stamp, out.stamp());
+  out.observer(m.observer);
+  out.d_hat(seq(m.d_hat));
+  out.w_hat(seq(m.w_hat));
+  out.x_hat(seq(m.x_hat));
+}
+
+ControlCommand to_core(const msg::ControlCommand& m) {
+  return checked(ControlCommand{stamp(m.stamp()), m.controller(), m.strength(), vec(m.u())});
+}
+void to_dds(const ControlCommand& m, msg::ControlCommand& out) {
+  stamp(m.stamp, out.stamp());
+  out.controller(m.controller);
+  out.strength(m.strength);
+  out.u(seq(m.u));
+}
+
+RunCommand to_core(const msg::RunCommand& m) {
+  RunCommand c;
+  c.seq = m.seq();
+  c.kind = static_cast<RunCommandKind>(m.kind());
+  c.until_step = m.until_step();
+  for (const auto& member : m.controllers()) c.controllers.push_back({member.name(), member.strength()});
+  c.reason = m.reason();
+  return c;
+}
+void to_dds(const RunCommand& m, msg::RunCommand& out) {
+  out.seq(m.seq);
+  out.kind(static_cast<msg::RunCommandKind>(m.kind));
+  out.until_step(m.until_step);
+  out.controllers().clear();
+  for (const auto& member : m.controllers) {
+    msg::ControllerMember cm;
+    cm.name(member.name);
+    cm.strength(member.strength);
+    out.controllers().push_back(cm);
+  }
+  out.reason(m.reason);
+}
+
+Status to_core(const msg::ComponentStatus& m) {
+  Status s;
+  s.name = m.name();
+  s.role = static_cast<Role>(m.role());
+  s.state = static_cast<ComponentState>(m.state());
+  s.step = m.step();
+  s.strength = m.strength();
+  s.pid = m.pid();
+  for (const auto& e : m.matches()) s.matches.push_back({static_cast<Topic>(e.topic()), e.writer(), e.matched()});
+  s.message = m.message();
+  return s;
+}
+void to_dds(const Status& m, msg::ComponentStatus& out) {
+  out.name(m.name);
+  out.role(static_cast<msg::Role>(m.role));
+  out.state(static_cast<msg::ComponentState>(m.state));
+  out.step(m.step);
+  out.strength(m.strength);
+  out.pid(m.pid);
+  out.matches().clear();
+  for (const auto& e : m.matches) {
+    msg::EndpointMatch em;
+    em.topic(static_cast<msg::TopicId>(e.topic));
+    em.writer(e.writer);
+    em.matched(e.matched);
+    out.matches().push_back(em);
+  }
+  out.message(m.message);
+}
+
+}  // namespace dobcsim::dds

@@ -1,0 +1,307 @@
+#include "dobcsim/dds/dds_endpoint.h"
+
+#include "convert.h"
+#include "dobcsim/msg/dobcsimPubSubTypes.h"
+
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+namespace dobcsim::dds {
+namespace fdds = eprosima::fastdds::dds;
+namespace fs = std::filesystem;
+using runtime::Topic;
+
+static_assert(static_cast<int>(msg::TOPIC_STATUS) == static_cast<int>(Topic::Status));
+static_assert(static_cast<int>(msg::STATE_FAILED) == static_cast<int>(runtime::ComponentState::Failed));
+static_assert(static_cast<int>(msg::ROLE_RUNNER) == static_cast<int>(runtime::Role::Runner));
+static_assert(static_cast<int>(msg::ABORT) == static_cast<int>(runtime::RunCommandKind::Abort));
+
+namespace {
+// IDL type and generated TopicDataType of each topic.
+template <Topic T> struct TopicType;
+template <> struct TopicType<Topic::PlantOutput> { using Idl = msg::PlantOutput; using PubSub = msg::PlantOutputPubSubType; };
+template <> struct TopicType<Topic::Disturbance> { using Idl = msg::Disturbance; using PubSub = msg::DisturbancePubSubType; };
+template <> struct TopicType<Topic::Estimate> { using Idl = msg::Estimate; using PubSub = msg::EstimatePubSubType; };
+template <> struct TopicType<Topic::Control> { using Idl = msg::ControlCommand; using PubSub = msg::ControlCommandPubSubType; };
+template <> struct TopicType<Topic::RunCommand> { using Idl = msg::RunCommand; using PubSub = msg::RunCommandPubSubType; };
+template <> struct TopicType<Topic::Status> { using Idl = msg::ComponentStatus; using PubSub = msg::ComponentStatusPubSubType; };
+
+std::string handle_id(const fdds::InstanceHandle_t& h) {
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  for (std::size_t i = 0; i < 16; ++i) {
+    const auto b = h.value[i];
+    s += hex[(b >> 4) & 0xF];
+    s += hex[b & 0xF];
+  }
+  return s;
+}
+
+fdds::TypeSupport type_of(Topic t) {
+  switch (t) {
+    case Topic::PlantOutput: return fdds::TypeSupport(new TopicType<Topic::PlantOutput>::PubSub());
+    case Topic::Disturbance: return fdds::TypeSupport(new TopicType<Topic::Disturbance>::PubSub());
+    case Topic::Estimate: return fdds::TypeSupport(new TopicType<Topic::Estimate>::PubSub());
+    case Topic::Control: return fdds::TypeSupport(new TopicType<Topic::Control>::PubSub());
+    case Topic::RunCommand: return fdds::TypeSupport(new TopicType<Topic::RunCommand>::PubSub());
+    case Topic::Status: return fdds::TypeSupport(new TopicType<Topic::Status>::PubSub());
+  }
+  throw std::logic_error("unknown topic");
+}
+
+struct ReaderListener : fdds::DataReaderListener {
+  Topic topic;
+  runtime::Inbox* inbox = nullptr;
+  std::atomic<std::int32_t> matched{0};
+  ReaderListener(Topic t, runtime::Inbox* i) : topic(t), inbox(i) {}
+
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) override {
+    matched = info.current_count;
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) noexcept override {
+    try {
+      const auto who = handle_id(s.last_publication_handle);
+      if (s.not_alive_count_change > 0) inbox->push(runtime::WriterLiveliness{topic, who, false});
+      if (s.alive_count_change > 0) inbox->push(runtime::WriterLiveliness{topic, who, true});
+    } catch (...) {
+    }
+  }
+};
+
+// Takes every available sample, converts it (one to_core per message type) and queues it. Never throws.
+template <Topic T>
+struct TypedReaderListener final : ReaderListener {
+  using ReaderListener::ReaderListener;
+  typename TopicType<T>::Idl sample;
+  void on_data_available(fdds::DataReader* reader) noexcept override {
+    try {
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        const auto who = handle_id(info.publication_handle);
+        try {
+          inbox->push(runtime::Delivery{to_core(sample), who});
+        } catch (const std::exception& e) {
+          inbox->push(runtime::Rejected{topic, who, e.what()});
+        }
+      }
+    } catch (...) {
+    }
+  }
+};
+
+std::unique_ptr<ReaderListener> make_reader_listener(Topic t, runtime::Inbox* inbox) {
+  switch (t) {
+    case Topic::PlantOutput: return std::make_unique<TypedReaderListener<Topic::PlantOutput>>(t, inbox);
+    case Topic::Disturbance: return std::make_unique<TypedReaderListener<Topic::Disturbance>>(t, inbox);
+    case Topic::Estimate: return std::make_unique<TypedReaderListener<Topic::Estimate>>(t, inbox);
+    case Topic::Control: return std::make_unique<TypedReaderListener<Topic::Control>>(t, inbox);
+    case Topic::RunCommand: return std::make_unique<TypedReaderListener<Topic::RunCommand>>(t, inbox);
+    case Topic::Status: return std::make_unique<TypedReaderListener<Topic::Status>>(t, inbox);
+  }
+  throw std::logic_error("unknown topic");
+}
+
+struct WriterListener final : fdds::DataWriterListener {
+  std::atomic<std::int32_t> matched{0};
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& info) override {
+    matched = info.current_count;
+  }
+};
+
+// One reusable IDL sample per written topic, filled by to_dds and written.
+struct Samples {
+  msg::PlantOutput plant_output;
+  msg::Disturbance disturbance;
+  msg::Estimate estimate;
+  msg::ControlCommand control;
+  msg::RunCommand run_command;
+  msg::ComponentStatus status;
+};
+
+class DdsEndpoint final : public runtime::Endpoint {
+ public:
+  DdsEndpoint(runtime::EndpointSpec spec, const DdsOptions& options) : Endpoint(std::move(spec)) {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    const fs::path qos = options.qos_file.empty() ? default_qos_file() : options.qos_file;
+    {
+      // Profiles are process-wide; load the file once per process.
+      static std::mutex m;
+      static std::map<fs::path, bool> loaded;
+      std::lock_guard lock(m);
+      if (!loaded[qos] && factory->load_XML_profiles_file(qos.string()) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("cannot load the DDS QoS profile file '" + qos.string() + "'");
+      }
+      loaded[qos] = true;
+    }
+    fdds::DomainParticipantQos pqos;
+    if (factory->get_participant_qos_from_profile(options.participant_profile, pqos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no participant profile '" + options.participant_profile + "' in " + qos.string());
+    }
+    pqos.name("dobcsim/" + spec_.name);
+    if (options.domain < 0 || options.domain > 232) throw std::runtime_error("DDS domain id must be in 0..232");
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), pqos);
+    if (participant_ == nullptr) throw std::runtime_error("cannot create the DDS participant for " + spec_.name);
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS publisher/subscriber");
+    for (Topic t : spec_.writes) create_writer(t);
+    for (Topic t : spec_.reads) create_reader(t);
+  }
+
+  ~DdsEndpoint() override {
+    if (participant_ != nullptr) {
+      participant_->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    }
+  }
+
+  void publish(const runtime::Message& message) override {
+    const Topic t = runtime::topic_of(message);
+    const auto it = writers_.find(t);
+    if (it == writers_.end()) {
+      throw std::logic_error(spec_.name + " publishes on " + std::string(runtime::topic_name(t)) + " without a writer");
+    }
+    runtime::require_finite(message);
+    void* data = std::visit(
+        [this](const auto& m) -> void* {
+          using M = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<M, runtime::PlantOutput>) return fill(m, samples_.plant_output);
+          if constexpr (std::is_same_v<M, runtime::Disturbance>) return fill(m, samples_.disturbance);
+          if constexpr (std::is_same_v<M, runtime::Estimate>) return fill(m, samples_.estimate);
+          if constexpr (std::is_same_v<M, runtime::ControlCommand>) return fill(m, samples_.control);
+          if constexpr (std::is_same_v<M, runtime::RunCommand>) return fill(m, samples_.run_command);
+          if constexpr (std::is_same_v<M, runtime::Status>) return fill(m, samples_.status);
+        },
+        message);
+    if (!it->second.writer->write(data)) {
+      throw std::runtime_error("DDS write on " + std::string(runtime::topic_name(t)) + " failed");
+    }
+  }
+
+  std::vector<runtime::EndpointMatch> matches() const override {
+    std::vector<runtime::EndpointMatch> out;
+    for (Topic t : spec_.writes) out.push_back({t, true, writers_.at(t).listener->matched.load()});
+    for (Topic t : spec_.reads) out.push_back({t, false, readers_.at(t).listener->matched.load()});
+    return out;
+  }
+
+  void flush(Topic topic, std::chrono::milliseconds timeout) override {
+    const auto it = writers_.find(topic);
+    if (it == writers_.end()) return;
+    const auto ms = timeout.count();
+    it->second.writer->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
+  }
+
+  void assert_liveliness(Topic topic) override {
+    const auto it = writers_.find(topic);
+    if (it != writers_.end()) it->second.writer->assert_liveliness();
+  }
+
+ private:
+  template <class M, class Idl>
+  static void* fill(const M& m, Idl& out) {
+    to_dds(m, out);
+    return &out;
+  }
+
+  fdds::Topic* topic(Topic t) {
+    if (const auto it = topics_.find(t); it != topics_.end()) return it->second;
+    fdds::TypeSupport type = type_of(t);
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register the type of " + std::string(runtime::topic_name(t)));
+    }
+    fdds::Topic* topic = participant_->create_topic(std::string(runtime::topic_name(t)), type.get_type_name(),
+                                                    fdds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) throw std::runtime_error("cannot create topic " + std::string(runtime::topic_name(t)));
+    topics_[t] = topic;
+    return topic;
+  }
+
+  void create_writer(Topic t) {
+    fdds::DataWriterQos qos;
+    const std::string profile(runtime::topic_name(t));
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no data_writer profile '" + profile + "' in the QoS file");
+    }
+    if (t == Topic::Control) qos.ownership_strength().value = static_cast<std::uint32_t>(spec_.ownership_strength);
+    Writer w;
+    w.listener = std::make_unique<WriterListener>();
+    w.writer = publisher_->create_datawriter(topic(t), qos, w.listener.get(), fdds::StatusMask::publication_matched());
+    if (w.writer == nullptr) throw std::runtime_error("cannot create the DDS writer for " + profile);
+    writers_[t] = std::move(w);
+  }
+
+  void create_reader(Topic t) {
+    fdds::DataReaderQos qos;
+    const std::string profile(runtime::topic_name(t));
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no data_reader profile '" + profile + "' in the QoS file");
+    }
+    Reader r;
+    r.listener = make_reader_listener(t, &inbox_);
+    const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
+                                                         << fdds::StatusMask::liveliness_changed();
+    r.reader = subscriber_->create_datareader(topic(t), qos, r.listener.get(), mask);
+    if (r.reader == nullptr) throw std::runtime_error("cannot create the DDS reader for " + profile);
+    readers_[t] = std::move(r);
+  }
+
+  struct Writer {
+    fdds::DataWriter* writer = nullptr;
+    std::unique_ptr<WriterListener> listener;
+  };
+  struct Reader {
+    fdds::DataReader* reader = nullptr;
+    std::unique_ptr<ReaderListener> listener;
+  };
+  // Listeners are declared before the participant's entities are deleted in the destructor body, and are
+  // destroyed only after it (members are destroyed after the body runs).
+  std::map<Topic, Writer> writers_;
+  std::map<Topic, Reader> readers_;
+  std::map<Topic, fdds::Topic*> topics_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  Samples samples_;
+};
+}  // namespace
+
+fs::path default_qos_file() {
+  if (const char* env = std::getenv("DOBCSIM_QOS_FILE"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path rel = "config/dds/dobcsim_qos.xml";
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share/dobcsim" / rel;
+    if (fs::exists(installed)) return installed;
+  }
+  const fs::path source = fs::path(DOBCSIM_SOURCE_SHARE_DIR) / rel;
+  if (fs::exists(source)) return source;
+  throw std::runtime_error("cannot find " + rel.string() + " (set DOBCSIM_QOS_FILE or pass --qos)");
+}
+
+std::unique_ptr<runtime::Endpoint> make_dds_endpoint(runtime::EndpointSpec spec, const DdsOptions& options) {
+  return std::make_unique<DdsEndpoint>(std::move(spec), options);
+}
+
+}  // namespace dobcsim::dds

@@ -1,0 +1,147 @@
+// dobcsim-run: runs one or more scenarios, each in its own output folder, then plots them (and, for several,
+// their comparison). Thin over services::Runner; see `dobcsim-run --help`.
+#include "../common/signals.h"
+#include "dobcsim/config/scenario.h"
+#include "dobcsim/dds/dds_endpoint.h"
+#include "dobcsim/runtime/in_memory_bus.h"
+#include "dobcsim/services/runner.h"
+
+#include <CLI/CLI.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using namespace dobcsim;
+
+namespace {
+fs::path self_dir() {
+  std::error_code ec;
+  const auto exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : exe.parent_path();
+}
+
+// Runs argv, waiting; returns its exit status (127 if it could not be started).
+int run_program(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+struct Options {
+  std::vector<std::string> scenarios;
+  fs::path out;
+  bool in_process = false;
+  bool plots = true;
+  bool quiet = false;
+  fs::path bin_dir = self_dir();
+  dds::DdsOptions dds;
+};
+
+services::RunResult run_one(const config::Scenario& s, const fs::path& dir, const Options& o, cli::StopSignals& signals) {
+  const services::RunnerOptions ropt{dir, !o.quiet};
+  if (o.in_process) {
+    runtime::InMemoryBus bus;
+    auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
+    signals.on_signal([&ep](int sig) { ep->inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)}); });
+    services::ThreadLauncher launcher(s, bus, ep->inbox());
+    return services::Runner(s, *ep, launcher, ropt).run();
+  }
+  auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
+  signals.on_signal([&ep](int sig) { ep->inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)}); });
+  services::ProcessLauncher launcher({o.bin_dir, dir / "scenario.yaml", o.dds.domain, o.dds.qos_file, dir / "logs"},
+                                     services::plan_components(s), ep->inbox());
+  return services::Runner(s, *ep, launcher, ropt).run();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::StopSignals signals;
+  CLI::App app{"dobcsim-run: run scenarios as separate processes over Fast DDS (or in one process), record every step, "
+               "compute the metrics and plot.\n\nExample: dobcsim-run scenarios/a4d/robust.yaml scenarios/a4d/dobc.yaml --out out/a4d"};
+  Options o;
+  app.add_option("scenarios", o.scenarios, "Scenario files (YAML); several are run one after the other and compared")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("-o,--out", o.out, "Output folder (default: ./dobcsim-out). With several scenarios each run gets <out>/<name>; "
+                                    "with one, <out> itself when given");
+  app.add_option("-d,--domain", o.dds.domain, "DDS domain id (0..232), unique per concurrent run")->check(CLI::Range(0, 232));
+  app.add_flag("--in-process", o.in_process, "Run every component as a thread of this process over an in-memory bus");
+  app.add_option("--bin-dir", o.bin_dir, "Folder of the dobcsim-* service executables (default: beside dobcsim-run)");
+  app.add_option("--qos", o.dds.qos_file, "Fast DDS XML profile file (default: the installed config/dds/dobcsim_qos.xml)");
+  app.add_option("--dds-profile", o.dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
+  app.add_flag("!--no-plots", o.plots, "Do not draw the PNG plots");
+  app.add_flag("-q,--quiet", o.quiet, "No progress line");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : services::kRunBadInput;
+  }
+
+  // Load everything first: a bad scenario is reported before anything runs.
+  std::vector<config::Scenario> scenarios;
+  try {
+    for (const auto& f : o.scenarios) scenarios.push_back(config::load_scenario(f));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dobcsim-run: %s\n", e.what());
+    return services::kRunBadInput;
+  }
+  const bool several = scenarios.size() > 1;
+  const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
+  int exit_code = services::kRunOk;
+  std::vector<fs::path> done;
+  for (const auto& s : scenarios) {
+    const fs::path dir = (several || o.out.empty()) ? base / s.name : base;
+    services::RunResult r;
+    try {
+      fs::create_directories(dir);
+      std::ofstream resolved(dir / "scenario.yaml", std::ios::trunc);
+      config::write_scenario(s, resolved);
+      if (!resolved) throw std::runtime_error("cannot write " + (dir / "scenario.yaml").string());
+      resolved.close();
+      if (!o.quiet) {
+        std::fprintf(stderr, "[%s] %s, domain %d, output %s\n", s.name.c_str(),
+                     o.in_process ? "in one process" : "separate processes over Fast DDS", o.dds.domain, dir.c_str());
+      }
+      r = run_one(s, dir, o, signals);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dobcsim-run: [%s] %s\n", s.name.c_str(), e.what());
+      return services::kRunSetupError;
+    }
+    std::fprintf(stderr, "[%s] %s: %s\n", s.name.c_str(), r.exit_code == 0 ? "OK" : "FAILED", r.verdict.c_str());
+    if (r.exit_code != 0) {
+      exit_code = r.exit_code;
+      continue;
+    }
+    done.push_back(dir);
+    if (o.plots && run_program({(o.bin_dir / "dobcsim-plot").string(), "run", dir.string()}) != 0) {
+      std::fprintf(stderr, "dobcsim-run: [%s] plotting failed (the recording and metrics are complete)\n", s.name.c_str());
+      exit_code = services::kRunPlotFailed;
+    }
+  }
+  if (o.plots && done.size() > 1) {
+    std::vector<std::string> args = {(o.bin_dir / "dobcsim-plot").string(), "compare", "--out", base.string()};
+    for (const auto& d : done) args.push_back(d.string());
+    if (run_program(args) != 0) {
+      std::fprintf(stderr, "dobcsim-run: the comparison plot failed\n");
+      if (exit_code == 0) exit_code = services::kRunPlotFailed;
+    }
+  }
+  return exit_code;
+}
