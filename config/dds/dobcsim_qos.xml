@@ -61,80 +61,134 @@
       </rtps>
     </participant>
 
-    <!-- Lockstep data: reliable, volatile, a deep history so a burst never overwrites an unacknowledged sample. -->
+    <!-- Lockstep data: reliable, volatile, KEEP_ALL. No sample is ever dropped for a slow reader: a writer whose
+         5000-sample history is full of unacknowledged samples blocks (up to 10 s, then the write fails and the
+         component reports it). The recorder may lag the loop, but it cannot lose a step. Writers send a heartbeat
+         every 20 ms (Fast DDS's default is 3 s), so acknowledged samples leave their history quickly. -->
     <data_writer profile_name="dobcsim/plant/output">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="dobcsim/plant/output">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
-    <!-- The generator runs up to `lookahead` (≤ 256) samples ahead: the history must hold them all. -->
     <data_writer profile_name="dobcsim/disturbance">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>320</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="dobcsim/disturbance">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>320</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
     <data_writer profile_name="dobcsim/estimate">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="dobcsim/estimate">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
-    <!-- Commands: exclusive ownership by strength; MANUAL_BY_TOPIC liveliness, the only kind that fails over
-         in Fast DDS 2.9.1 (AUTOMATIC never does). Controllers assert it every 50 ms; the lease is 200 ms. -->
+    <!-- Commands: MANUAL_BY_TOPIC liveliness, the only kind that fails over in Fast DDS 2.9.1 (AUTOMATIC never
+         does). Controllers assert it every 50 ms; the lease is 200 ms. Ownership is SHARED at the DDS level: every
+         controller's command reaches the plant and the recorder, and the plant applies the one of the strongest
+         live controller (docs/protocol.md: deterministic at switch steps, and the standby's output is recorded). -->
     <data_writer profile_name="dobcsim/control">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <ownership><kind>EXCLUSIVE</kind></ownership>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>0</sec><nanosec>200000000</nanosec></lease_duration>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="dobcsim/control">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <ownership><kind>EXCLUSIVE</kind></ownership>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>0</sec><nanosec>200000000</nanosec></lease_duration>

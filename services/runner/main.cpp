@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,10 +53,29 @@ struct Options {
   bool quiet = false;
   fs::path bin_dir = self_dir();
   dds::DdsOptions dds;
+  std::vector<std::string> faults;
 };
 
+// "kill:NAME@STEP" or "stop:NAME@STEP".
+services::InjectedFault parse_fault(const std::string& text) {
+  const auto colon = text.find(':'), at = text.find('@');
+  if (colon == std::string::npos || at == std::string::npos || at < colon) {
+    throw CLI::ValidationError("--fault", "expected kill:NAME@STEP or stop:NAME@STEP, got '" + text + "'");
+  }
+  const std::string action = text.substr(0, colon);
+  if (action != "kill" && action != "stop") throw CLI::ValidationError("--fault", "action must be kill or stop, got '" + action + "'");
+  services::InjectedFault f;
+  f.name = text.substr(colon + 1, at - colon - 1);
+  f.signal = action == "kill" ? SIGKILL : SIGSTOP;
+  f.at_step = std::stoull(text.substr(at + 1));
+  return f;
+}
+
 services::RunResult run_one(const config::Scenario& s, const fs::path& dir, const Options& o, cli::StopSignals& signals) {
-  const services::RunnerOptions ropt{dir, !o.quiet};
+  services::RunnerOptions ropt;
+  ropt.out_dir = dir;
+  ropt.progress = !o.quiet;
+  for (const auto& f : o.faults) ropt.faults.push_back(parse_fault(f));
   if (o.in_process) {
     runtime::InMemoryBus bus;
     auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
@@ -88,6 +108,9 @@ int main(int argc, char** argv) {
   app.add_option("--dds-profile", o.dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
   app.add_flag("!--no-plots", o.plots, "Do not draw the PNG plots");
   app.add_flag("-q,--quiet", o.quiet, "No progress line");
+  app.add_option("--fault", o.faults, "Inject a fault to test supervision: kill:NAME@STEP (SIGKILL) or stop:NAME@STEP "
+                                     "(SIGSTOP) once STEP steps are recorded")
+      ->each([](const std::string& f) { parse_fault(f); });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

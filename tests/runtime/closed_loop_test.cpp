@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <mutex>
+#include <set>
+
 #include <nlohmann/json.hpp>
 
 namespace dobcsim {
@@ -73,6 +76,29 @@ TEST(ClosedLoop, InProcessRerunsAreByteIdentical) {
   EXPECT_EQ(testing::slurp(a / "recording.csv"), testing::slurp(b / "recording.csv"));
   EXPECT_EQ(testing::slurp(a / "metrics.json"), testing::slurp(b / "metrics.json"));
   EXPECT_FALSE(testing::slurp(a / "recording.csv").empty());
+}
+
+// A sample lost on the way (as the first sample is, one start in five, during Fast DDS discovery) is re-sent by
+// the waiting side's timeout; the run completes with exactly the bytes of an undisturbed run.
+TEST(ClosedLoop, LostSamplesAreReSentAndTheRecordingIsUnchanged) {
+  const auto s = testing::with_duration(config::load_scenario(a4d("dobc.yaml")), 0.5);
+  const auto clean = testing::fresh_dir("clean"), lossy = testing::fresh_dir("lossy");
+  ASSERT_EQ(testing::run_in_process(s, clean).exit_code, 0);
+  std::set<std::string> dropped;
+  std::mutex m;
+  const auto result = testing::run_in_process(s, lossy, [&](const std::string& from, const std::string& to, const runtime::Message& msg) {
+    // Lose the first sample of each kind on each link that the loop needs, once.
+    const auto k = std::visit([](const auto& x) -> std::int64_t {
+      if constexpr (requires { x.stamp; }) return static_cast<std::int64_t>(x.stamp.step);
+      return -1;
+    }, msg);
+    if (k != 0 && k != 100) return false;
+    std::lock_guard lock(m);
+    return dropped.insert(from + ">" + to + "@" + std::to_string(k)).second && to != "runner";
+  });
+  ASSERT_EQ(result.exit_code, 0) << result.verdict;
+  EXPECT_GE(dropped.size(), 8u);
+  EXPECT_EQ(testing::slurp(clean / "recording.csv"), testing::slurp(lossy / "recording.csv"));
 }
 
 // Item 7: every peak and RMS figure within 5 % of a continuous-time reference; max |d − d̂| over [15, 20] ≤ 0.03

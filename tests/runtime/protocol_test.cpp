@@ -19,7 +19,7 @@ class ServiceHarness {
   ServiceHarness(const config::Scenario& s, Role role, const std::string& name, std::vector<Topic> driver_writes,
                  std::vector<Topic> driver_reads)
       : scenario_(s) {
-    driver_ = bus_.connect(EndpointSpec{"driver", std::move(driver_writes), std::move(driver_reads), 0});
+    driver_ = bus_.connect(EndpointSpec{"driver", std::move(driver_writes), std::move(driver_reads)});
     const auto planned = services::find_component(s, role, name);
     endpoint_ = bus_.connect(planned.endpoint());
     ComponentOptions opts;
@@ -93,7 +93,7 @@ class PlantProtocol : public ::testing::Test {
  protected:
   config::Scenario s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 0.01);
   InMemoryBus unused_bus_;
-  std::unique_ptr<Endpoint> unused_ = unused_bus_.connect(EndpointSpec{"unused", {}, {}, 0});
+  std::unique_ptr<Endpoint> unused_ = unused_bus_.connect(EndpointSpec{"unused", {}, {}});
   services::DisturbanceService gen_for_segments{s, *unused_, {}};  // only its pure segment(k) is used
 };
 

@@ -41,11 +41,16 @@ inline std::filesystem::path fresh_dir(const std::string& tag) {
 }
 
 /// Runs every component of `s` in this process over an InMemoryBus; outputs go to `out`.
-inline services::RunResult run_in_process(const config::Scenario& s, const std::filesystem::path& out) {
+inline services::RunResult run_in_process(const config::Scenario& s, const std::filesystem::path& out,
+                                          runtime::InMemoryBus::DropFilter drop = {}) {
   runtime::InMemoryBus bus;
+  if (drop) bus.set_drop_filter(std::move(drop));
   auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
   services::ThreadLauncher launcher(s, bus, ep->inbox());
-  services::Runner runner(s, *ep, launcher, {out, false});
+  services::RunnerOptions options;
+  options.out_dir = out;
+  options.progress = false;
+  services::Runner runner(s, *ep, launcher, options);
   return runner.run();
 }
 

@@ -243,7 +243,6 @@ class DdsEndpoint final : public runtime::Endpoint {
     if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("no data_writer profile '" + profile + "' in the QoS file");
     }
-    if (t == Topic::Control) qos.ownership_strength().value = static_cast<std::uint32_t>(spec_.ownership_strength);
     Writer w;
     w.listener = std::make_unique<WriterListener>();
     w.writer = publisher_->create_datawriter(topic(t), qos, w.listener.get(), fdds::StatusMask::publication_matched());

@@ -35,6 +35,7 @@ void Component::publish_status() {
   s.pid = static_cast<std::int32_t>(::getpid());
   s.matches = endpoint_.matches();
   s.message = state_message_;
+  if (s.message.empty() && state_ != ComponentState::Done) s.message = waiting_for();
   endpoint_.publish(s);
 }
 

@@ -41,7 +41,9 @@ void InMemoryBus::deliver(const Port& from, const Message& message) {
   const Topic topic = topic_of(message);
   std::lock_guard lock(mutex_);  // one lock for the whole delivery keeps every reader's order the same
   for (Port* p : ports_) {
-    if (p != &from && contains(p->spec().reads, topic)) p->receive(Delivery{message, from.spec().name});
+    if (p == &from || !contains(p->spec().reads, topic)) continue;
+    if (drop_ && drop_(from.spec().name, p->spec().name, message)) continue;
+    p->receive(Delivery{message, from.spec().name});
   }
 }
 

@@ -109,7 +109,10 @@ void ProcessLauncher::stop_all(std::chrono::milliseconds grace) {
   {
     std::lock_guard lock(mutex_);
     for (auto& [name, c] : children_) {
-      if (!c->exited) ::kill(c->pid, SIGTERM);
+      if (!c->exited) {
+        ::kill(c->pid, SIGTERM);
+        ::kill(c->pid, SIGCONT);  // a stopped process must run to act on SIGTERM
+      }
     }
   }
   const auto deadline = std::chrono::steady_clock::now() + grace;
@@ -134,10 +137,10 @@ void ProcessLauncher::stop_all(std::chrono::milliseconds grace) {
   }
 }
 
-void ProcessLauncher::kill(const std::string& name) {
+void ProcessLauncher::signal(const std::string& name, int sig) {
   std::lock_guard lock(mutex_);
   const auto it = children_.find(name);
-  if (it != children_.end() && !it->second->exited) ::kill(it->second->pid, SIGKILL);
+  if (it != children_.end() && !it->second->exited) ::kill(it->second->pid, sig);
 }
 
 std::string ProcessLauncher::describe(const std::string& name) const {
@@ -182,7 +185,8 @@ void ThreadLauncher::stop_all(std::chrono::milliseconds) {
   }
 }
 
-void ThreadLauncher::kill(const std::string& name) {
+void ThreadLauncher::signal(const std::string& name, int sig) {
+  if (sig != SIGKILL) return;
   std::lock_guard lock(mutex_);
   const auto it = workers_.find(name);
   if (it != workers_.end()) it->second->stop();

@@ -60,6 +60,19 @@ void PlantService::on_writer_liveliness(const WriterLiveliness& change) {
   advance();
 }
 
+std::string PlantService::waiting_for() const {
+  const std::string k = std::to_string(k_);
+  if (!published_) {
+    if (k_ >= until_) return "held before step " + k;
+    return segments_.count(k_) ? std::string() : "disturbance segment " + k;
+  }
+  const auto who = owner();
+  if (!who) return "a live controller (none of the runner's list is alive)";
+  std::string out = "the command of '" + *who + "' for step " + k;
+  if (!segments_.count(k_)) out += " and disturbance segment " + k;
+  return out;
+}
+
 void PlantService::on_resend() {
   if (k_ > 0 || published_) publish(last_output_);
 }

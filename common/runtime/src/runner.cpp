@@ -48,6 +48,11 @@ struct Runner::Impl {
   std::uint64_t rows_at_last_progress = 0;
   std::string verdict;
   bool failed = false;
+  struct PendingFault {
+    InjectedFault fault;
+    bool done = false;
+  };
+  std::vector<PendingFault> pending_faults;
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   int last_decile = -1;
 
@@ -55,6 +60,7 @@ struct Runner::Impl {
       : s(scenario), endpoint(ep), launcher(l), options(o), plan(plan_components(scenario)),
         csv(o.out_dir / "recording.csv", std::ios::binary | std::ios::trunc), recorder(scenario, &csv) {
     if (!csv) throw std::runtime_error("cannot write " + (o.out_dir / "recording.csv").string());
+    for (const auto& f : o.faults) pending_faults.push_back({f, false});
     for (const auto& c : plan) specs.push_back(c.endpoint());
     specs.push_back(endpoint.spec());
   }
@@ -112,11 +118,10 @@ struct Runner::Impl {
         exited[l->name] = l->text;
         if (phase != Phase::Finishing || l->code != 0) {
           const auto it = seen.find(l->name);
-          const std::string at = it == seen.end() ? std::string() : " at step " + std::to_string(it->second.status.step);
           const std::string why = it != seen.end() && it->second.status.state == ComponentState::Failed
                                       ? ": " + it->second.status.message
                                       : std::string();
-          fault(who(l->name) + " " + l->text + at + why);
+          fault(who(l->name) + " " + l->text + why);
         }
       }
     }
@@ -177,6 +182,12 @@ struct Runner::Impl {
       return;
     }
     if (phase != Phase::Running) return;
+    for (auto& f : pending_faults) {
+      if (!f.done && recorder.rows_written() >= f.fault.at_step) {
+        launcher.signal(f.fault.name, f.fault.signal);
+        f.done = true;
+      }
+    }
     if (recorder.rows_written() != rows_at_last_progress) {
       rows_at_last_progress = recorder.rows_written();
       last_progress = now;
@@ -198,8 +209,13 @@ struct Runner::Impl {
       }
     }
     if (std::chrono::duration<double>(now - last_progress).count() > s.run.stall_timeout) {
+      std::string states;
+      for (const auto& [name, st] : seen) {
+        states += "; " + name + " at step " + std::to_string(st.status.step) + " (" + std::string(state_name(st.status.state)) +
+                  (st.status.message.empty() ? "" : ", waiting for " + st.status.message) + ")";
+      }
       fault("no progress for " + config::format_double(s.run.stall_timeout) + " s; the recorder waits for " +
-            recorder.waiting_for());
+            recorder.waiting_for() + states);
       return;
     }
     if (recorder.complete()) {

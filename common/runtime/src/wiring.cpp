@@ -4,10 +4,9 @@
 
 namespace dobcsim::runtime {
 
-EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estimate, std::int32_t strength) {
+EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estimate) {
   EndpointSpec s;
   s.name = name;
-  s.ownership_strength = strength;
   switch (role) {
     case Role::Plant:
       s.writes = {Topic::PlantOutput, Topic::Status};

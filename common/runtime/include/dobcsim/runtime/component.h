@@ -52,6 +52,8 @@ class Component {
   virtual void on_writer_liveliness(const WriterLiveliness&) {}
   /// Re-send the latest output(s); called after resend_period without input.
   virtual void on_resend() = 0;
+  /// What the component waits for now, for the status heartbeat ("" if nothing). Called on the loop thread.
+  virtual std::string waiting_for() const { return {}; }
 
   void publish(const Message& message);
   void set_state(ComponentState state, std::string message = {});

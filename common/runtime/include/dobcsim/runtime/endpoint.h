@@ -63,7 +63,6 @@ struct EndpointSpec {
   std::string name;
   std::vector<Topic> writes;
   std::vector<Topic> reads;
-  std::int32_t ownership_strength = 0;  ///< of its dobcsim/control writer, if it has one
 };
 
 class Endpoint {

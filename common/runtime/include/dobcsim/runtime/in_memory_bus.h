@@ -4,6 +4,7 @@
 // same service code as the distributed run (and so the same recording, byte for byte).
 #include "dobcsim/runtime/endpoint.h"
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -14,6 +15,10 @@ class InMemoryBus {
  public:
   /// The endpoint stays connected until it is destroyed. The bus must outlive its endpoints.
   std::unique_ptr<Endpoint> connect(EndpointSpec spec);
+  /// Test hook: a delivery from `from` to `to` for which the filter returns true is lost, as a sample lost
+  /// during discovery would be. Set it before connecting anything.
+  using DropFilter = std::function<bool(const std::string& from, const std::string& to, const Message& message)>;
+  void set_drop_filter(DropFilter filter) { drop_ = std::move(filter); }
 
  private:
   class Port;
@@ -24,6 +29,7 @@ class InMemoryBus {
 
   mutable std::mutex mutex_;
   std::vector<Port*> ports_;
+  DropFilter drop_;
 };
 
 }  // namespace dobcsim::runtime

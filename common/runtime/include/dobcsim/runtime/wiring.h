@@ -9,7 +9,7 @@
 namespace dobcsim::runtime {
 
 /// The endpoint of a component. `needs_estimate`: a controller whose law uses d̂ (it reads dobcsim/estimate).
-EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estimate = false, std::int32_t strength = 0);
+EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estimate = false);
 
 /// For `self` among `all` (which includes self): the number of peers each of its data endpoints must match.
 /// dobcsim/run/status is excluded: it is re-published periodically and read only by the runner.

@@ -25,8 +25,9 @@ class Launcher {
   virtual void start(const PlannedComponent& component) = 0;
   /// Asks every running component to stop, waits up to `grace`, then kills what is left; returns when all ended.
   virtual void stop_all(std::chrono::milliseconds grace) = 0;
-  /// Ends one component at once (SIGKILL for a process).
-  virtual void kill(const std::string& name) = 0;
+  /// Sends a signal to one component: SIGKILL ends it at once, SIGSTOP freezes it (processes only; a thread
+  /// treats SIGKILL as an immediate stop request and ignores other signals). Unknown names are ignored.
+  virtual void signal(const std::string& name, int sig) = 0;
   /// "pid 1234" or "thread"; empty if unknown.
   virtual std::string describe(const std::string& name) const = 0;
 };
@@ -49,7 +50,7 @@ class ProcessLauncher final : public Launcher {
   ~ProcessLauncher() override;
   void start(const PlannedComponent& component) override;
   void stop_all(std::chrono::milliseconds grace) override;
-  void kill(const std::string& name) override;
+  void signal(const std::string& name, int sig) override;
   std::string describe(const std::string& name) const override;
 
  private:
@@ -70,7 +71,7 @@ class ThreadLauncher final : public Launcher {
   ~ThreadLauncher() override;
   void start(const PlannedComponent& component) override;
   void stop_all(std::chrono::milliseconds grace) override;
-  void kill(const std::string& name) override;
+  void signal(const std::string& name, int sig) override;
   std::string describe(const std::string& name) const override;
 
  private:

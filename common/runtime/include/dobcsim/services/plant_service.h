@@ -34,6 +34,7 @@ class PlantService final : public runtime::Component {
   void on_run_until(std::uint64_t until_step, const runtime::RunCommand& command) override;
   void on_writer_liveliness(const runtime::WriterLiveliness& change) override;
   void on_resend() override;
+  std::string waiting_for() const override;
   void advance();
 
   config::TimeSettings time_;

@@ -19,10 +19,18 @@
 
 namespace dobcsim::services {
 
+/// A fault to inject for testing supervision: send `signal` to component `name` once `at_step` steps are recorded.
+struct InjectedFault {
+  std::string name;
+  int signal = 9;  ///< SIGKILL; SIGSTOP freezes the process
+  std::uint64_t at_step = 0;
+};
+
 struct RunnerOptions {
   std::filesystem::path out_dir;
   bool progress = true;   ///< progress line on stderr
   std::chrono::milliseconds heartbeat_timeout{3000};
+  std::vector<InjectedFault> faults;
 };
 
 /// Exit codes of dobcsim-run.

@@ -17,7 +17,7 @@ struct PlannedComponent {
   std::string name;
   bool needs_estimate = false;
   std::int32_t strength = 0;
-  runtime::EndpointSpec endpoint() const { return runtime::endpoint_spec(role, name, needs_estimate, strength); }
+  runtime::EndpointSpec endpoint() const { return runtime::endpoint_spec(role, name, needs_estimate); }
 };
 
 /// Plant, disturbance generator, every observer and every controller of the scenario, in that order.

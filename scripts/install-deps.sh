@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs, from Debian 12's apt, whatever dobcsim needs to build, test and plot that is not installed yet.
+# Needs root (or sudo). Usage: scripts/install-deps.sh [--containers]   (--containers: also podman & co.)
+set -euo pipefail
+
+packages=(
+  g++ cmake ninja-build make pkg-config
+  libfastrtps-dev fastddsgen fastdds-tools     # Fast DDS 2.9.1 and its IDL generator
+  libsundials-dev                              # CVODE
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libsdp-dev                                   # CSDP, the SDP solver behind the LMI design tools
+  libgtest-dev libbenchmark-dev
+  python3 python3-matplotlib                   # plots (run with /usr/bin/python3)
+  procps iproute2
+)
+if [[ ${1:-} == --containers ]]; then
+  packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: everything is installed"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+  sudo=sudo
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get -o DPkg::Lock::Timeout=600 update -qq
+$sudo apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}"

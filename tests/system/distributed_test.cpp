@@ -1,0 +1,158 @@
+// Multi-process runs over Fast DDS on loopback: each test uses its own DDS domain id so tests can run in
+// parallel; every process is stopped; nothing is left in /dev/shm.
+#include "../runtime/test_support.h"
+#include "dobcsim/record/reference.h"
+#include "subprocess.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace dobcsim {
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kBin = DOBCSIM_BIN_DIR;
+
+class Distributed : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::fresh_dir("dds");
+    shm_before_ = testing::fastdds_shm_files();
+  }
+  void TearDown() override {
+    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
+    EXPECT_EQ(testing::fastdds_shm_files(), shm_before_) << "shared-memory files left behind";
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  /// A scenario that includes a4d/<base> and overrides its duration.
+  std::string scenario(const std::string& base, double duration, const std::string& extra = "") {
+    const auto path = dir_ / ("s-" + base);
+    std::ofstream(path) << "include: " << testing::a4d(base) << "\ntime: {duration: " << duration
+                        << "}\nmetrics: {window_start: " << duration / 2 << ", estimate_window: " << duration / 4 << "}\n" << extra;
+    return path.string();
+  }
+  testing::Completed run(std::vector<std::string> args, const std::string& log = "run.log") {
+    args.insert(args.begin(), kBin + "/dobcsim-run");
+    return testing::run(args, dir_ / log);
+  }
+  fs::path dir_;
+  std::vector<std::string> shm_before_;
+};
+
+TEST_F(Distributed, FourProcessesGiveTheSameBytesAsOneProcessAndAsARerun) {
+  const auto s = scenario("dobc.yaml", 3.0);
+  const auto a = run({s, "--out", (dir_ / "a").string(), "--domain", "101", "--no-plots", "-q"}, "a.log");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const auto b = run({s, "--out", (dir_ / "b").string(), "--domain", "101", "--no-plots", "-q"}, "b.log");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const auto c = run({s, "--out", (dir_ / "c").string(), "--in-process", "--no-plots", "-q"}, "c.log");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const auto csv = testing::read_file(dir_ / "a/recording.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3001);  // header + 3000 steps
+  EXPECT_EQ(csv, testing::read_file(dir_ / "b/recording.csv")) << "distributed rerun differs";
+  EXPECT_EQ(csv, testing::read_file(dir_ / "c/recording.csv")) << "distributed differs from in-process";
+  EXPECT_EQ(testing::read_file(dir_ / "a/metrics.json"), testing::read_file(dir_ / "c/metrics.json"));
+  for (const char* f : {"scenario.yaml", "run.json", "logs/plant.log", "logs/dobc.log"}) EXPECT_TRUE(fs::exists(dir_ / "a" / f)) << f;
+}
+
+TEST_F(Distributed, ComparisonRunsBothLoopsWritesPlotsAndMeetsTheAccuracyTable) {
+  const auto robust = testing::a4d("robust.yaml"), dobc = testing::a4d("dobc.yaml");
+  const auto r = run({robust, dobc, "--out", (dir_ / "cmp").string(), "--domain", "102", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"a4d-robust/states.png", "a4d-robust/estimate.png", "a4d-dobc/states.png", "a4d-dobc/estimate.png",
+                        "comparison_states.png"}) {
+    EXPECT_GT(fs::file_size(dir_ / "cmp" / f), 10000u) << f;
+  }
+  const auto table = testing::read_file(dir_ / "cmp/comparison.md");
+  EXPECT_NE(table.find("| a4d-robust |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| a4d-dobc |"), std::string::npos) << table;
+  // Item 7 on the distributed 20 s runs: within 5 % of the continuous-time reference.
+  for (const auto& [file, name, controller] : {std::tuple{"robust.yaml", "a4d-robust", "robust"}, std::tuple{"dobc.yaml", "a4d-dobc", "dobc"}}) {
+    const auto s = config::load_scenario(testing::a4d(file));
+    const auto ref = record::compute_metrics(record::simulate_reference(s, controller), s.time.duration, s.metrics.window_start,
+                                             s.metrics.estimate_window);
+    const auto got = nlohmann::json::parse(testing::read_file(dir_ / "cmp" / name / "metrics.json"));
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_NEAR(double(got["states"][i]["peak_abs"]), ref.states[i].peak_abs, 0.05 * ref.states[i].peak_abs) << name << i;
+      EXPECT_NEAR(double(got["states"][i]["rms"]), ref.states[i].rms, 0.05 * ref.states[i].rms) << name << i;
+    }
+  }
+  const auto d = nlohmann::json::parse(testing::read_file(dir_ / "cmp/a4d-dobc/metrics.json"));
+  EXPECT_LE(double(d["estimates"]["dob"]["max_abs_error"]), 0.03);
+}
+
+// Item 9: a component that dies is named, the others are stopped, the recording keeps every complete step.
+TEST_F(Distributed, KillingAnyComponentIsReportedAndTheRecordingKept) {
+  const auto s = scenario("dobc.yaml", 4.0);
+  int domain = 110;
+  for (const std::string who : {"plant", "disturbance", "dob", "dobc"}) {
+    const auto out = dir_ / ("kill-" + who);
+    const auto r = run({s, "--out", out.string(), "--domain", std::to_string(domain++), "--no-plots", "-q", "--fault",
+                        "kill:" + who + "@800"}, "kill-" + who + ".log");
+    EXPECT_EQ(r.exit_code, 1) << who << "\n" << r.output;
+    const std::string named = (who == "plant" || who == "disturbance") ? who + " (pid" : "'" + who + "' (pid";
+    EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("killed by signal 9"), std::string::npos) << r.output;
+    const auto csv = testing::read_file(out / "recording.csv");
+    const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+    EXPECT_GE(rows, 800) << who;
+    EXPECT_LT(rows, 4000) << who;
+    EXPECT_EQ(csv.back(), '\n') << "a partial row was written";
+    const auto verdict = nlohmann::json::parse(testing::read_file(out / "run.json"));
+    EXPECT_EQ(verdict["status"], "failed");
+    EXPECT_EQ(int(verdict["rows"]), rows);
+    EXPECT_FALSE(fs::exists(out / "metrics.json")) << "metrics of an incomplete run";
+  }
+}
+
+TEST_F(Distributed, AComponentThatStopsAnsweringIsNamed) {
+  const auto r = run({scenario("dobc.yaml", 4.0), "--out", (dir_ / "stop").string(), "--domain", "115", "--no-plots", "-q",
+                      "--fault", "stop:dob@500"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("observer 'dob'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stopped answering"), std::string::npos) << r.output;
+}
+
+TEST_F(Distributed, NonFiniteSamplesOnATopicAreRejectedAndReported) {
+  const auto s = scenario("dobc.yaml", 60.0);
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "nan").string(), "--domain", "116", "--no-plots", "-q"},
+                        dir_ / "nan.log");
+  std::this_thread::sleep_for(1500ms);
+  const auto inj = testing::run({kBin + "/dobcsim-inject-nan", "--domain", "116", "--qos",
+                                 testing::source_dir() + "/config/dds/dobcsim_qos.xml"}, dir_ / "inject.log", 20s);
+  EXPECT_EQ(inj.exit_code, 0) << inj.output;
+  EXPECT_EQ(runner.wait(30s), 1);
+  const auto out = testing::read_file(dir_ / "nan.log");
+  EXPECT_NE(out.find("rejected a sample on dobcsim/estimate"), std::string::npos) << out;
+  EXPECT_NE(out.find("d_hat[1] = nan is not finite"), std::string::npos) << out;
+}
+
+TEST_F(Distributed, BadInputsGiveAClearErrorAndStartNothing) {
+  const auto bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "include: " << testing::a4d("dobc.yaml") << "\ntime: {step: 0.001, duration: [1, 2}\n";
+  const auto malformed = run({bad.string(), "--out", (dir_ / "m").string()}, "malformed.log");
+  EXPECT_EQ(malformed.exit_code, 2) << malformed.output;
+  EXPECT_NE(malformed.output.find("bad.yaml:2:"), std::string::npos) << malformed.output;
+  EXPECT_NE(malformed.output.find("malformed YAML"), std::string::npos) << malformed.output;
+
+  const auto missing = run({scenario("dobc.yaml", 1.0), "--out", (dir_ / "x").string(), "--bin-dir", "/nonexistent",
+                            "--domain", "117"}, "missing.log");
+  EXPECT_EQ(missing.exit_code, 3) << missing.output;
+  EXPECT_NE(missing.output.find("/nonexistent/dobcsim-plant"), std::string::npos) << missing.output;
+
+  const auto unknown = run({"--domain", "999", scenario("dobc.yaml", 1.0)}, "unknown.log");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  const auto help = run({"--help"}, "help.log");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("--in-process"), std::string::npos);
+  for (const char* svc : {"dobcsim-plant", "dobcsim-disturbance", "dobcsim-observer", "dobcsim-controller"}) {
+    const auto h = testing::run({kBin + "/" + svc, "--help"}, dir_ / "svc-help.log");
+    EXPECT_EQ(h.exit_code, 0) << svc;
+    EXPECT_NE(h.output.find("--scenario"), std::string::npos) << svc;
+  }
+}
+
+}  // namespace
+}  // namespace dobcsim
