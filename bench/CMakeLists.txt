@@ -1,0 +1,8 @@
+# Benchmarks: speed targets are checked here, not in timed unit tests.
+add_executable(dobcsim-bench-chain bare_chain.cpp)
+target_link_libraries(dobcsim-bench-chain PRIVATE dobcsim::idl CLI11::CLI11 Threads::Threads)
+
+find_package(benchmark REQUIRED)
+add_executable(dobcsim-bench-core core_bench.cpp)
+target_link_libraries(dobcsim-bench-core PRIVATE dobcsim::runtime benchmark::benchmark_main)
+target_compile_definitions(dobcsim-bench-core PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

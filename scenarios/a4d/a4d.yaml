@@ -23,7 +23,7 @@ plant:
        [0, 1, 0, 0],
        [0, 0, 0, 0]]
   x0: [0.2, -0.2, 0.3, -0.2]
-  integrator: {method: bdf, rtol: 1.0e-10, atol: 1.0e-12}
+  integrator: {method: adams, rtol: 1.0e-10, atol: 1.0e-12}   # non-stiff: Adams needs 1/3 of BDF's work
 
 # Harmonic disturbance d = 25 sin-type at 5 rad/s; the paper does not state w(0), we take [1, 0].
 disturbance:

@@ -94,12 +94,12 @@ class PlantProtocol : public ::testing::Test {
   config::Scenario s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 0.01);
   InMemoryBus unused_bus_;
   std::unique_ptr<Endpoint> unused_ = unused_bus_.connect(EndpointSpec{"unused", {}, {}});
-  services::DisturbanceService gen_for_segments{s, *unused_, {}};  // only its pure segment(k) is used
+  services::DisturbanceService gen_for_segments{s, *unused_, {}};  // only its pure batch() is used
 };
 
 TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) {
   ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand}, {Topic::PlantOutput});
-  h.send(gen_for_segments.segment(0));
+  h.send(gen_for_segments.batch(0, 1));
   EXPECT_FALSE(h.next<PlantOutput>(100ms)) << "published before the runner released it";
   ASSERT_TRUE(h.next<PlantOutput>(0ms) == std::nullopt);
   h.send(run_until(1, 2, {{"weak", 10}, {"strong", 20}}));
@@ -108,7 +108,7 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
   EXPECT_EQ(out0->stamp.step, 0u);
   EXPECT_EQ(out0->x, s.plant.x0);
   EXPECT_EQ(out0->u_applied.size(), 0);
-  h.send(gen_for_segments.segment(1));
+  h.send(gen_for_segments.batch(1, 1));
   h.send(command(0, "weak", 1.0));
   h.send(command(0, "stranger", 2.0));  // not a member: ignored
   EXPECT_FALSE(h.output_after(0, 100ms)) << "stepped without the owner's command";
@@ -119,7 +119,7 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
   EXPECT_EQ(out1->u_source, "strong");
   EXPECT_EQ(out1->u_applied[0], 3.0);
   // Held at RunUntil(2): step 1's command integrates, but sample 2 is not published until released.
-  h.send(gen_for_segments.segment(2));
+  h.send(gen_for_segments.batch(2, 1));
   h.send(command(1, "strong", 0.0));
   EXPECT_FALSE(h.output_after(1, 150ms)) << "published past the hold";
   h.send(run_until(2, 100, {{"weak", 10}, {"strong", 20}}));
@@ -130,7 +130,7 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
 
 TEST_F(PlantProtocol, ReSendsItsLatestSampleWhileWaiting) {
   ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand}, {Topic::PlantOutput});
-  h.send(gen_for_segments.segment(0));
+  h.send(gen_for_segments.batch(0, 1));
   h.send(run_until(1, 100, {{"c", 1}}));
   const auto first = h.next<PlantOutput>();
   ASSERT_TRUE(first);
@@ -143,7 +143,7 @@ TEST_F(PlantProtocol, ReSendsItsLatestSampleWhileWaiting) {
 TEST_F(PlantProtocol, WrongSizedCommandFailsThePlantWithAMessage) {
   ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand},
                    {Topic::PlantOutput, Topic::Status});
-  h.send(gen_for_segments.segment(0));
+  h.send(gen_for_segments.batch(0, 1));
   h.send(run_until(1, 100, {{"c", 1}}));
   ControlCommand bad = command(0, "c", 1.0);
   bad.u = Eigen::VectorXd::Zero(3);
@@ -157,26 +157,34 @@ TEST_F(PlantProtocol, WrongSizedCommandFailsThePlantWithAMessage) {
   FAIL() << "the plant did not report a failure";
 }
 
-TEST(DisturbanceProtocol, RunsAheadByTheLookaheadAndNoFurther) {
+TEST(DisturbanceProtocol, PublishesBatchesAheadOfThePlantAndNoFurther) {
   auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
-  s.disturbance.lookahead = 4;
-  ServiceHarness h(s, Role::Disturbance, "disturbance", {Topic::PlantOutput, Topic::RunCommand}, {Topic::Disturbance});
+  s.disturbance.lookahead = 20;
+  s.disturbance.batch = 10;
+  ServiceHarness h(s, Role::Disturbance, "disturbance", {Topic::Status, Topic::RunCommand}, {Topic::Disturbance});
   h.send(run_until(1, 1000, {}));
-  for (std::uint64_t k = 0; k <= 4; ++k) {
+  for (std::uint64_t first : {0u, 10u}) {
     const auto d = h.next<Disturbance>();
     ASSERT_TRUE(d);
-    EXPECT_EQ(d->stamp.step, k);
+    EXPECT_EQ(d->stamp.step, first);
+    EXPECT_EQ(d->count(), 10u);
   }
-  PlantOutput p;
-  p.stamp = {0, 0.0};
-  p.x = s.plant.x0;
-  h.send(p);
-  const auto d5 = h.next<Disturbance>();
-  ASSERT_TRUE(d5);
-  EXPECT_EQ(d5->stamp.step, 5u);
-  // w_k = e^{W t_k} w(0) exactly: the harmonic closed form at t_5 = 0.005.
-  EXPECT_NEAR(d5->w[0], std::cos(5.0 * 0.005), 1e-15);
-  EXPECT_NEAR(d5->w[1], -std::sin(5.0 * 0.005), 1e-15);
+  for (auto again = h.next<Disturbance>(100ms); again; again = h.next<Disturbance>(100ms)) {
+    EXPECT_LT(again->stamp.step, 20u) << "ran further ahead than the lookahead";  // re-sends of what it had are fine
+  }
+  Status plant;
+  plant.name = "plant";
+  plant.role = Role::Plant;
+  plant.step = 5;  // the plant has got to sample 5: samples up to 24 may now be out
+  h.send(plant);
+  auto d = h.next<Disturbance>();
+  while (d && d->stamp.step < 20) d = h.next<Disturbance>();
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->stamp.step, 20u);
+  // w_k = e^{W t_k} w(0) exactly: the harmonic closed form at t_25 = 0.025.
+  EXPECT_NEAR(d->w(0, 5), std::cos(5.0 * 0.025), 1e-15);
+  EXPECT_NEAR(d->w(1, 5), -std::sin(5.0 * 0.025), 1e-15);
+  EXPECT_DOUBLE_EQ(d->d(0, 5), 25.0 * d->w(0, 5));
 }
 
 TEST(ObserverProtocol, StartsAtTheFirstSampleItSeesAndIgnoresStaleOnes) {

@@ -154,7 +154,7 @@ PlantSettings parse_plant(const ConfigNode& node) {
 }
 
 DisturbanceSettings parse_disturbance(const ConfigNode& node, Eigen::Index inputs) {
-  MapReader r(node, {"W", "V", "w0", "lookahead"});
+  MapReader r(node, {"W", "V", "w0", "lookahead", "batch"});
   DisturbanceSettings d;
   const auto& w_node = r.required("W");
   d.W = as_matrix(w_node);
@@ -163,7 +163,9 @@ DisturbanceSettings parse_disturbance(const ConfigNode& node, Eigen::Index input
   d.V = as_matrix(r.required("V"));
   require_shape(r.required("V"), d.V, inputs, q, "(columns of B0: d enters with u) × (rows of W)");
   d.w0 = as_vector(r.required("w0"), q);
-  if (const auto* l = r.optional("lookahead")) d.lookahead = static_cast<int>(as_int(*l, 1, 256));
+  if (const auto* b = r.optional("batch")) d.batch = static_cast<int>(as_int(*b, 1, 1000));
+  if (const auto* l = r.optional("lookahead")) d.lookahead = static_cast<int>(as_int(*l, d.batch, 100000));
+  if (d.lookahead < d.batch) node.fail("lookahead (" + std::to_string(d.lookahead) + ") must be at least batch (" + std::to_string(d.batch) + ")");
   r.finish();
   return d;
 }
@@ -422,6 +424,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   e << YAML::Key << "w0" << YAML::Value;
   emit_vector(e, s.disturbance.w0);
   kv(e, "lookahead", s.disturbance.lookahead);
+  kv(e, "batch", s.disturbance.batch);
   e << YAML::EndMap;
 
   if (!s.observers.empty()) {

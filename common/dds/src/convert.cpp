@@ -44,7 +44,8 @@ T checked(T m) {
 }  // namespace
 
 PlantOutput to_core(const msg::PlantOutput& m) {
-  return checked(PlantOutput{stamp(m.stamp()), vec(m.x()), vec(m.y()), vec(m.u_applied()), m.u_source()});
+  return checked(
+      PlantOutput{stamp(m.stamp()), vec(m.x()), vec(m.y()), vec(m.u_applied()), m.u_source(), vec(m.d()), vec(m.w())});
 }
 void to_dds(const PlantOutput& m, msg::PlantOutput& out) {
   stamp(m.stamp, out.stamp());
@@ -52,19 +53,22 @@ void to_dds(const PlantOutput& m, msg::PlantOutput& out) {
   out.y(seq(m.y));
   out.u_applied(seq(m.u_applied));
   out.u_source(m.u_source);
+  out.d(seq(m.d));
+  out.w(seq(m.w));
 }
 
 Disturbance to_core(const msg::Disturbance& m) {
-  Disturbance d{stamp(m.stamp()), vec(m.w()), vec(m.d()), mat(m.W(), "W"), mat(m.V(), "V")};
-  if (d.W.rows() != d.W.cols() || d.w.size() != d.W.rows() || d.V.cols() != d.W.rows() || d.d.size() != d.V.rows()) {
+  Disturbance d{stamp(m.stamp()), mat(m.w(), "w"), mat(m.d(), "d"), mat(m.W(), "W"), mat(m.V(), "V")};
+  if (d.W.rows() != d.W.cols() || d.w.rows() != d.W.rows() || d.V.cols() != d.W.rows() || d.d.rows() != d.V.rows() ||
+      d.d.cols() != d.w.cols()) {
     throw std::invalid_argument("the shapes of w, d, W and V do not agree");
   }
   return checked(std::move(d));
 }
 void to_dds(const Disturbance& m, msg::Disturbance& out) {
   stamp(m.stamp, out.stamp());
-  out.w(seq(m.w));
-  out.d(seq(m.d));
+  mat(m.w, out.w());
+  mat(m.d, out.d());
   mat(m.W, out.W());
   mat(m.V, out.V());
 }

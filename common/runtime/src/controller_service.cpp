@@ -9,6 +9,12 @@ namespace {
 control::ControlLaw make_law(const config::ControllerSettings& c) {
   return control::ControlLaw(c.law == config::ControllerLaw::Dobc ? control::LawKind::Dobc : control::LawKind::StateFeedback, c.K);
 }
+void require_size(const Eigen::VectorXd& v, Eigen::Index n, const char* what, const std::string& from, std::uint64_t k) {
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string(what) + " from '" + from + "' at step " + std::to_string(k) + " has " +
+                                std::to_string(v.size()) + " entries, expected " + std::to_string(n));
+  }
+}
 }  // namespace
 
 ControllerService::ControllerService(const config::Scenario& scenario, const std::string& name, Endpoint& endpoint,
@@ -22,44 +28,36 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
 }
 
 void ControllerService::handle(const Delivery& delivery) {
-  if (const auto* out = std::get_if<PlantOutput>(&delivery.message)) {
-    if (out->x.size() != law_.K().cols()) {
-      throw std::invalid_argument("plant output " + std::to_string(out->stamp.step) + " has " +
-                                  std::to_string(out->x.size()) + " states, expected " + std::to_string(law_.K().cols()));
-    }
-    if (!next_) next_ = out->stamp.step;
-    if (out->stamp.step >= *next_) outputs_.emplace(out->stamp.step, *out);
-  } else if (const auto* est = std::get_if<Estimate>(&delivery.message)) {
-    if (est->observer != observer_ || !law_.needs_estimate()) return;
-    if (est->d_hat.size() != law_.K().rows()) {
-      throw std::invalid_argument("estimate from '" + est->observer + "' at step " + std::to_string(est->stamp.step) +
-                                  " has " + std::to_string(est->d_hat.size()) + " entries, expected " +
-                                  std::to_string(law_.K().rows()));
-    }
-    if (!next_ || est->stamp.step >= *next_) estimates_.emplace(est->stamp.step, *est);
+  const auto n = law_.K().cols();
+  if (const auto* out = std::get_if<PlantOutput>(&delivery.message); out && !law_.needs_estimate()) {
+    require_size(out->x, n, "the state", "plant", out->stamp.step);
+    pending_[out->stamp.step] = {out->stamp, {out->x, Eigen::VectorXd()}};
+  } else if (const auto* est = std::get_if<Estimate>(&delivery.message); est && law_.needs_estimate()) {
+    if (est->observer != observer_) return;
+    require_size(est->x_hat, n, "the state of the estimate", est->observer, est->stamp.step);
+    require_size(est->d_hat, law_.K().rows(), "d̂", est->observer, est->stamp.step);
+    pending_[est->stamp.step] = {est->stamp, {est->x_hat, est->d_hat}};
+  } else {
+    return;
   }
-  drain();
-}
-
-void ControllerService::drain() {
-  while (next_ && *next_ < time_.steps) {
-    const auto out = outputs_.find(*next_);
-    if (out == outputs_.end()) return;
-    const auto est = estimates_.find(*next_);
-    if (law_.needs_estimate() && est == estimates_.end()) return;
-    last_.stamp = out->second.stamp;
-    last_.controller = name();
-    last_.strength = strength_;
-    last_.u = law_.needs_estimate() ? law_.evaluate(out->second.x, est->second.d_hat)  // u = −d̂ + K x
-                                    : law_.evaluate(out->second.x, Eigen::VectorXd());  // u = K x
-    publish(last_);
-    set_step(*next_);
-    set_state(ComponentState::Running);
-    outputs_.erase(outputs_.begin(), std::next(out));
-    estimates_.erase(estimates_.begin(), estimates_.upper_bound(*next_));
+  if (!next_) next_ = pending_.begin()->first;  // the first sample received starts this controller
+  pending_.erase(pending_.begin(), pending_.lower_bound(*next_));
+  for (auto it = pending_.find(*next_); it != pending_.end() && *next_ < time_.steps; it = pending_.find(*next_)) {
+    answer(it->second.first, it->second.second.first, it->second.second.second);
+    pending_.erase(it);
     ++*next_;
   }
-  if (next_ && *next_ >= time_.steps) set_state(ComponentState::Done);
+  if (*next_ >= time_.steps) set_state(ComponentState::Done);
+}
+
+void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat) {
+  last_.stamp = stamp;
+  last_.controller = name();
+  last_.strength = strength_;
+  last_.u = law_.evaluate(x, d_hat);  // u = −d̂ + K x (DOBC) or u = K x
+  publish(last_);
+  set_step(stamp.step);
+  set_state(ComponentState::Running);
 }
 
 void ControllerService::on_resend() { publish(last_); }

@@ -75,6 +75,8 @@ void require_finite(const Message& message) {
       check(m.x, "x");
       check(m.y, "y");
       check(m.u_applied, "u_applied");
+      check(m.d, "d");
+      check(m.w, "w");
     }
     void operator()(const Disturbance& m) const {
       check_t(m.stamp);

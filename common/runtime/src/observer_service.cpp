@@ -41,6 +41,7 @@ void ObserverService::process(const PlantOutput& out) {
   last_.observer = name();
   last_.w_hat = observer_.w_hat(v_, out.x);  // ŵ_k = v_k − L x_k
   last_.d_hat = observer_.d_hat(last_.w_hat);
+  last_.x_hat = out.x;  // the Section 4 observer measures x: the estimate goes with x_k itself
   publish(last_);
   set_step(out.stamp.step);
   previous_ = out;

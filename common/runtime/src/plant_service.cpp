@@ -32,12 +32,12 @@ void PlantService::handle(const Delivery& delivery) {
     }
     commands_[c->stamp.step][c->controller] = *c;
   } else if (const auto* d = std::get_if<Disturbance>(&delivery.message)) {
-    if (d->stamp.step < k_) return;
-    if (d->d.size() != m || d->V.rows() != m || d->W.rows() != d->w.size()) {
-      throw std::invalid_argument("disturbance segment " + std::to_string(d->stamp.step) + " does not fit the plant (" +
-                                  std::to_string(m) + " disturbance inputs)");
+    if (d->stamp.step + d->count() <= k_) return;  // all in the past
+    if (d->d.rows() != m || d->V.rows() != m) {
+      throw std::invalid_argument("disturbance batch " + std::to_string(d->stamp.step) + " has " +
+                                  std::to_string(d->d.rows()) + " disturbance inputs, the plant " + std::to_string(m));
     }
-    segments_.emplace(d->stamp.step, *d);
+    batches_.emplace(d->stamp.step, *d);
   }
   advance();
 }
@@ -60,16 +60,23 @@ void PlantService::on_writer_liveliness(const WriterLiveliness& change) {
   advance();
 }
 
+const Disturbance* PlantService::batch_for(std::uint64_t k) const {
+  auto it = batches_.upper_bound(k);
+  if (it == batches_.begin()) return nullptr;
+  --it;
+  return it->second.covers(k) ? &it->second : nullptr;
+}
+
 std::string PlantService::waiting_for() const {
   const std::string k = std::to_string(k_);
   if (!published_) {
     if (k_ >= until_) return "held before step " + k;
-    return segments_.count(k_) ? std::string() : "disturbance segment " + k;
+    return batch_for(k_) ? std::string() : "disturbance segment " + k;
   }
   const auto who = owner();
   if (!who) return "a live controller (none of the runner's list is alive)";
   std::string out = "the command of '" + *who + "' for step " + k;
-  if (!segments_.count(k_)) out += " and disturbance segment " + k;
+  if (!batch_for(k_)) out += " and disturbance segment " + k;
   return out;
 }
 
@@ -85,11 +92,14 @@ void PlantService::advance() {
         set_state(ComponentState::Paused, "held before step " + std::to_string(k_));
         return;
       }
-      const auto seg = segments_.find(k_);
-      if (seg == segments_.end()) return;
+      const Disturbance* seg = batch_for(k_);
+      if (seg == nullptr) return;
+      const auto j = static_cast<Eigen::Index>(k_ - seg->stamp.step);
       last_output_.stamp = {k_, time_.time_of(k_)};
       last_output_.x = x_;
-      last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, seg->second.d);
+      last_output_.d = seg->d.col(j);
+      last_output_.w = seg->w.col(j);
+      last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, last_output_.d);
       last_output_.u_applied = u_prev_;
       last_output_.u_source = u_prev_source_;
       publish(last_output_);
@@ -110,14 +120,17 @@ void PlantService::advance() {
     if (cmds == commands_.end()) return;
     const auto cmd = cmds->second.find(*who);
     if (cmd == cmds->second.end()) return;
-    const auto& seg = segments_.at(k_);
-    x_ = stepper_.step(time_.time_of(k_), time_.time_of(k_ + 1), x_, cmd->second.u, {seg.W, seg.V, seg.w});
+    const Disturbance& seg = *batch_for(k_);  // there since output k_ was published
+    x_ = stepper_.step(time_.time_of(k_), time_.time_of(k_ + 1), x_, cmd->second.u,
+                       {seg.W, seg.V, seg.w.col(static_cast<Eigen::Index>(k_ - seg.stamp.step))});
     if (!x_.allFinite()) throw std::runtime_error("the plant state is not finite after step " + std::to_string(k_));
     u_prev_ = cmd->second.u;
     u_prev_source_ = *who;
-    segments_.erase(segments_.begin(), segments_.upper_bound(k_));
     commands_.erase(commands_.begin(), commands_.upper_bound(k_));
     ++k_;
+    while (!batches_.empty() && batches_.begin()->second.stamp.step + batches_.begin()->second.count() <= k_) {
+      batches_.erase(batches_.begin());
+    }
     published_ = false;
   }
 }

@@ -19,9 +19,9 @@ void names(std::string& line, const std::string& prefix, Eigen::Index count) {
   for (Eigen::Index i = 1; i <= count; ++i) line += "," + prefix + std::to_string(i);
 }
 bool same(const PlantOutput& a, const PlantOutput& b) {
-  return a.stamp.t == b.stamp.t && a.x == b.x && a.y == b.y && a.u_applied == b.u_applied && a.u_source == b.u_source;
+  return a.stamp.t == b.stamp.t && a.x == b.x && a.y == b.y && a.u_applied == b.u_applied && a.u_source == b.u_source &&
+         a.d == b.d && a.w == b.w;
 }
-bool same(const Disturbance& a, const Disturbance& b) { return a.stamp.t == b.stamp.t && a.w == b.w && a.d == b.d; }
 bool same(const Estimate& a, const Estimate& b) { return a.stamp.t == b.stamp.t && a.d_hat == b.d_hat && a.w_hat == b.w_hat; }
 [[noreturn]] void conflict(const char* what, std::uint64_t step) {
   throw std::runtime_error(std::string("two different ") + what + " samples for step " + std::to_string(step) +
@@ -70,12 +70,6 @@ void Recorder::on_message(const Message& message) {
       prev.u = p->u_applied;
       prev.u_source = p->u_source;
     }
-  } else if (const auto* d = std::get_if<Disturbance>(&message)) {
-    const auto k = d->stamp.step;
-    if (k >= steps_ || k < next_row_) return;
-    auto& row = rows_[k];
-    if (row.disturbance && !same(*row.disturbance, *d)) conflict("disturbance", k);
-    row.disturbance = *d;
   } else if (const auto* e = std::get_if<Estimate>(&message)) {
     const auto k = e->stamp.step;
     if (k >= steps_ || k < next_row_) return;
@@ -90,7 +84,7 @@ void Recorder::on_message(const Message& message) {
 }
 
 bool Recorder::ready(const Row& row) const {
-  if (!row.output || !row.u || !row.disturbance) return false;
+  if (!row.output || !row.u) return false;
   for (const auto& o : observers_) {
     if (row.estimates.count(o) == 0) return false;
   }
@@ -111,12 +105,12 @@ void Recorder::write_ready_rows() {
     append(line, *r.u);
     line += ',';
     line += r.u_source;
-    append(line, r.disturbance->d);
-    append(line, r.disturbance->w);
+    append(line, r.output->d);
+    append(line, r.output->w);
     recording_.t.push_back(r.output->stamp.t);
     recording_.x.push_back(r.output->x);
     recording_.u.push_back(*r.u);
-    recording_.d.push_back(r.disturbance->d);
+    recording_.d.push_back(r.output->d);
     for (const auto& o : observers_) {
       const auto& e = r.estimates.at(o);
       append(line, e.d_hat);
@@ -142,7 +136,6 @@ std::string Recorder::waiting_for() const {
   auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
   if (!r.output) add("plant output " + k);
   if (!r.u) add("plant output " + std::to_string(next_row_ + 1) + " (the input applied at step " + k + ")");
-  if (!r.disturbance) add("disturbance " + k);
   for (const auto& o : observers_) {
     if (r.estimates.count(o) == 0) add("estimate '" + o + "' " + k);
   }

@@ -14,20 +14,20 @@ EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estima
       break;
     case Role::Disturbance:
       s.writes = {Topic::Disturbance, Topic::Status};
-      s.reads = {Topic::PlantOutput, Topic::RunCommand};
+      s.reads = {Topic::Status, Topic::RunCommand};
       break;
     case Role::Observer:
       s.writes = {Topic::Estimate, Topic::Status};
       s.reads = {Topic::PlantOutput, Topic::RunCommand};
       break;
     case Role::Controller:
+      // A DOBC law takes x̂ (or the measured x) with d̂ from the estimate; state feedback reads the plant.
       s.writes = {Topic::Control, Topic::Status};
-      s.reads = {Topic::PlantOutput, Topic::RunCommand};
-      if (needs_estimate) s.reads.push_back(Topic::Estimate);
+      s.reads = {needs_estimate ? Topic::Estimate : Topic::PlantOutput, Topic::RunCommand};
       break;
     case Role::Runner:
       s.writes = {Topic::RunCommand};
-      s.reads = {Topic::PlantOutput, Topic::Disturbance, Topic::Estimate, Topic::Control, Topic::Status};
+      s.reads = {Topic::PlantOutput, Topic::Estimate, Topic::Status};
       break;
   }
   return s;

@@ -46,7 +46,9 @@ struct DisturbanceSettings {
   Eigen::MatrixXd W;
   Eigen::MatrixXd V;
   Eigen::VectorXd w0;  ///< w(0)
-  int lookahead = 16;  ///< samples the generator may publish ahead of the plant
+  int lookahead = 2000;  ///< samples the generator may publish ahead of the plant (it learns the plant's progress
+                         ///< from its 5 Hz heartbeat, so this must cover well over 0.2 s of steps)
+  int batch = 50;        ///< samples per dobcsim/disturbance message
 };
 
 enum class ObserverKind { Disturbance };

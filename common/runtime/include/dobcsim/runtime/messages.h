@@ -3,9 +3,10 @@
 // one IDL type in idl/dobcsim.idl and one topic; the DDS adapter converts between the two in exactly one
 // place per message (common/dds/src/convert.cpp). docs/protocol.md describes the protocol.
 //
-// Step convention: sample k is at t_k = k h, k = 0..N. The plant publishes PlantOutput k (x_k and the input
-// u_{k−1} it held over [t_{k−1}, t_k)); observers answer with Estimate k; controllers with ControlCommand k;
-// the plant then integrates [t_k, t_{k+1}] with u_k and the exosystem segment k (Disturbance k).
+// Step convention: sample k is at t_k = k h, k = 0..N. The plant publishes PlantOutput k (x_k, the disturbance
+// acting at t_k, and the input u_{k−1} it held over [t_{k−1}, t_k)); observers answer with Estimate k;
+// controllers with ControlCommand k; the plant then integrates [t_k, t_{k+1}] with u_k and the exosystem segment
+// k, which came, ahead of time, in a Disturbance batch.
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -34,16 +35,21 @@ struct PlantOutput {
   Eigen::VectorXd y;          ///< y_k = C0 x_k + F02 f02(x_k, t_k) + D0 d_k
   Eigen::VectorXd u_applied;  ///< u_{k−1}, held over [t_{k−1}, t_k); empty at k = 0
   std::string u_source;       ///< the controller whose command that was ("" at k = 0)
+  Eigen::VectorXd d;          ///< d_k, the disturbance acting on the plant at t_k (the truth, for the record)
+  Eigen::VectorXd w;          ///< w_k, the exosystem state it came from
 };
 
-/// dobcsim/disturbance — published by the disturbance generator, up to `lookahead` samples ahead.
-/// Over [t_k, t_{k+1}) the disturbance is d(t_k + τ) = V e^{Wτ} w_k: the plant integrates it continuously.
+/// dobcsim/disturbance — published by the disturbance generator in batches of consecutive samples, up to
+/// `lookahead` samples ahead of the plant. Over [t_k, t_{k+1}) the disturbance is d(t_k + τ) = V e^{Wτ} w_k:
+/// the plant integrates it continuously. The stamp is that of the batch's first sample k₀.
 struct Disturbance {
   StepStamp stamp;
-  Eigen::VectorXd w;  ///< w_k
-  Eigen::VectorXd d;  ///< d_k = V w_k
+  Eigen::MatrixXd w;  ///< q × count: column j is w_{k₀+j}
+  Eigen::MatrixXd d;  ///< m × count: column j is d_{k₀+j} = V w_{k₀+j}
   Eigen::MatrixXd W;
   Eigen::MatrixXd V;
+  std::uint64_t count() const { return static_cast<std::uint64_t>(w.cols()); }
+  bool covers(std::uint64_t k) const { return k >= stamp.step && k < stamp.step + count(); }
 };
 
 /// dobcsim/estimate — published by each observer at every sample.
@@ -52,7 +58,7 @@ struct Estimate {
   std::string observer;
   Eigen::VectorXd d_hat;  ///< d̂_k
   Eigen::VectorXd w_hat;  ///< ŵ_k
-  Eigen::VectorXd x_hat;  ///< x̂_k (full-order observers only; empty otherwise)
+  Eigen::VectorXd x_hat;  ///< the state the estimate goes with: x̂_k (full-order observer) or the measured x_k
 };
 
 /// dobcsim/control — published by each controller at every sample it computes.

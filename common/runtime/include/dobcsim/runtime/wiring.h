@@ -8,7 +8,8 @@
 
 namespace dobcsim::runtime {
 
-/// The endpoint of a component. `needs_estimate`: a controller whose law uses d̂ (it reads dobcsim/estimate).
+/// The endpoint of a component. `needs_estimate`: a controller whose law uses d̂ (it reads dobcsim/estimate
+/// instead of dobcsim/plant/output).
 EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estimate = false);
 
 /// For `self` among `all` (which includes self): the number of peers each of its data endpoints must match.

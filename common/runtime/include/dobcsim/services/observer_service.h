@@ -3,7 +3,8 @@
 //
 //   Input:   dobcsim/plant/output  x_k and u_{k−1} (the input the plant actually held, so a held or switched
 //                                  command is accounted for)
-//   Output:  dobcsim/estimate      d̂_k = V ŵ_k, ŵ_k = v_k − L x_k, for every sample it receives
+//   Output:  dobcsim/estimate      d̂_k = V ŵ_k, ŵ_k = v_k − L x_k, with x_k (as x_hat) for the controller,
+//                                  for every sample it receives
 //
 // The first sample it receives (k₀, usually 0) sets v_{k₀} = ŵ(0) + L x_{k₀}; an observer started mid-run
 // therefore begins with ŵ = ŵ(0) and converges at the rate of (14). Samples are processed strictly in order.

@@ -2,9 +2,9 @@
 // Plant service: model (1) integrated sample by sample; the clock of the lockstep loop.
 //
 //   Inputs:  dobcsim/control      u_k from the owning controller
-//            dobcsim/disturbance  exosystem segment k (W, V, w_k)
+//            dobcsim/disturbance  batches of exosystem segments (W, V, w_k), ahead of time
 //            dobcsim/run/command  RunUntil(S): publish samples k < S; the controllers it may obey
-//   Output:  dobcsim/plant/output (x_k, y_k, u_{k−1}) for k = 0..N
+//   Output:  dobcsim/plant/output (x_k, y_k, u_{k−1}, d_k, w_k) for k = 0..N
 //
 // Step k: when segment k is there (and k < S), publish output k with y_k = C0 x_k + F02 f02 + D0 d_k; when the
 // owner's command for k is there, integrate [t_k, t_{k+1}] with u_k held (sim::PlantStepper) and go to k + 1.
@@ -46,7 +46,9 @@ class PlantService final : public runtime::Component {
   runtime::PlantOutput last_output_;  // the latest published sample, re-sent as is
   Eigen::VectorXd u_prev_;            // u_{k−1} and its controller, for output k
   std::string u_prev_source_;
-  std::map<std::uint64_t, runtime::Disturbance> segments_;
+  std::map<std::uint64_t, runtime::Disturbance> batches_;  // by first sample
+  /// The batch holding segment k, or nullptr.
+  const runtime::Disturbance* batch_for(std::uint64_t k) const;
   std::map<std::uint64_t, std::map<std::string, runtime::ControlCommand>> commands_;
   std::vector<runtime::RunCommand::Member> members_;
   std::set<std::string> lost_;                      // controllers whose writer lost liveliness

@@ -3,7 +3,7 @@
 // each row to CSV the moment it is complete (rows are flushed in order, so a crash loses no complete step).
 //
 // Row k: t_k, x_k, y_k, u_k (the input the plant held over [t_k, t_{k+1}), from plant output k+1), the
-// controller it came from, d_k, w_k, and each observer's d̂_k, ŵ_k. Numbers are written as the shortest text
+// controller it came from, d_k and w_k (as the plant saw them), and each observer's d̂_k, ŵ_k. Numbers are written as the shortest text
 // that reads back to the same double, so equal runs give equal bytes.
 // A sample that arrives twice must be identical (a re-send); a conflicting duplicate is an error.
 #include "dobcsim/config/scenario.h"
@@ -38,7 +38,6 @@ class Recorder {
     std::optional<runtime::PlantOutput> output;
     std::optional<Eigen::VectorXd> u;
     std::string u_source;
-    std::optional<runtime::Disturbance> disturbance;
     std::map<std::string, runtime::Estimate> estimates;
   };
   void write_ready_rows();
