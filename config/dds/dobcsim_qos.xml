@@ -159,6 +159,41 @@
          does). Controllers assert it every 50 ms; the lease is 200 ms. Ownership is SHARED at the DDS level: every
          controller's command reaches the plant and the recorder, and the plant applies the one of the strongest
          live controller (docs/protocol.md: deterministic at switch steps, and the standby's output is recorded). -->
+    <!-- Record batches for the recorder: one message per 50 steps and component. -->
+    <data_writer profile_name="dobcsim/record">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="dobcsim/record">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- Commands: MANUAL_BY_TOPIC liveliness, the only kind that fails over in Fast DDS 2.9.1 (AUTOMATIC never
+         does). Controllers assert it every 50 ms; the lease is 200 ms. Ownership is SHARED at the DDS level: every
+         controller's command reaches the plant and the recorder, and the plant applies the one of the strongest
+         live controller (docs/protocol.md: deterministic at switch steps, and the standby's output is recorded). -->
     <data_writer profile_name="dobcsim/control">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>

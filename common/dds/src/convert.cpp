@@ -44,8 +44,7 @@ T checked(T m) {
 }  // namespace
 
 PlantOutput to_core(const msg::PlantOutput& m) {
-  return checked(
-      PlantOutput{stamp(m.stamp()), vec(m.x()), vec(m.y()), vec(m.u_applied()), m.u_source(), vec(m.d()), vec(m.w())});
+  return checked(PlantOutput{stamp(m.stamp()), vec(m.x()), vec(m.y()), vec(m.u_applied()), m.u_source()});
 }
 void to_dds(const PlantOutput& m, msg::PlantOutput& out) {
   stamp(m.stamp, out.stamp());
@@ -53,8 +52,6 @@ void to_dds(const PlantOutput& m, msg::PlantOutput& out) {
   out.y(seq(m.y));
   out.u_applied(seq(m.u_applied));
   out.u_source(m.u_source);
-  out.d(seq(m.d));
-  out.w(seq(m.w));
 }
 
 Disturbance to_core(const msg::Disturbance& m) {
@@ -145,6 +142,21 @@ void to_dds(const Status& m, msg::ComponentStatus& out) {
     out.matches().push_back(em);
   }
   out.message(m.message);
+}
+
+RecordBatch to_core(const msg::RecordBatch& m) {
+  if (static_cast<int>(m.role()) > static_cast<int>(Role::Runner)) throw std::invalid_argument("unknown role");
+  RecordBatch b{m.source(), static_cast<Role>(m.role()), stamp(m.stamp()), mat(m.values(), "values"), m.text()};
+  if (b.text.size() != b.count()) throw std::invalid_argument("text has " + std::to_string(b.text.size()) + " rows, values " +
+                                                              std::to_string(b.count()));
+  return checked(std::move(b));
+}
+void to_dds(const RecordBatch& m, msg::RecordBatch& out) {
+  stamp(m.stamp, out.stamp());
+  out.source(m.component);
+  out.role(static_cast<msg::Role>(m.role));
+  mat(m.values, out.values());
+  out.text(m.text);
 }
 
 }  // namespace dobcsim::dds

@@ -13,6 +13,7 @@ runtime::Estimate to_core(const msg::Estimate& m);
 runtime::ControlCommand to_core(const msg::ControlCommand& m);
 runtime::RunCommand to_core(const msg::RunCommand& m);
 runtime::Status to_core(const msg::ComponentStatus& m);
+runtime::RecordBatch to_core(const msg::RecordBatch& m);
 
 void to_dds(const runtime::PlantOutput& m, msg::PlantOutput& out);
 void to_dds(const runtime::Disturbance& m, msg::Disturbance& out);
@@ -20,5 +21,6 @@ void to_dds(const runtime::Estimate& m, msg::Estimate& out);
 void to_dds(const runtime::ControlCommand& m, msg::ControlCommand& out);
 void to_dds(const runtime::RunCommand& m, msg::RunCommand& out);
 void to_dds(const runtime::Status& m, msg::ComponentStatus& out);
+void to_dds(const runtime::RecordBatch& m, msg::RecordBatch& out);
 
 }  // namespace dobcsim::dds

@@ -30,6 +30,7 @@ namespace fs = std::filesystem;
 using runtime::Topic;
 
 static_assert(static_cast<int>(msg::TOPIC_STATUS) == static_cast<int>(Topic::Status));
+static_assert(static_cast<int>(msg::TOPIC_RECORD) == static_cast<int>(Topic::Record));
 static_assert(static_cast<int>(msg::STATE_FAILED) == static_cast<int>(runtime::ComponentState::Failed));
 static_assert(static_cast<int>(msg::ROLE_RUNNER) == static_cast<int>(runtime::Role::Runner));
 static_assert(static_cast<int>(msg::ABORT) == static_cast<int>(runtime::RunCommandKind::Abort));
@@ -43,6 +44,7 @@ template <> struct TopicType<Topic::Estimate> { using Idl = msg::Estimate; using
 template <> struct TopicType<Topic::Control> { using Idl = msg::ControlCommand; using PubSub = msg::ControlCommandPubSubType; };
 template <> struct TopicType<Topic::RunCommand> { using Idl = msg::RunCommand; using PubSub = msg::RunCommandPubSubType; };
 template <> struct TopicType<Topic::Status> { using Idl = msg::ComponentStatus; using PubSub = msg::ComponentStatusPubSubType; };
+template <> struct TopicType<Topic::Record> { using Idl = msg::RecordBatch; using PubSub = msg::RecordBatchPubSubType; };
 
 std::string handle_id(const fdds::InstanceHandle_t& h) {
   static const char* hex = "0123456789abcdef";
@@ -63,6 +65,7 @@ fdds::TypeSupport type_of(Topic t) {
     case Topic::Control: return fdds::TypeSupport(new TopicType<Topic::Control>::PubSub());
     case Topic::RunCommand: return fdds::TypeSupport(new TopicType<Topic::RunCommand>::PubSub());
     case Topic::Status: return fdds::TypeSupport(new TopicType<Topic::Status>::PubSub());
+    case Topic::Record: return fdds::TypeSupport(new TopicType<Topic::Record>::PubSub());
   }
   throw std::logic_error("unknown topic");
 }
@@ -116,6 +119,7 @@ std::unique_ptr<ReaderListener> make_reader_listener(Topic t, runtime::Inbox* in
     case Topic::Control: return std::make_unique<TypedReaderListener<Topic::Control>>(t, inbox);
     case Topic::RunCommand: return std::make_unique<TypedReaderListener<Topic::RunCommand>>(t, inbox);
     case Topic::Status: return std::make_unique<TypedReaderListener<Topic::Status>>(t, inbox);
+    case Topic::Record: return std::make_unique<TypedReaderListener<Topic::Record>>(t, inbox);
   }
   throw std::logic_error("unknown topic");
 }
@@ -135,6 +139,7 @@ struct Samples {
   msg::ControlCommand control;
   msg::RunCommand run_command;
   msg::ComponentStatus status;
+  msg::RecordBatch record;
 };
 
 class DdsEndpoint final : public runtime::Endpoint {
@@ -190,6 +195,7 @@ class DdsEndpoint final : public runtime::Endpoint {
           if constexpr (std::is_same_v<M, runtime::ControlCommand>) return fill(m, samples_.control);
           if constexpr (std::is_same_v<M, runtime::RunCommand>) return fill(m, samples_.run_command);
           if constexpr (std::is_same_v<M, runtime::Status>) return fill(m, samples_.status);
+          if constexpr (std::is_same_v<M, runtime::RecordBatch>) return fill(m, samples_.record);
         },
         message);
     if (!it->second.writer->write(data)) {

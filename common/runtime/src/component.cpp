@@ -18,8 +18,33 @@ void Component::publish(const Message& message) {
   mark_published();
 }
 
+void Component::record(const StepStamp& stamp, const Eigen::Ref<const Eigen::VectorXd>& row, const std::string& text) {
+  const auto rows = static_cast<std::uint64_t>(record_.text.size());
+  if (rows > 0 && (stamp.step != record_.stamp.step + rows || row.size() != record_width_)) flush_record();
+  if (record_.text.empty()) {
+    record_.stamp = stamp;
+    record_width_ = row.size();
+    record_since_ = std::chrono::steady_clock::now();
+  }
+  record_rows_.insert(record_rows_.end(), row.data(), row.data() + row.size());
+  record_.text.push_back(text);
+  if (record_.text.size() >= options_.record_batch) flush_record();
+}
+
+void Component::flush_record() {
+  if (record_.text.empty()) return;
+  record_.component = name_;
+  record_.role = role_;
+  record_.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      record_rows_.data(), static_cast<Eigen::Index>(record_.text.size()), record_width_);
+  endpoint_.publish(record_);
+  record_rows_.clear();
+  record_.text.clear();
+}
+
 void Component::set_state(ComponentState state, std::string message) {
   if (state == state_ && message == state_message_) return;
+  if (state != state_ && state != ComponentState::Running) flush_record();  // paused, done, failed: send it all
   state_ = state;
   state_message_ = std::move(message);
   publish_status();
@@ -82,12 +107,14 @@ int Component::run() {
     const auto& writes = endpoint_.spec().writes;
     const bool asserts = std::find(writes.begin(), writes.end(), Topic::Control) != writes.end();
     auto next_status = Clock::now() + options_.status_period;
+    record_since_ = Clock::now();
     auto next_liveliness = Clock::now();
     auto last_input = Clock::now();
     while (!finished_) {
       const auto resend_at = last_input + resend_after;
       auto deadline = has_output_ ? std::min(next_status, resend_at) : next_status;
       if (asserts) deadline = std::min(deadline, next_liveliness);
+      if (!record_.text.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
       if (auto event = endpoint_.inbox().pop_until(deadline)) {
         dispatch(*event);
         const auto* d = std::get_if<Delivery>(&*event);
@@ -102,6 +129,7 @@ int Component::run() {
         last_input = now;
         resend_after = std::min(resend_after * 2, resend_max);
       }
+      if (!record_.text.empty() && now - record_since_ >= options_.record_latency) flush_record();
       if (asserts && now >= next_liveliness) {
         endpoint_.assert_liveliness(Topic::Control);
         next_liveliness = now + options_.liveliness_period;
@@ -111,12 +139,17 @@ int Component::run() {
         next_status = now + options_.status_period;
       }
     }
+    flush_record();
     if (exit_code_ == kExitDone) state_ = ComponentState::Done;
     publish_status();
   } catch (const std::exception& e) {
     exit_code_ = kExitFailed;
     state_ = ComponentState::Failed;
     state_message_ = e.what();
+    try {
+      flush_record();
+    } catch (...) {
+    }
     try {
       publish_status();
     } catch (...) {

@@ -56,6 +56,7 @@ void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x,
   last_.strength = strength_;
   last_.u = law_.evaluate(x, d_hat);  // u = −d̂ + K x (DOBC) or u = K x
   publish(last_);
+  record(stamp, last_.u);  // [u_k]
   set_step(stamp.step);
   set_state(ComponentState::Running);
 }

@@ -14,6 +14,7 @@ std::string_view topic_name(Topic topic) {
     case Topic::Control: return "dobcsim/control";
     case Topic::RunCommand: return "dobcsim/run/command";
     case Topic::Status: return "dobcsim/run/status";
+    case Topic::Record: return "dobcsim/record";
   }
   return "?";
 }
@@ -49,6 +50,7 @@ Topic topic_of(const Message& message) {
     Topic operator()(const ControlCommand&) const { return Topic::Control; }
     Topic operator()(const RunCommand&) const { return Topic::RunCommand; }
     Topic operator()(const Status&) const { return Topic::Status; }
+    Topic operator()(const RecordBatch&) const { return Topic::Record; }
   };
   return std::visit(Visitor{}, message);
 }
@@ -75,8 +77,6 @@ void require_finite(const Message& message) {
       check(m.x, "x");
       check(m.y, "y");
       check(m.u_applied, "u_applied");
-      check(m.d, "d");
-      check(m.w, "w");
     }
     void operator()(const Disturbance& m) const {
       check_t(m.stamp);
@@ -97,6 +97,10 @@ void require_finite(const Message& message) {
     }
     void operator()(const RunCommand&) const {}
     void operator()(const Status&) const {}
+    void operator()(const RecordBatch& m) const {
+      check_t(m.stamp);
+      check(m.values, "values");
+    }
   };
   std::visit(Visitor{}, message);
 }

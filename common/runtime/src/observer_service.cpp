@@ -43,6 +43,9 @@ void ObserverService::process(const PlantOutput& out) {
   last_.d_hat = observer_.d_hat(last_.w_hat);
   last_.x_hat = out.x;  // the Section 4 observer measures x: the estimate goes with x_k itself
   publish(last_);
+  Eigen::VectorXd row(last_.d_hat.size() + last_.w_hat.size() + last_.x_hat.size());
+  row << last_.d_hat, last_.w_hat, last_.x_hat;  // [d̂_k, ŵ_k, x̂_k]
+  record(last_.stamp, row);
   set_step(out.stamp.step);
   previous_ = out;
   *next_ = out.stamp.step + 1;

@@ -67,6 +67,15 @@ const Disturbance* PlantService::batch_for(std::uint64_t k) const {
   return it->second.covers(k) ? &it->second : nullptr;
 }
 
+void PlantService::record_output(const Eigen::VectorXd& d, const Eigen::VectorXd& w) {
+  const auto& o = last_output_;
+  const auto m = stepper_.model().inputs();
+  Eigen::VectorXd row(o.x.size() + o.y.size() + m + d.size() + w.size());
+  // [x_k, y_k, u_{k−1}, d_k, w_k]; u_{k−1} does not exist at k = 0 and is written as 0 (never used)
+  row << o.x, o.y, (o.u_applied.size() == m ? o.u_applied : Eigen::VectorXd::Zero(m)), d, w;
+  record(o.stamp, row, o.u_source);
+}
+
 std::string PlantService::waiting_for() const {
   const std::string k = std::to_string(k_);
   if (!published_) {
@@ -97,12 +106,11 @@ void PlantService::advance() {
       const auto j = static_cast<Eigen::Index>(k_ - seg->stamp.step);
       last_output_.stamp = {k_, time_.time_of(k_)};
       last_output_.x = x_;
-      last_output_.d = seg->d.col(j);
-      last_output_.w = seg->w.col(j);
-      last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, last_output_.d);
+      last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, seg->d.col(j));
       last_output_.u_applied = u_prev_;
       last_output_.u_source = u_prev_source_;
       publish(last_output_);
+      record_output(seg->d.col(j), seg->w.col(j));
       published_ = true;
       set_step(k_);
       if (k_ == N) {

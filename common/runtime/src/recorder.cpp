@@ -18,15 +18,16 @@ void append(std::string& line, const Eigen::VectorXd& v) {
 void names(std::string& line, const std::string& prefix, Eigen::Index count) {
   for (Eigen::Index i = 1; i <= count; ++i) line += "," + prefix + std::to_string(i);
 }
-bool same(const PlantOutput& a, const PlantOutput& b) {
-  return a.stamp.t == b.stamp.t && a.x == b.x && a.y == b.y && a.u_applied == b.u_applied && a.u_source == b.u_source &&
-         a.d == b.d && a.w == b.w;
-}
-bool same(const Estimate& a, const Estimate& b) { return a.stamp.t == b.stamp.t && a.d_hat == b.d_hat && a.w_hat == b.w_hat; }
-[[noreturn]] void conflict(const char* what, std::uint64_t step) {
-  throw std::runtime_error(std::string("two different ") + what + " samples for step " + std::to_string(step) +
+[[noreturn]] void conflict(const std::string& what, std::uint64_t step) {
+  throw std::runtime_error("two different reports of " + what + " for step " + std::to_string(step) +
                            ": the lockstep is broken");
 }
+template <class T>
+void set_once(std::optional<T>& slot, T value, const std::string& what, std::uint64_t step, bool (*same)(const T&, const T&)) {
+  if (slot && !same(*slot, value)) conflict(what, step);
+  slot = std::move(value);
+}
+bool same_plant(const auto& a, const auto& b) { return a.x == b.x && a.y == b.y && a.d == b.d && a.w == b.w; }
 }  // namespace
 
 std::string csv_header(const config::Scenario& s) {
@@ -45,7 +46,14 @@ std::string csv_header(const config::Scenario& s) {
   return h + "\n";
 }
 
-Recorder::Recorder(const config::Scenario& scenario, std::ostream* csv) : steps_(scenario.time.steps), csv_(csv) {
+Recorder::Recorder(const config::Scenario& scenario, std::ostream* csv)
+    : steps_(scenario.time.steps),
+      step_(scenario.time.step),
+      n_(scenario.plant.model.states()),
+      p_(scenario.plant.model.outputs()),
+      m_(scenario.plant.model.inputs()),
+      q_(scenario.disturbance.W.rows()),
+      csv_(csv) {
   for (const auto& o : scenario.observers) {
     observers_.push_back(o.name);
     recording_.d_hat[o.name];
@@ -57,34 +65,53 @@ Recorder::Recorder(const config::Scenario& scenario, std::ostream* csv) : steps_
 }
 
 void Recorder::on_message(const Message& message) {
-  if (const auto* p = std::get_if<PlantOutput>(&message)) {
-    const auto k = p->stamp.step;
-    if (k < steps_ && k >= next_row_) {
-      auto& row = rows_[k];
-      if (row.output && !same(*row.output, *p)) conflict("plant output", k);
-      row.output = *p;
-    }
-    if (k >= 1 && k - 1 >= next_row_ && k - 1 < steps_) {
-      auto& prev = rows_[k - 1];
-      if (prev.u && (*prev.u != p->u_applied || prev.u_source != p->u_source)) conflict("applied input", k - 1);
-      prev.u = p->u_applied;
-      prev.u_source = p->u_source;
-    }
-  } else if (const auto* e = std::get_if<Estimate>(&message)) {
-    const auto k = e->stamp.step;
-    if (k >= steps_ || k < next_row_) return;
-    if (recording_.d_hat.count(e->observer) == 0) return;  // an observer this scenario does not record
-    auto& row = rows_[k];
-    const auto [it, inserted] = row.estimates.emplace(e->observer, *e);
-    if (!inserted && !same(it->second, *e)) conflict("estimate", k);
+  const auto* b = std::get_if<RecordBatch>(&message);
+  if (b == nullptr) return;
+  if (b->role == Role::Plant) {
+    take_plant(*b);
+  } else if (b->role == Role::Observer && recording_.d_hat.count(b->component) != 0) {
+    take_observer(*b);
   } else {
-    return;
+    return;  // controllers' own reports are not part of the CSV (the plant reports what it applied)
   }
   write_ready_rows();
 }
 
+void Recorder::take_plant(const RecordBatch& b) {
+  // [x_k, y_k, u_{k−1}, d_k, w_k]
+  if (b.values.cols() != n_ + p_ + m_ + m_ + q_) throw std::runtime_error("the plant's record has the wrong width");
+  for (Eigen::Index j = 0; j < b.values.rows(); ++j) {
+    const auto k = b.stamp.step + static_cast<std::uint64_t>(j);
+    const Eigen::VectorXd r = b.values.row(j).transpose();
+    if (k < steps_ && k >= next_row_) {
+      set_once(rows_[k].plant, PlantRow{r.segment(0, n_), r.segment(n_, p_), r.segment(n_ + p_ + m_, m_), r.tail(q_)},
+               "the plant state", k, &same_plant<PlantRow, PlantRow>);
+    }
+    if (k >= 1 && k - 1 >= next_row_ && k - 1 < steps_) {
+      auto& prev = rows_[k - 1];
+      const Eigen::VectorXd u = r.segment(n_ + p_, m_);
+      const std::string& source = b.text.at(static_cast<std::size_t>(j));
+      if (prev.u && (*prev.u != u || prev.u_source != source)) conflict("the applied input", k - 1);
+      prev.u = u;
+      prev.u_source = source;
+    }
+  }
+}
+
+void Recorder::take_observer(const RecordBatch& b) {
+  // [d̂_k, ŵ_k, x̂_k]
+  if (b.values.cols() < m_ + q_) throw std::runtime_error("observer '" + b.component + "' has a record of the wrong width");
+  for (Eigen::Index j = 0; j < b.values.rows(); ++j) {
+    const auto k = b.stamp.step + static_cast<std::uint64_t>(j);
+    if (k >= steps_ || k < next_row_) continue;
+    Estimate e{b.values.row(j).segment(0, m_).transpose(), b.values.row(j).segment(m_, q_).transpose()};
+    const auto [it, inserted] = rows_[k].estimates.emplace(b.component, e);
+    if (!inserted && (it->second.d_hat != e.d_hat || it->second.w_hat != e.w_hat)) conflict("observer '" + b.component + "'", k);
+  }
+}
+
 bool Recorder::ready(const Row& row) const {
-  if (!row.output || !row.u) return false;
+  if (!row.plant || !row.u) return false;
   for (const auto& o : observers_) {
     if (row.estimates.count(o) == 0) return false;
   }
@@ -96,21 +123,22 @@ void Recorder::write_ready_rows() {
   bool wrote = false;
   for (auto it = rows_.find(next_row_); it != rows_.end() && ready(it->second); it = rows_.find(next_row_)) {
     const Row& r = it->second;
+    const double t = static_cast<double>(next_row_) * step_;  // t_k = k h, as every component computes it
     line.clear();
     line += std::to_string(next_row_);
     line += ',';
-    line += config::format_double(r.output->stamp.t);
-    append(line, r.output->x);
-    append(line, r.output->y);
+    line += config::format_double(t);
+    append(line, r.plant->x);
+    append(line, r.plant->y);
     append(line, *r.u);
     line += ',';
     line += r.u_source;
-    append(line, r.output->d);
-    append(line, r.output->w);
-    recording_.t.push_back(r.output->stamp.t);
-    recording_.x.push_back(r.output->x);
+    append(line, r.plant->d);
+    append(line, r.plant->w);
+    recording_.t.push_back(t);
+    recording_.x.push_back(r.plant->x);
     recording_.u.push_back(*r.u);
-    recording_.d.push_back(r.output->d);
+    recording_.d.push_back(r.plant->d);
     for (const auto& o : observers_) {
       const auto& e = r.estimates.at(o);
       append(line, e.d_hat);
@@ -130,14 +158,14 @@ std::string Recorder::waiting_for() const {
   if (complete()) return "nothing";
   const auto it = rows_.find(next_row_);
   const std::string k = std::to_string(next_row_);
-  if (it == rows_.end()) return "every sample of step " + k;
+  if (it == rows_.end()) return "every report of step " + k;
   const Row& r = it->second;
   std::string out;
   auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
-  if (!r.output) add("plant output " + k);
-  if (!r.u) add("plant output " + std::to_string(next_row_ + 1) + " (the input applied at step " + k + ")");
+  if (!r.plant) add("the plant's sample " + k);
+  if (!r.u) add("the plant's sample " + std::to_string(next_row_ + 1) + " (with the input applied at step " + k + ")");
   for (const auto& o : observers_) {
-    if (r.estimates.count(o) == 0) add("estimate '" + o + "' " + k);
+    if (r.estimates.count(o) == 0) add("observer '" + o + "' at step " + k);
   }
   return out;
 }

@@ -9,7 +9,7 @@ EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estima
   s.name = name;
   switch (role) {
     case Role::Plant:
-      s.writes = {Topic::PlantOutput, Topic::Status};
+      s.writes = {Topic::PlantOutput, Topic::Status, Topic::Record};
       s.reads = {Topic::Control, Topic::Disturbance, Topic::RunCommand};
       break;
     case Role::Disturbance:
@@ -17,17 +17,17 @@ EndpointSpec endpoint_spec(Role role, const std::string& name, bool needs_estima
       s.reads = {Topic::Status, Topic::RunCommand};
       break;
     case Role::Observer:
-      s.writes = {Topic::Estimate, Topic::Status};
+      s.writes = {Topic::Estimate, Topic::Status, Topic::Record};
       s.reads = {Topic::PlantOutput, Topic::RunCommand};
       break;
     case Role::Controller:
       // A DOBC law takes x̂ (or the measured x) with d̂ from the estimate; state feedback reads the plant.
-      s.writes = {Topic::Control, Topic::Status};
+      s.writes = {Topic::Control, Topic::Status, Topic::Record};
       s.reads = {needs_estimate ? Topic::Estimate : Topic::PlantOutput, Topic::RunCommand};
       break;
     case Role::Runner:
       s.writes = {Topic::RunCommand};
-      s.reads = {Topic::PlantOutput, Topic::Estimate, Topic::Status};
+      s.reads = {Topic::Record, Topic::Status};
       break;
   }
   return s;

@@ -21,6 +21,8 @@ namespace dobcsim::runtime {
 
 struct ComponentOptions {
   std::chrono::milliseconds status_period{200};
+  std::size_t record_batch = 50;                   ///< rows per dobcsim/record message
+  std::chrono::milliseconds record_latency{50};    ///< a partial batch is sent after this long
   std::chrono::duration<double> resend_period{0.05};  ///< first re-send; doubles up to 1 s while nothing arrives
   std::chrono::milliseconds liveliness_period{50};     ///< MANUAL_BY_TOPIC assertion of the control writer (lease 200 ms)
 };
@@ -56,6 +58,10 @@ class Component {
   virtual std::string waiting_for() const { return {}; }
 
   void publish(const Message& message);
+  /// Adds step `stamp`'s row to this component's record (see RecordBatch for each role's columns). Rows go out
+  /// in batches; a batch is also sent when the component pauses, finishes or fails, so the recorder has every
+  /// step a component completed unless the process is killed (then it loses at most one batch).
+  void record(const StepStamp& stamp, const Eigen::Ref<const Eigen::VectorXd>& row, const std::string& text = {});
   void set_state(ComponentState state, std::string message = {});
   void set_step(std::uint64_t step) { step_ = step; }
   void set_strength(std::int32_t strength) { strength_ = strength; }
@@ -66,6 +72,7 @@ class Component {
  private:
   void publish_status();
   void dispatch(const Event& event);
+  void flush_record();
 
   std::string name_;
   Role role_;
@@ -77,6 +84,10 @@ class Component {
   std::int32_t strength_ = 0;
   std::uint64_t last_command_seq_ = 0;
   bool has_output_ = false;
+  RecordBatch record_;
+  std::vector<double> record_rows_;  // row-major, record_width_ per row
+  Eigen::Index record_width_ = 0;
+  std::chrono::steady_clock::time_point record_since_;
   bool finished_ = false;
   int exit_code_ = kExitDone;
 };

@@ -3,10 +3,10 @@
 // one IDL type in idl/dobcsim.idl and one topic; the DDS adapter converts between the two in exactly one
 // place per message (common/dds/src/convert.cpp). docs/protocol.md describes the protocol.
 //
-// Step convention: sample k is at t_k = k h, k = 0..N. The plant publishes PlantOutput k (x_k, the disturbance
-// acting at t_k, and the input u_{k−1} it held over [t_{k−1}, t_k)); observers answer with Estimate k;
-// controllers with ControlCommand k; the plant then integrates [t_k, t_{k+1}] with u_k and the exosystem segment
-// k, which came, ahead of time, in a Disturbance batch.
+// Step convention: sample k is at t_k = k h, k = 0..N. The plant publishes PlantOutput k (x_k and the input
+// u_{k−1} it held over [t_{k−1}, t_k)); observers answer with Estimate k; controllers with ControlCommand k;
+// the plant then integrates [t_k, t_{k+1}] with u_k and the exosystem segment k, which came, ahead of time, in a
+// Disturbance batch. Every component also reports what it did, a batch of steps at a time, as a RecordBatch.
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -17,11 +17,14 @@
 
 namespace dobcsim::runtime {
 
-enum class Topic : std::uint8_t { PlantOutput, Disturbance, Estimate, Control, RunCommand, Status };
-inline constexpr Topic kAllTopics[] = {Topic::PlantOutput, Topic::Disturbance, Topic::Estimate,
-                                       Topic::Control,     Topic::RunCommand,  Topic::Status};
+enum class Topic : std::uint8_t { PlantOutput, Disturbance, Estimate, Control, RunCommand, Status, Record };
+inline constexpr Topic kAllTopics[] = {Topic::PlantOutput, Topic::Disturbance, Topic::Estimate, Topic::Control,
+                                       Topic::RunCommand,  Topic::Status,      Topic::Record};
 /// The DDS topic name, e.g. "dobcsim/plant/output".
 std::string_view topic_name(Topic topic);
+
+enum class Role : std::uint8_t { Plant, Disturbance, Observer, Controller, Runner };
+std::string_view role_name(Role role);
 
 struct StepStamp {
   std::uint64_t step = 0;  ///< k
@@ -35,8 +38,6 @@ struct PlantOutput {
   Eigen::VectorXd y;          ///< y_k = C0 x_k + F02 f02(x_k, t_k) + D0 d_k
   Eigen::VectorXd u_applied;  ///< u_{k−1}, held over [t_{k−1}, t_k); empty at k = 0
   std::string u_source;       ///< the controller whose command that was ("" at k = 0)
-  Eigen::VectorXd d;          ///< d_k, the disturbance acting on the plant at t_k (the truth, for the record)
-  Eigen::VectorXd w;          ///< w_k, the exosystem state it came from
 };
 
 /// dobcsim/disturbance — published by the disturbance generator in batches of consecutive samples, up to
@@ -84,8 +85,6 @@ struct RunCommand {
   std::string reason;
 };
 
-enum class Role : std::uint8_t { Plant, Disturbance, Observer, Controller, Runner };
-std::string_view role_name(Role role);
 
 enum class ComponentState : std::uint8_t { Starting, Ready, Running, Paused, Done, Failed };
 std::string_view state_name(ComponentState state);
@@ -108,7 +107,21 @@ struct Status {
   std::string message;  ///< why it failed, or what it waits for
 };
 
-using Message = std::variant<PlantOutput, Disturbance, Estimate, ControlCommand, RunCommand, Status>;
+/// dobcsim/record — what a component did, for the recorder, `count` consecutive steps at a time (one message
+/// per batch keeps the recorder off the loop's critical path). Row j is step first_step + j:
+///   plant:      [x_k, y_k, u_{k−1}, d_k, w_k]   text: the controller u_{k−1} came from
+///   observer:   [d̂_k, ŵ_k, x̂_k]
+///   controller: [u_k]
+struct RecordBatch {
+  std::string component;
+  Role role = Role::Plant;
+  StepStamp stamp;         ///< of the first row
+  Eigen::MatrixXd values;  ///< count × width
+  std::vector<std::string> text;
+  std::uint64_t count() const { return static_cast<std::uint64_t>(values.rows()); }
+};
+
+using Message = std::variant<PlantOutput, Disturbance, Estimate, ControlCommand, RunCommand, Status, RecordBatch>;
 Topic topic_of(const Message& message);
 
 /// Throws std::invalid_argument naming the first non-finite field ("x[2] = nan"). Used on every sample that

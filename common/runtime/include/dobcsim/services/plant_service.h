@@ -4,7 +4,8 @@
 //   Inputs:  dobcsim/control      u_k from the owning controller
 //            dobcsim/disturbance  batches of exosystem segments (W, V, w_k), ahead of time
 //            dobcsim/run/command  RunUntil(S): publish samples k < S; the controllers it may obey
-//   Output:  dobcsim/plant/output (x_k, y_k, u_{k−1}, d_k, w_k) for k = 0..N
+//   Output:  dobcsim/plant/output (x_k, y_k, u_{k−1}) for k = 0..N
+//            dobcsim/record       [x_k, y_k, u_{k−1}, d_k, w_k] and the controller of u_{k−1}
 //
 // Step k: when segment k is there (and k < S), publish output k with y_k = C0 x_k + F02 f02 + D0 d_k; when the
 // owner's command for k is there, integrate [t_k, t_{k+1}] with u_k held (sim::PlantStepper) and go to k + 1.
@@ -36,6 +37,7 @@ class PlantService final : public runtime::Component {
   void on_resend() override;
   std::string waiting_for() const override;
   void advance();
+  void record_output(const Eigen::VectorXd& d, const Eigen::VectorXd& w);
 
   config::TimeSettings time_;
   sim::PlantStepper stepper_;
