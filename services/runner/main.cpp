@@ -49,6 +49,8 @@ struct Options {
   std::vector<std::string> scenarios;
   fs::path out;
   bool in_process = false;
+  bool external = false;
+  double start_timeout = 0.0;
   bool plots = true;
   bool quiet = false;
   fs::path bin_dir = self_dir();
@@ -76,6 +78,12 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, cons
   ropt.out_dir = dir;
   ropt.progress = !o.quiet;
   for (const auto& f : o.faults) ropt.faults.push_back(parse_fault(f));
+  if (o.external) {
+    auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
+    signals.on_signal([&ep](int sig) { ep->inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)}); });
+    services::ExternalLauncher launcher;
+    return services::Runner(s, *ep, launcher, ropt).run();
+  }
   if (o.in_process) {
     runtime::InMemoryBus bus;
     auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
@@ -103,6 +111,12 @@ int main(int argc, char** argv) {
                                     "with one, <out> itself when given");
   app.add_option("-d,--domain", o.dds.domain, "DDS domain id (0..232), unique per concurrent run")->check(CLI::Range(0, 232));
   app.add_flag("--in-process", o.in_process, "Run every component as a thread of this process over an in-memory bus");
+  app.add_flag("--external", o.external, "Start no component: wait for them to join the domain (containers, other "
+                                          "terminals), then run and record as usual")
+      ->excludes("--in-process");
+  app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every component to start and match "
+                                                     "(default: the scenario's run.start_timeout)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--bin-dir", o.bin_dir, "Folder of the dobcsim-* service executables (default: beside dobcsim-run)");
   app.add_option("--qos", o.dds.qos_file, "Fast DDS XML profile file (default: the installed config/dds/dobcsim_qos.xml)");
   app.add_option("--dds-profile", o.dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
@@ -129,7 +143,8 @@ int main(int argc, char** argv) {
   const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
   int exit_code = services::kRunOk;
   std::vector<fs::path> done;
-  for (const auto& s : scenarios) {
+  for (auto& s : scenarios) {
+    if (o.start_timeout > 0) s.run.start_timeout = o.start_timeout;
     const fs::path dir = (several || o.out.empty()) ? base / s.name : base;
     services::RunResult r;
     try {
@@ -140,7 +155,10 @@ int main(int argc, char** argv) {
       resolved.close();
       if (!o.quiet) {
         std::fprintf(stderr, "[%s] %s, domain %d, output %s\n", s.name.c_str(),
-                     o.in_process ? "in one process" : "separate processes over Fast DDS", o.dds.domain, dir.c_str());
+                     o.in_process ? "in one process"
+                     : o.external ? "waiting for externally started components over Fast DDS"
+                                  : "separate processes over Fast DDS",
+                     o.dds.domain, dir.c_str());
       }
       r = run_one(s, dir, o, signals);
     } catch (const std::exception& e) {

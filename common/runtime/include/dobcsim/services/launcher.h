@@ -90,6 +90,16 @@ class ThreadLauncher final : public Launcher {
   std::map<std::string, std::unique_ptr<Worker>> workers_;
 };
 
+/// Components started by someone else (docker compose, another terminal): start() only waits for them to show up,
+/// stop_all() leaves stopping to the runner's STOP/ABORT command, and their death is noticed by their heartbeat.
+class ExternalLauncher final : public Launcher {
+ public:
+  void start(const PlannedComponent&) override {}
+  void stop_all(std::chrono::milliseconds) override {}
+  void signal(const std::string&, int) override {}
+  std::string describe(const std::string&) const override { return "external"; }
+};
+
 /// "exited with code 3", "was killed by signal 9 (KILL)" for a waitpid() status.
 std::string describe_wait_status(int status);
 
