@@ -24,3 +24,8 @@ add_executable(dobcsim-reference reference/main.cpp)
 target_link_libraries(dobcsim-reference PRIVATE dobcsim::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 dobcsim_set_warnings(dobcsim-reference)
 install(TARGETS dobcsim-reference RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(dobcsim-design design/main.cpp)
+target_link_libraries(dobcsim-design PRIVATE dobcsim::core CLI11::CLI11)
+dobcsim_set_warnings(dobcsim-design)
+install(TARGETS dobcsim-design RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,6 +7,7 @@ add_library(dobcsim_core
   src/cvode_integrator.cpp
   src/plant_stepper.cpp
   src/disturbance_observer.cpp
+  src/full_order_observer.cpp
   src/control_law.cpp
   src/riccati.cpp
   src/config_node.cpp
@@ -14,12 +15,21 @@ add_library(dobcsim_core
   src/scenario.cpp
   src/metrics.cpp
   src/reference.cpp
+  src/sdp.cpp
+  src/lmi.cpp
+  src/dobc_design.cpp
 )
 add_library(dobcsim::core ALIAS dobcsim_core)
 target_include_directories(dobcsim_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(dobcsim_core PUBLIC cxx_std_20)
+# CSDP (Debian's libsdp-dev) has no CMake or pkg-config files.
+find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
+find_library(CSDP_LIBRARY sdp REQUIRED)
+find_package(LAPACK REQUIRED)
+target_include_directories(dobcsim_core PRIVATE ${CSDP_INCLUDE_DIR})
+target_link_libraries(dobcsim_core PRIVATE ${CSDP_LIBRARY} LAPACK::LAPACK)
 target_link_libraries(dobcsim_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json

@@ -153,6 +153,13 @@ int main(int argc, char** argv) {
       config::write_scenario(s, resolved);
       if (!resolved) throw std::runtime_error("cannot write " + (dir / "scenario.yaml").string());
       resolved.close();
+      bool designed = false;
+      for (const auto& c : s.controllers) designed = designed || c.designed.has_value();
+      for (const auto& ob : s.observers) designed = designed || ob.designed.has_value();
+      if (designed) {  // gains synthesised from LMIs at load: the numbers and their certificates
+        std::ofstream gains(dir / "gains.yaml", std::ios::trunc);
+        config::write_gains(s, gains);
+      }
       if (!o.quiet) {
         std::fprintf(stderr, "[%s] %s, domain %d, output %s\n", s.name.c_str(),
                      o.in_process ? "in one process"

@@ -185,3 +185,69 @@ TEST(Readers, NumbersAndPiForms) {
 
 }  // namespace
 }  // namespace dobcsim::config
+
+namespace dobcsim::config {
+namespace {
+
+TEST_F(ScenarioFiles, DesignEntriesAreSolvedAtLoadWithCertificates) {
+  const auto s = load_scenario(kA4d + "dobc_designed.yaml");
+  const auto& c = s.controller("dobc");
+  ASSERT_TRUE(c.designed.has_value());
+  EXPECT_TRUE(c.designed->certificate.holds);
+  EXPECT_EQ(c.designed->certificate.lmi, "(16)");
+  EXPECT_GT(c.designed->certificate.decay_rate, 2.0);
+  ASSERT_TRUE(s.observer("dob").designed.has_value());
+  EXPECT_GT(s.observer("dob").designed->certificate.decay_rate, 2.0);
+  // The resolved file holds the numbers and reloads to the same gains without designing again.
+  std::ostringstream resolved;
+  write_scenario(s, resolved);
+  const auto again = parse_scenario(ConfigNode::parse(resolved.str(), "resolved"), "resolved");
+  EXPECT_FALSE(again.controller("dobc").designed.has_value());
+  EXPECT_EQ(again.controller("dobc").K, c.K);
+  EXPECT_EQ(again.observer("dob").L, s.observer("dob").L);
+}
+
+TEST_F(ScenarioFiles, OutputFeedbackLoadsAndAnUnobservableOneIsRefused) {
+  const auto s = load_scenario(kA4d + "output_feedback.yaml");
+  EXPECT_EQ(s.observer("fo").kind, ObserverKind::FullOrder);
+  EXPECT_EQ(s.observer("fo").L.rows(), 6);
+  EXPECT_EQ(s.observer("fo").L.cols(), 3);
+  EXPECT_THROW(s.observer("dob"), std::out_of_range);  // removed with `dob: null`
+  fs::copy_file(kA4d + "output_feedback.yaml", dir_ / "output_feedback.yaml", fs::copy_options::overwrite_existing);
+  const auto msg = error_of("include: output_feedback.yaml\nplant: {C0: [[0, 0, 0, 0]]}\n");
+  EXPECT_NE(msg.find("Assumption 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("observers.fo"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, GivingBothAGainAndADesignIsAnError) {
+  const auto msg = error_of(R"(include: a4d.yaml
+name: t
+observers:
+  dob: {design: {alpha: 1}}
+controllers:
+  dobc: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]], observer: dob}
+)");
+  EXPECT_NE(msg.find("observers.dob"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not both"), std::string::npos) << msg;
+  const auto infeasible = error_of(R"(include: a4d.yaml
+name: t
+controllers:
+  dobc: {law: dobc, design: {alpha: 3}, observer: dob}
+)");
+  EXPECT_NE(infeasible.find("controllers.dobc.design"), std::string::npos) << infeasible;
+  EXPECT_NE(infeasible.find("LMI (16) is infeasible"), std::string::npos) << infeasible;
+}
+
+TEST_F(ScenarioFiles, AGainsFileWrittenByDesignIsIncludable) {
+  const auto s = load_scenario(kA4d + "dobc_designed.yaml");
+  std::ostringstream gains;
+  write_gains(s, gains);
+  write("gains.yaml", gains.str());
+  const auto path = write("use.yaml", "include: [a4d.yaml, gains.yaml]\nname: use\ncontrollers: {dobc: {law: dobc, observer: dob}}\n");
+  const auto used = load_scenario(path);
+  EXPECT_EQ(used.controller("dobc").K, s.controller("dobc").K);
+  EXPECT_EQ(used.observer("dob").L, s.observer("dob").L);
+}
+
+}  // namespace
+}  // namespace dobcsim::config

@@ -87,13 +87,18 @@ struct NodeBuilder {
     return n;
   }
 
-  // Overlays `top` onto `base`: maps merge key by key, everything else is replaced.
+  // Overlays `top` onto `base`: maps merge key by key, everything else is replaced; a key set to null in `top`
+  // removes the included one.
   static void merge(ConfigNode& base, const ConfigNode& top) {
     if (!(base.is_map() && top.is_map())) {
       base = top;
       return;
     }
     for (const auto& [key, value] : top.entries_) {
+      if (value.is_null()) {
+        std::erase_if(base.entries_, [&](const auto& kv) { return kv.first == key; });
+        continue;
+      }
       bool merged = false;
       for (auto& [bk, bv] : base.entries_) {
         if (bk == key) {

@@ -1,7 +1,9 @@
 #include "dobcsim/record/reference.h"
 
+#include "dobcsim/estimation/full_order_observer.h"
 #include "dobcsim/sim/cvode_integrator.h"
 
+#include <optional>
 #include <stdexcept>
 
 namespace dobcsim::record {
@@ -21,14 +23,28 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
   }
   if (dobc && used < 0) throw std::invalid_argument("reference: controller '" + c.name + "' has no observer");
 
-  // z = [x; w; v_1; ...; v_nobs]
-  const auto dim = n + q + nobs * q;
+  // z = [x; w; s_1; ...; s_nobs]: s_i = v_i (disturbance observer, q) or ẑ_i (full order, n + q)
+  std::vector<Eigen::Index> offset, size;
+  std::vector<std::optional<estimation::FullOrderObserver>> full;
+  Eigen::Index dim = n + q;
+  for (const auto& o : s.observers) {
+    const bool fo = o.kind == config::ObserverKind::FullOrder;
+    offset.push_back(dim);
+    size.push_back(fo ? n + q : q);
+    dim += size.back();
+    full.emplace_back(fo ? std::optional(estimation::FullOrderObserver(m, W, V, o.L, s.time.step)) : std::nullopt);
+  }
+  const auto oi = [](Eigen::Index i) { return static_cast<std::size_t>(i); };
+  // (x̂, d̂) of observer i at z; for the disturbance observer x̂ = x, ŵ = v − L x.
+  auto estimate = [&](const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Index i) -> std::pair<Eigen::VectorXd, Eigen::VectorXd> {
+    const auto si = z.segment(offset[oi(i)], size[oi(i)]);
+    if (full[oi(i)]) return {full[oi(i)]->x_hat(si), full[oi(i)]->d_hat(si)};
+    return {z.head(n), V * (si - s.observers[oi(i)].L * z.head(n))};
+  };
   auto control = [&](const Eigen::Ref<const Eigen::VectorXd>& z) -> Eigen::VectorXd {
-    const auto x = z.head(n);
-    if (!dobc) return c.K * x;
-    const auto& L = s.observers[static_cast<std::size_t>(used)].L;
-    const Eigen::VectorXd w_hat = z.segment(n + q + used * q, q) - L * x;  // ŵ = v − L x
-    return -V * w_hat + c.K * x;                                          // u = −d̂ + K x
+    if (!dobc) return c.K * z.head(n);
+    const auto [x_hat, d_hat] = estimate(z, used);
+    return -d_hat + c.K * x_hat;  // u = −d̂ + K x̂ (x̂ = x for the disturbance observer)
   };
   sim::CvodeIntegrator integrator(
       dim,
@@ -40,10 +56,15 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
         zdot.head(n) = m.A0 * x + m.F01 * f + m.B0 * (u + V * w);
         zdot.segment(n, q) = W * w;
         for (Eigen::Index i = 0; i < nobs; ++i) {
-          const auto& L = s.observers[static_cast<std::size_t>(i)].L;
-          const Eigen::MatrixXd M = W + L * m.B0 * V;
-          const auto v = z.segment(n + q + i * q, q);
-          zdot.segment(n + q + i * q, q) = M * (v - L * x) + L * (m.A0 * x + m.B0 * u + m.F01 * f);
+          const auto si = z.segment(offset[oi(i)], size[oi(i)]);
+          if (full[oi(i)]) {
+            const Eigen::VectorXd y = m.output(t, x, V * w);
+            zdot.segment(offset[oi(i)], size[oi(i)]) = full[oi(i)]->z_dot(t, si, u, y);  // (4)
+          } else {
+            const auto& L = s.observers[oi(i)].L;
+            const Eigen::MatrixXd M = W + L * m.B0 * V;
+            zdot.segment(offset[oi(i)], q) = M * (si - L * x) + L * (m.A0 * x + m.B0 * u + m.F01 * f);  // (13)
+          }
         }
       },
       sim::IntegratorOptions{sim::IntegrationMethod::Bdf, options.rtol, options.atol, 10000000});
@@ -52,8 +73,12 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
   z.head(n) = s.plant.x0;
   z.segment(n, q) = s.disturbance.w0;
   for (Eigen::Index i = 0; i < nobs; ++i) {
-    const auto& o = s.observers[static_cast<std::size_t>(i)];
-    z.segment(n + q + i * q, q) = o.w_hat0 + o.L * s.plant.x0;  // ŵ(0) = v(0) − L x(0)
+    const auto& o = s.observers[oi(i)];
+    if (full[oi(i)]) {
+      z.segment(offset[oi(i)], size[oi(i)]) = full[oi(i)]->initial_z(o.x_hat0, o.w_hat0);
+    } else {
+      z.segment(offset[oi(i)], q) = o.w_hat0 + o.L * s.plant.x0;  // ŵ(0) = v(0) − L x(0)
+    }
   }
   integrator.reset(0.0, z);
 
@@ -67,10 +92,7 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
     r.x.emplace_back(x);
     r.u.push_back(control(z));
     r.d.emplace_back(V * z.segment(n, q));
-    for (Eigen::Index i = 0; i < nobs; ++i) {
-      const auto& o = s.observers[static_cast<std::size_t>(i)];
-      r.d_hat[o.name].emplace_back(V * (z.segment(n + q + i * q, q) - o.L * x));
-    }
+    for (Eigen::Index i = 0; i < nobs; ++i) r.d_hat[s.observers[oi(i)].name].push_back(estimate(z, i).second);
   }
   return r;
 }

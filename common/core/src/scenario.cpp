@@ -170,36 +170,93 @@ DisturbanceSettings parse_disturbance(const ConfigNode& node, Eigen::Index input
   return d;
 }
 
+design::DesignOptions parse_design(const ConfigNode& node) {
+  MapReader r(node, {"alpha", "margin", "lambda_min", "lambda_max", "lambda_grid"});
+  design::DesignOptions o;
+  if (const auto* v = r.optional("alpha")) o.alpha = as_double_in(*v, 0.0, 1e4);
+  if (const auto* v = r.optional("margin")) o.margin = as_double_in(*v, 0.0, 1.0, true);
+  if (const auto* v = r.optional("lambda_min")) o.lambda_min = as_double_in(*v, 0.0, 1e6, true);
+  if (const auto* v = r.optional("lambda_max")) o.lambda_max = as_double_in(*v, o.lambda_min, 1e6);
+  if (const auto* v = r.optional("lambda_grid")) o.lambda_grid = static_cast<int>(as_int(*v, 1, 1000));
+  r.finish();
+  return o;
+}
+
 ObserverSettings parse_observer(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
-  MapReader r(node, {"kind", "L", "w_hat0", "discretization"});
+  MapReader r(node, {"kind", "L", "design", "w_hat0", "x_hat0", "discretization"});
   ObserverSettings o;
   o.name = name;
-  if (const auto* k = r.optional("kind")) as_choice(*k, {"disturbance"});
-  const auto n = s.plant.model.states();
-  const auto q = s.disturbance.W.rows();
-  const auto& l_node = r.required("L");
-  o.L = as_matrix(l_node);
-  require_shape(l_node, o.L, q, n, "rows of W × states");
+  const auto& plant = s.plant.model;
+  const auto& W = s.disturbance.W;
+  const auto& Vd = s.disturbance.V;
+  if (const auto* k = r.optional("kind")) {
+    o.kind = as_choice(*k, {"disturbance", "full_order"}) == "disturbance" ? ObserverKind::Disturbance : ObserverKind::FullOrder;
+  }
+  const bool full = o.kind == ObserverKind::FullOrder;
+  const auto n = plant.states(), q = W.rows(), p = plant.outputs();
+  if (full) {
+    // Assumption 2: (A, C) of the composite system (3) and (W, B0 V) observable.
+    const auto aug = design::augment(plant, W, Vd);
+    double margin = 0;
+    if (!design::observable(aug.A, aug.C, &margin)) {
+      (r.optional("kind") ? *r.optional("kind") : node)
+          .fail("Assumption 2 fails: (A, C) of the composite system (3) is not observable with plant.C0 and plant.D0 (PBH "
+                "margin " + format_double(margin) + "): the outputs cannot reveal x and w; measure more states");
+    }
+    if (!design::observable(W, plant.B0 * Vd, &margin)) node.fail("Assumption 2 fails: (W, B0 V) is not observable");
+  }
+  const auto* l_node = r.optional("L");
+  const auto* d_node = r.optional("design");
+  if ((l_node == nullptr) == (d_node == nullptr)) node.fail("give either L (numbers) or design: {alpha: ...} (an LMI design), not both or neither");
+  if (d_node != nullptr) {
+    DesignedGain d;
+    d.options = parse_design(*d_node);
+    try {
+      auto g = full ? design::design_full_order_observer(plant, W, Vd, d.options)
+                    : design::design_disturbance_observer(plant, W, Vd, d.options);
+      o.L = g.gain;
+      d.certificate = g.certificate;
+    } catch (const design::DesignError& e) {
+      d_node->fail(e.what());
+    }
+    o.designed = d;
+  } else {
+    o.L = as_matrix(*l_node);
+    if (full) {
+      require_shape(*l_node, o.L, n + q, p, "(states + rows of W) × outputs");
+    } else {
+      require_shape(*l_node, o.L, q, n, "rows of W × states");
+    }
+  }
+  const auto& gain_node = l_node ? *l_node : *d_node;
   o.w_hat0 = Eigen::VectorXd::Zero(q);
   if (const auto* w = r.optional("w_hat0")) o.w_hat0 = as_vector(*w, q);
+  o.x_hat0 = Eigen::VectorXd::Zero(full ? n : 0);
+  if (const auto* x = r.optional("x_hat0")) {
+    if (!full) x->fail("only a full_order observer estimates x; x_hat0 does not apply");
+    o.x_hat0 = as_vector(*x, n);
+  }
   if (const auto* d = r.optional("discretization")) {
+    if (full) d->fail("a full_order observer is always discretised exactly (zero-order hold)");
     o.discretization = as_choice(*d, {"zoh", "euler"}) == "zoh" ? estimation::Discretization::ZeroOrderHold
                                                                 : estimation::Discretization::ForwardEuler;
   }
   r.finish();
-  // (14): ė_w = (W + L B0 V) e_w must decay, or d̂ never converges.
-  const Eigen::MatrixXd M = s.disturbance.W + o.L * s.plant.model.B0 * s.disturbance.V;
+  // The linear error dynamics must decay, or the estimate never converges: (14) for the disturbance observer,
+  // A − L C for the full-order one.
+  const Eigen::MatrixXd M = full ? Eigen::MatrixXd(design::augment(plant, W, Vd).A - o.L * design::augment(plant, W, Vd).C)
+                                 : Eigen::MatrixXd(W + o.L * plant.B0 * Vd);
   if (!hurwitz(M)) {
-    l_node.fail("W + L B0 V is not Hurwitz (eigenvalues " + format_eigenvalues(eigenvalues(M)) +
-                "): the estimation error would not decay");
+    gain_node.fail(std::string(full ? "A − L C" : "W + L B0 V") + " is not Hurwitz (eigenvalues " +
+                   format_eigenvalues(eigenvalues(M)) + "): the estimation error would not decay");
   }
   return o;
 }
 
 ControllerSettings parse_controller(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
-  MapReader r(node, {"law", "K", "observer", "strength", "epsilon", "Q", "D", "E"});
+  MapReader r(node, {"law", "K", "design", "observer", "strength", "epsilon", "Q", "D", "E"});
   ControllerSettings c;
   c.name = name;
   const auto& plant = s.plant.model;
@@ -209,7 +266,7 @@ ControllerSettings parse_controller(const std::string& name, const ConfigNode& n
   c.law = law == "dobc" ? ControllerLaw::Dobc : law == "robust" ? ControllerLaw::Robust : ControllerLaw::StateFeedback;
   if (const auto* st = r.optional("strength")) c.strength = static_cast<int>(as_int(*st, 0, std::numeric_limits<int>::max()));
   if (c.law == ControllerLaw::Robust) {
-    for (const char* k : {"K", "observer"}) {
+    for (const char* k : {"K", "design", "observer"}) {
       if (const auto* bad = r.optional(k)) bad->fail(std::string("a robust controller computes its gain; '") + k + "' does not apply");
     }
     control::RobustDesign design;
@@ -237,9 +294,25 @@ ControllerSettings parse_controller(const std::string& name, const ConfigNode& n
     for (const char* k : {"epsilon", "Q", "D", "E"}) {
       if (const auto* bad = r.optional(k)) bad->fail(std::string("'") + k + "' applies only to law: robust");
     }
-    const auto& k_node = r.required("K");
-    c.K = as_matrix(k_node);
-    require_shape(k_node, c.K, m, n, "columns of B0 × states");
+    const auto* given = r.optional("K");
+    const auto* d_node = r.optional("design");
+    if ((given == nullptr) == (d_node == nullptr)) node.fail("give either K (numbers) or design: {alpha: ...} (LMI (16)), not both or neither");
+    const auto& k_node = given ? *given : *d_node;
+    if (d_node != nullptr) {
+      DesignedGain d;
+      d.options = parse_design(*d_node);
+      try {
+        auto g = design::design_state_feedback(plant, d.options);
+        c.K = g.gain;
+        d.certificate = g.certificate;
+      } catch (const design::DesignError& e) {
+        d_node->fail(e.what());
+      }
+      c.designed = d;
+    } else {
+      c.K = as_matrix(k_node);
+      require_shape(k_node, c.K, m, n, "columns of B0 × states");
+    }
     if (!hurwitz(plant.A0 + plant.B0 * c.K)) {
       k_node.fail("A0 + B0 K is not Hurwitz (eigenvalues " + format_eigenvalues(eigenvalues(plant.A0 + plant.B0 * c.K)) +
                   "): this gain does not stabilise the nominal plant");
@@ -315,6 +388,24 @@ void kvm(YAML::Emitter& e, const char* key, const Eigen::MatrixXd& m) {
 
 }  // namespace
 
+static void emit_certificate(YAML::Emitter& e, const DesignedGain& d) {
+  const auto& c = d.certificate;
+  e << YAML::Key << "design" << YAML::Value << YAML::BeginMap;
+  kv(e, "lmi", c.lmi);
+  kv(e, "origin", std::string(d.verified_only ? "given, verified" : "designed"));
+  kvd(e, "alpha", d.options.alpha);
+  kv(e, "holds", c.holds);
+  kvd(e, "margin", c.margin);
+  if (!std::isnan(c.lambda)) kvd(e, "lambda", c.lambda);
+  if (!std::isnan(c.bound)) kvd(e, "gain_bound", c.bound);
+  kv(e, "solver", design::to_string(c.status) + " (CSDP code " + std::to_string(c.solver_code) + ")");
+  kv(e, "eigenvalues", format_eigenvalues(c.eigenvalues));
+  kvd(e, "decay_rate", c.decay_rate);
+  if (c.P.size() > 0) kvm(e, "P", c.P);
+  kv(e, "message", c.message);
+  e << YAML::EndMap;
+}
+
 std::string to_string(ControllerLaw law) {
   switch (law) {
     case ControllerLaw::Dobc: return "dobc";
@@ -340,7 +431,7 @@ const ControllerSettings& Scenario::controller(const std::string& n) const {
 
 Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
   MapReader top(root, {"name", "description", "time", "plant", "disturbance", "observers", "controllers", "metrics", "run",
-                       "derived"});
+                       "derived", "certificate"});
   Scenario s;
   s.source = source;
   const auto& name_node = top.required("name");
@@ -430,13 +521,19 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   if (!s.observers.empty()) {
     e << YAML::Key << "observers" << YAML::Value << YAML::BeginMap;
     for (const auto& o : s.observers) {
+      const bool full = o.kind == ObserverKind::FullOrder;
       e << YAML::Key << o.name << YAML::Value << YAML::BeginMap;
-      kv(e, "kind", std::string("disturbance"));
+      kv(e, "kind", std::string(full ? "full_order" : "disturbance"));
       kvm(e, "L", o.L);
       e << YAML::Key << "w_hat0" << YAML::Value;
       emit_vector(e, o.w_hat0);
-      kv(e, "discretization",
-         std::string(o.discretization == estimation::Discretization::ZeroOrderHold ? "zoh" : "euler"));
+      if (full) {
+        e << YAML::Key << "x_hat0" << YAML::Value;
+        emit_vector(e, o.x_hat0);
+      } else {
+        kv(e, "discretization",
+           std::string(o.discretization == estimation::Discretization::ZeroOrderHold ? "zoh" : "euler"));
+      }
       e << YAML::EndMap;
     }
     e << YAML::EndMap;
@@ -483,11 +580,18 @@ void write_scenario(const Scenario& s, std::ostream& out) {
       kvd(e, "relative_residual", c.robust_result->relative_residual);
       kvd(e, "min_eigenvalue_P", c.robust_result->min_eigenvalue_P);
     }
+    if (c.designed) emit_certificate(e, *c.designed);
     e << YAML::EndMap;
   }
   for (const auto& o : s.observers) {
     e << YAML::Key << ("observer_" + o.name) << YAML::Value << YAML::BeginMap;
-    kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L * m.B0 * s.disturbance.V)));
+    if (o.kind == ObserverKind::Disturbance) {
+      kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L * m.B0 * s.disturbance.V)));
+    } else {
+      const auto aug = design::augment(m, s.disturbance.W, s.disturbance.V);
+      kv(e, "eig_A_minus_LC", format_eigenvalues(eigenvalues(aug.A - o.L * aug.C)));
+    }
+    if (o.designed) emit_certificate(e, *o.designed);
     e << YAML::EndMap;
   }
   e << YAML::EndMap;
@@ -495,6 +599,47 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   if (!e.good()) throw std::runtime_error("writing the resolved scenario failed: " + e.GetLastError());
   out << "# Resolved scenario written by dobcsim: includes merged, defaults filled in, gains computed.\n"
       << "# Loading this file reproduces the run exactly. The 'derived' section is informational.\n"
+      << e.c_str() << "\n";
+}
+
+}  // namespace dobcsim::config
+
+namespace dobcsim::config {
+
+void write_gains(const Scenario& s, std::ostream& out) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "controllers" << YAML::Value << YAML::BeginMap;
+  for (const auto& c : s.controllers) {
+    if (c.law == ControllerLaw::Robust) continue;
+    e << YAML::Key << c.name << YAML::Value << YAML::BeginMap;
+    kvm(e, "K", c.K);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "observers" << YAML::Value << YAML::BeginMap;
+  for (const auto& o : s.observers) {
+    e << YAML::Key << o.name << YAML::Value << YAML::BeginMap;
+    kvm(e, "L", o.L);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "certificate" << YAML::Value << YAML::BeginMap;
+  for (const auto& c : s.controllers) {
+    if (!c.designed) continue;
+    e << YAML::Key << ("controller_" + c.name) << YAML::Value << YAML::BeginMap;
+    emit_certificate(e, *c.designed);
+    e << YAML::EndMap;
+  }
+  for (const auto& o : s.observers) {
+    if (!o.designed) continue;
+    e << YAML::Key << ("observer_" + o.name) << YAML::Value << YAML::BeginMap;
+    emit_certificate(e, *o.designed);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap << YAML::EndMap;
+  out << "# Gains written by dobcsim from scenario '" << s.name << "'. Include this file from a scenario to use them;\n"
+      << "# the certificate section is informational (ignored when read).\n"
       << e.c_str() << "\n";
 }
 

@@ -4,7 +4,8 @@
 //
 // Includes: a map may carry `include: other.yaml` (or a list of files), resolved relative to the including
 // file. Included documents are merged first, in order; the including file's keys override them (maps are
-// merged key by key, recursively; sequences and scalars are replaced). Include cycles are an error.
+// merged key by key, recursively; sequences and scalars are replaced; `key: null` removes an included key).
+// Include cycles are an error.
 #include <memory>
 #include <stdexcept>
 #include <string>

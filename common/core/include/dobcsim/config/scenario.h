@@ -15,6 +15,7 @@
 //   derived:     written by the runner (the robust gain and its certificate); ignored when read
 #include "dobcsim/config/config_node.h"
 #include "dobcsim/control/riccati.h"
+#include "dobcsim/design/dobc_design.h"
 #include "dobcsim/estimation/disturbance_observer.h"
 #include "dobcsim/model/plant_model.h"
 #include "dobcsim/sim/cvode_integrator.h"
@@ -51,14 +52,24 @@ struct DisturbanceSettings {
   int batch = 50;        ///< samples per dobcsim/disturbance message
 };
 
-enum class ObserverKind { Disturbance };
+/// disturbance: the Section 4 observer (13), full state measured; full_order: the Section 3 observer (4) on y.
+enum class ObserverKind { Disturbance, FullOrder };
+
+/// A gain designed at load time from an LMI (or a given gain checked against it), with the certificate.
+struct DesignedGain {
+  design::DesignOptions options;
+  design::Certificate certificate;
+  bool verified_only = false;  ///< the gain was given, and only checked (dobcsim-design)
+};
 
 struct ObserverSettings {
   std::string name;
   ObserverKind kind = ObserverKind::Disturbance;
-  Eigen::MatrixXd L;       ///< q×n
+  Eigen::MatrixXd L;       ///< q×n (disturbance) or (n+q)×p (full order)
   Eigen::VectorXd w_hat0;  ///< ŵ(0), default 0
+  Eigen::VectorXd x_hat0;  ///< x̂(0), full order only, default 0
   estimation::Discretization discretization = estimation::Discretization::ZeroOrderHold;
+  std::optional<DesignedGain> designed;  ///< set when L came from `design:` (LMI (17) or (12))
 };
 
 enum class ControllerLaw { Dobc, Robust, StateFeedback };
@@ -71,6 +82,7 @@ struct ControllerSettings {
   int strength = 100;        ///< ownership strength: the live controller with the highest strength drives the plant
   std::optional<control::RobustDesign> robust;      ///< law == Robust
   std::optional<control::RobustGainResult> robust_result;
+  std::optional<DesignedGain> designed;  ///< set when K came from `design:` (LMI (16))
   bool needs_estimate() const { return law == ControllerLaw::Dobc; }
 };
 
@@ -106,6 +118,9 @@ Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const ConfigNode& root, const std::string& source);
 /// The resolved scenario as YAML: loading it gives back the same Scenario, bit for bit.
 void write_scenario(const Scenario& scenario, std::ostream& out);
+/// A gains file a scenario can include: K of every dobc/state-feedback controller and L of every observer, with a
+/// `certificate` section (LMI, margin, λ, eigenvalues, solver status) for those designed or verified.
+void write_gains(const Scenario& scenario, std::ostream& out);
 
 std::string to_string(ControllerLaw law);
 

@@ -1,19 +1,24 @@
 #pragma once
-// Observer service: the Section 4 disturbance observer (13), sampled exactly (estimation::DisturbanceObserver).
+// Observer service, one of two kinds (scenario `observers.<name>.kind`):
+//   disturbance — the Section 4 disturbance observer (13), full state measured (estimation::DisturbanceObserver)
+//   full_order  — the Section 3 observer (4) of x and w from y only (estimation::FullOrderObserver)
+// both sampled exactly.
 //
-//   Input:   dobcsim/plant/output  x_k and u_{k−1} (the input the plant actually held, so a held or switched
-//                                  command is accounted for)
-//   Output:  dobcsim/estimate      d̂_k = V ŵ_k, ŵ_k = v_k − L x_k, with x_k (as x_hat) for the controller,
-//                                  for every sample it receives
+//   Input:   dobcsim/plant/output  x_k (disturbance) or y_k (full order), and u_{k−1}, the input the plant held,
+//                                  so a held or switched command is accounted for
+//   Output:  dobcsim/estimate      d̂_k, ŵ_k and the state that goes with them: the measured x_k, or x̂_k
+//            dobcsim/record        [d̂_k, ŵ_k, x̂_k]
 //
-// The first sample it receives (k₀, usually 0) sets v_{k₀} = ŵ(0) + L x_{k₀}; an observer started mid-run
-// therefore begins with ŵ = ŵ(0) and converges at the rate of (14). Samples are processed strictly in order.
+// The first sample it receives (k₀, usually 0) starts it from ŵ(0) (and x̂(0)); an observer started mid-run
+// converges at the rate of its error dynamics. Samples are processed strictly in order.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/estimation/disturbance_observer.h"
+#include "dobcsim/estimation/full_order_observer.h"
 #include "dobcsim/runtime/component.h"
 
 #include <map>
 #include <optional>
+#include <variant>
 
 namespace dobcsim::services {
 
@@ -29,10 +34,10 @@ class ObserverService final : public runtime::Component {
   void process(const runtime::PlantOutput& out);
 
   config::TimeSettings time_;
-  estimation::DisturbanceObserver observer_;
-  Eigen::VectorXd w_hat0_;
+  config::ObserverSettings settings_;
+  std::variant<estimation::DisturbanceObserver, estimation::FullOrderObserver> observer_;
   std::optional<std::uint64_t> next_;  // next sample to process
-  Eigen::VectorXd v_;
+  Eigen::VectorXd state_;              // v (disturbance observer) or ẑ (full order)
   runtime::PlantOutput previous_;
   runtime::Estimate last_;
   std::map<std::uint64_t, runtime::PlantOutput> pending_;
