@@ -31,7 +31,7 @@ add_executable(dobcsim-inject-nan dds/inject_nan.cpp)
 target_link_libraries(dobcsim-inject-nan PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
-  SOURCES system/distributed_test.cpp system/scenarios_test.cpp
+  SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp
   LIBS dobcsim::runtime nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller

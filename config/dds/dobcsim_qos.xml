@@ -29,7 +29,7 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseDuration><sec>5</sec></leaseDuration>
             <!-- A late joiner matches in < 0.6 s instead of waiting up to 3 s for the periodic announcement. -->
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
             <initialAnnouncements><count>10</count><period><sec>0</sec><nanosec>50000000</nanosec></period></initialAnnouncements>
@@ -53,7 +53,7 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseDuration><sec>5</sec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
             <initialAnnouncements><count>10</count><period><sec>0</sec><nanosec>50000000</nanosec></period></initialAnnouncements>
           </discovery_config>
@@ -62,15 +62,17 @@
     </participant>
 
     <!-- Lockstep data: reliable, volatile, KEEP_ALL. No sample is ever dropped for a slow reader: a writer whose
-         5000-sample history is full of unacknowledged samples blocks (up to 10 s, then the write fails and the
-         component reports it). The recorder may lag the loop, but it cannot lose a step. Writers send a heartbeat
-         every 20 ms (Fast DDS's default is 3 s), so acknowledged samples leave their history quickly. -->
+         history is full of unacknowledged samples blocks (up to 10 s, then the write fails and the component
+         reports it). The history holds 50000 samples because a reader whose process was killed stays matched,
+         acknowledging nothing, until its participant's lease (5 s) expires: at 3000 steps/s that is 15000
+         samples. Writers send a heartbeat every 20 ms (Fast DDS's default is 3 s), so acknowledged samples leave
+         their history quickly. -->
     <data_writer profile_name="dobcsim/plant/output">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -84,8 +86,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -99,8 +101,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -114,8 +116,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -129,8 +131,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -144,8 +146,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -164,8 +166,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -179,8 +181,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -198,8 +200,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -217,8 +219,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>5000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>50000</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>

@@ -50,6 +50,7 @@ struct Options {
   fs::path out;
   bool in_process = false;
   bool external = false;
+  bool realtime = false;
   double start_timeout = 0.0;
   bool plots = true;
   bool quiet = false;
@@ -114,6 +115,8 @@ int main(int argc, char** argv) {
   app.add_flag("--external", o.external, "Start no component: wait for them to join the domain (containers, other "
                                           "terminals), then run and record as usual")
       ->excludes("--in-process");
+  app.add_flag("--realtime", o.realtime, "Pace the plant by the wall clock at 1/h instead of the lockstep: a late "
+                                          "command is a deadline miss and the last input is held");
   app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every component to start and match "
                                                      "(default: the scenario's run.start_timeout)")
       ->check(CLI::PositiveNumber);
@@ -145,6 +148,7 @@ int main(int argc, char** argv) {
   std::vector<fs::path> done;
   for (auto& s : scenarios) {
     if (o.start_timeout > 0) s.run.start_timeout = o.start_timeout;
+    if (o.realtime) s.run.mode = config::RunMode::Realtime;
     const fs::path dir = (several || o.out.empty()) ? base / s.name : base;
     services::RunResult r;
     try {

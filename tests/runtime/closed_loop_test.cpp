@@ -41,8 +41,15 @@ TEST(ClosedLoop, InProcessDobcEqualsAStraightLineLoopBitForBit) {
   const auto out = testing::fresh_dir("loop");
   const auto result = testing::run_in_process(s, out);
   ASSERT_EQ(result.exit_code, 0) << result.verdict;
-  const auto rows = read_csv(out / "recording.csv");
+  std::vector<std::string> header;
+  const auto rows = read_csv(out / "recording.csv", &header);
   ASSERT_EQ(rows.size(), s.time.steps);
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const auto cx1 = col("x1"), cx4 = col("x4"), cu = col("u1"), cucmd = col("ucmd1"), cdhat = col("dob.dhat1");
 
   const auto& m = s.plant.model;
   const auto& o = s.observer("dob");
@@ -57,11 +64,11 @@ TEST(ClosedLoop, InProcessDobcEqualsAStraightLineLoopBitForBit) {
     const Eigen::VectorXd w = exo.state_after(t, s.disturbance.w0);
     const Eigen::VectorXd d_hat = obs.d_hat(obs.w_hat(v, x));
     const Eigen::VectorXd u = law.evaluate(x, d_hat);
-    // columns: step, t, x1..4, y1..4, u1, controller, d1, w1, w2, dhat1, what1, what2
-    ASSERT_EQ(rows[k][2], x[0]) << "x1 at step " << k;
-    ASSERT_EQ(rows[k][5], x[3]) << "x4 at step " << k;
-    ASSERT_EQ(rows[k][10], u[0]) << "u at step " << k;
-    ASSERT_EQ(rows[k][15], d_hat[0]) << "d̂ at step " << k;
+    ASSERT_EQ(rows[k][cx1], x[0]) << "x1 at step " << k;
+    ASSERT_EQ(rows[k][cx4], x[3]) << "x4 at step " << k;
+    ASSERT_EQ(rows[k][cu], u[0]) << "u at step " << k;
+    ASSERT_EQ(rows[k][cucmd], u[0]) << "one controller: nothing blended";
+    ASSERT_EQ(rows[k][cdhat], d_hat[0]) << "d̂ at step " << k;
     const Eigen::VectorXd v_next = obs.next_v(t, v, x, u);
     x = stepper.step(t, s.time.time_of(k + 1), x, u, {s.disturbance.W, s.disturbance.V, w});
     v = v_next;
@@ -139,6 +146,35 @@ TEST(ClosedLoop, RobustLoopOscillatesAndDobcSettles) {
   for (int i = 0; i < 4; ++i) {
     EXPECT_GT(double(robust["states"][i]["rms"]), 10.0 * double(dobc["states"][i]["rms"])) << "x" << i + 1;
   }
+}
+
+}  // namespace
+}  // namespace dobcsim
+
+namespace dobcsim {
+namespace {
+
+// A timeline event that changes the disturbance takes effect exactly at its step (the generator knows it in
+// advance); the plant and the recording see the new exosystem from there on.
+TEST(ClosedLoop, ADisturbanceChangeInTheTimelineTakesEffectAtItsStep) {
+  auto s = config::parse_scenario(config::ConfigNode::parse("include: " + a4d("dobc.yaml") + R"(
+time: {duration: 2}
+metrics: {window_start: 1, estimate_window: 0.5}
+timeline:
+  - {at: 1.0, disturbance: {W: [[0, 5], [-5, 0]], V: [[10, 0]]}}
+)", "change.yaml"), "change.yaml");
+  ASSERT_EQ(s.timeline.size(), 1u);
+  EXPECT_EQ(s.timeline[0].step, 1000u);
+  const auto out = testing::fresh_dir("change");
+  ASSERT_EQ(testing::run_in_process(s, out).exit_code, 0);
+  std::vector<std::string> header;
+  const auto rows = read_csv(out / "recording.csv", &header);
+  const auto cd = static_cast<std::size_t>(std::find(header.begin(), header.end(), "d1") - header.begin());
+  const auto cw = static_cast<std::size_t>(std::find(header.begin(), header.end(), "w1") - header.begin());
+  // w continues through the change; d = V w jumps from 25 w1 to 10 w1 at step 1000.
+  EXPECT_DOUBLE_EQ(rows[999][cd], 25.0 * rows[999][cw]);
+  EXPECT_DOUBLE_EQ(rows[1000][cd], 10.0 * rows[1000][cw]);
+  EXPECT_NEAR(rows[1000][cw], std::cos(5.0 * 1.0), 1e-12);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@ struct Case {
   int domain;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class NewScenarios : public ::testing::TestWithParam<Case> {};
 
 nlohmann::json metrics(const fs::path& dir) { return nlohmann::json::parse(testing::read_file(dir / "metrics.json")); }

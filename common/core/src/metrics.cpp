@@ -35,7 +35,7 @@ nlohmann::ordered_json to_json(const SignalFigures& f) {
 }
 }  // namespace
 
-Metrics compute_metrics(const Recording& r, double duration, double window_start, double estimate_window) {
+Metrics compute_metrics(const Recording& r, double duration, double window_start, double estimate_window, double switch_window) {
   const auto n = r.t.size();
   if (n == 0) throw std::invalid_argument("metrics: the recording is empty");
   if (r.x.size() != n || r.u.size() != n || r.d.size() != n) throw std::invalid_argument("metrics: ragged recording");
@@ -53,6 +53,35 @@ Metrics compute_metrics(const Recording& r, double duration, double window_start
       if (r.t[k] >= m.estimate_window_start - 1e-12) worst = std::max(worst, (r.d[k] - d_hat[k]).cwiseAbs().maxCoeff());
     }
     m.max_estimate_error[name] = worst;
+  }
+  if (r.source.size() == n) {
+    for (std::size_t k = 1; k < n; ++k) {
+      if (r.source[k] == r.source[k - 1] || r.source[k - 1].empty()) continue;
+      SwitchFigures f;
+      f.step = k;
+      f.t = r.t[k];
+      f.from = r.source[k - 1];
+      f.to = r.source[k];
+      const Eigen::VectorXd& cmd = r.u_cmd.size() == n ? r.u_cmd[k] : r.u[k];
+      f.raw_jump = (cmd - r.u[k - 1]).norm();
+      f.applied_jump = (r.u[k] - r.u[k - 1]).norm();
+      const auto dim = r.x[k].size();
+      f.peak_x_before.assign(static_cast<std::size_t>(dim), 0.0);
+      f.peak_x_after.assign(static_cast<std::size_t>(dim), 0.0);
+      for (std::size_t j = 0; j < n; ++j) {
+        const bool before = r.t[j] < f.t && r.t[j] >= f.t - switch_window;
+        const bool after = r.t[j] >= f.t && r.t[j] <= f.t + switch_window;
+        if (!before && !after) continue;
+        auto& px = before ? f.peak_x_before : f.peak_x_after;
+        for (Eigen::Index i = 0; i < dim; ++i) px[static_cast<std::size_t>(i)] = std::max(px[static_cast<std::size_t>(i)], std::abs(r.x[j][i]));
+        (before ? f.peak_u_before : f.peak_u_after) = std::max(before ? f.peak_u_before : f.peak_u_after, r.u[j].cwiseAbs().maxCoeff());
+        if (j > 0) {
+          auto& du = before ? f.max_du_before : f.max_du_after;
+          du = std::max(du, (r.u[j] - r.u[j - 1]).norm());
+        }
+      }
+      m.switches.push_back(std::move(f));
+    }
   }
   return m;
 }
@@ -77,6 +106,13 @@ std::string metrics_json(const Metrics& m, const std::string& scenario_name) {
   auto& est = j["estimates"] = nlohmann::ordered_json::object();
   for (const auto& [name, e] : m.max_estimate_error) {
     est[name] = {{"max_abs_error", e}, {"window", {m.estimate_window_start, m.window_end}}};
+  }
+  auto& sw = j["switches"] = nlohmann::ordered_json::array();
+  for (const auto& f : m.switches) {
+    sw.push_back({{"step", f.step}, {"t", f.t}, {"from", f.from}, {"to", f.to}, {"raw_jump_u", f.raw_jump},
+                  {"applied_jump_u", f.applied_jump}, {"max_step_du_before", f.max_du_before}, {"max_step_du_after", f.max_du_after}, {"peak_abs_x_before", f.peak_x_before},
+                  {"peak_abs_x_after", f.peak_x_after}, {"peak_abs_u_before", f.peak_u_before},
+                  {"peak_abs_u_after", f.peak_u_after}});
   }
   return j.dump(2) + "\n";
 }

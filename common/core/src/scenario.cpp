@@ -254,9 +254,57 @@ ObserverSettings parse_observer(const std::string& name, const ConfigNode& node,
   return o;
 }
 
+std::vector<TimelineEvent> parse_timeline(const ConfigNode& node, const Scenario& s) {
+  if (!node.is_sequence()) node.fail("expected a list of events, found " + node.brief());
+  std::vector<TimelineEvent> out;
+  const Eigen::Index q = s.disturbance.W.rows();
+  for (const auto& item : node.items()) {
+    MapReader r(item, {"at", "start", "stop", "kill", "disturbance"});
+    TimelineEvent e;
+    const auto& at = r.required("at");
+    e.at = as_double_in(at, 0.0, s.time.duration);
+    e.step = static_cast<std::uint64_t>(std::llround(e.at / s.time.step));
+    if (e.step == 0 || e.step >= s.time.steps) at.fail("value " + at.brief() + " must fall inside the run, after t = 0 and before T");
+    int kinds = 0;
+    for (const auto& [key, kind] : {std::pair{"start", TimelineEvent::Kind::Start}, std::pair{"stop", TimelineEvent::Kind::Stop},
+                                    std::pair{"kill", TimelineEvent::Kind::Kill}}) {
+      if (const auto* t = r.optional(key)) {
+        ++kinds;
+        e.kind = kind;
+        e.target = as_string(*t);
+        bool known = false;
+        for (const auto& c : s.controllers) {
+          if (c.name != e.target) continue;
+          known = true;
+          if (kind == TimelineEvent::Kind::Start && c.launch != Launch::Timeline) {
+            t->fail("controller '" + e.target + "' does not have launch: timeline, so the runner starts it at the start");
+          }
+        }
+        if (!known) t->fail("no controller named '" + e.target + "' (the timeline starts, stops and kills controllers)");
+      }
+    }
+    if (const auto* d = r.optional("disturbance")) {
+      ++kinds;
+      e.kind = TimelineEvent::Kind::Disturbance;
+      MapReader dr(*d, {"W", "V", "w0"});
+      e.W = as_matrix(dr.required("W"));
+      require_shape(dr.required("W"), e.W, q, q, "the exosystem keeps its size through a run (the recording's columns)");
+      e.V = as_matrix(dr.required("V"));
+      require_shape(dr.required("V"), e.V, s.plant.model.inputs(), e.W.rows(), "(columns of B0) × (rows of W)");
+      if (const auto* w = dr.optional("w0")) e.w0 = as_vector(*w, q);
+      dr.finish();
+    }
+    if (kinds != 1) item.fail("an event has `at` and exactly one of start, stop, kill, disturbance");
+    r.finish();
+    out.push_back(std::move(e));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.step < b.step; });
+  return out;
+}
+
 ControllerSettings parse_controller(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
-  MapReader r(node, {"law", "K", "design", "observer", "strength", "epsilon", "Q", "D", "E"});
+  MapReader r(node, {"law", "K", "design", "observer", "strength", "launch", "epsilon", "Q", "D", "E"});
   ControllerSettings c;
   c.name = name;
   const auto& plant = s.plant.model;
@@ -265,6 +313,10 @@ ControllerSettings parse_controller(const std::string& name, const ConfigNode& n
   const std::string law = as_choice(r.required("law"), {"dobc", "robust", "state_feedback"});
   c.law = law == "dobc" ? ControllerLaw::Dobc : law == "robust" ? ControllerLaw::Robust : ControllerLaw::StateFeedback;
   if (const auto* st = r.optional("strength")) c.strength = static_cast<int>(as_int(*st, 0, std::numeric_limits<int>::max()));
+  if (const auto* l = r.optional("launch")) {
+    const auto v = as_choice(*l, {"start", "timeline", "manual"});
+    c.launch = v == "start" ? Launch::Start : v == "timeline" ? Launch::Timeline : Launch::Manual;
+  }
   if (c.law == ControllerLaw::Robust) {
     for (const char* k : {"K", "design", "observer"}) {
       if (const auto* bad = r.optional(k)) bad->fail(std::string("a robust controller computes its gain; '") + k + "' does not apply");
@@ -430,8 +482,8 @@ const ControllerSettings& Scenario::controller(const std::string& n) const {
 }
 
 Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
-  MapReader top(root, {"name", "description", "time", "plant", "disturbance", "observers", "controllers", "metrics", "run",
-                       "derived", "certificate"});
+  MapReader top(root, {"name", "description", "time", "plant", "disturbance", "observers", "controllers", "timeline",
+                       "metrics", "run", "derived", "certificate"});
   Scenario s;
   s.source = source;
   const auto& name_node = top.required("name");
@@ -460,12 +512,18 @@ Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
     r.finish();
   }
   if (const auto* run = top.optional("run")) {
-    MapReader r(*run, {"start_timeout", "stall_timeout", "resend_period"});
+    MapReader r(*run, {"mode", "bumpless_time", "start_timeout", "stall_timeout", "resend_period"});
+    if (const auto* v = r.optional("mode")) s.run.mode = as_choice(*v, {"lockstep", "realtime"}) == "lockstep" ? RunMode::Lockstep : RunMode::Realtime;
+    if (const auto* v = r.optional("bumpless_time")) s.run.bumpless_time = as_double_in(*v, 0.0, s.time.duration);
     if (const auto* v = r.optional("start_timeout")) s.run.start_timeout = as_double_in(*v, 0.0, 3600.0, true);
     if (const auto* v = r.optional("stall_timeout")) s.run.stall_timeout = as_double_in(*v, 0.0, 3600.0, true);
     if (const auto* v = r.optional("resend_period")) s.run.resend_period = as_double_in(*v, 1e-4, 10.0);
     r.finish();
   }
+  if (const auto* tl = top.optional("timeline")) s.timeline = parse_timeline(*tl, s);
+  bool any_at_start = false;
+  for (const auto& c : s.controllers) any_at_start = any_at_start || c.launch == Launch::Start;
+  if (!any_at_start) ctl.fail("at least one controller must have launch: start (the plant needs one from step 0)");
   top.finish();
   return s;
 }
@@ -544,6 +602,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
     e << YAML::Key << c.name << YAML::Value << YAML::BeginMap;
     kv(e, "law", to_string(c.law));
     kv(e, "strength", c.strength);
+    if (c.launch != Launch::Start) kv(e, "launch", std::string(c.launch == Launch::Timeline ? "timeline" : "manual"));
     if (c.robust) {
       kvd(e, "epsilon", c.robust->epsilon);
       kvm(e, "Q", c.robust->Q);
@@ -561,7 +620,33 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   kvd(e, "window_start", s.metrics.window_start);
   kvd(e, "estimate_window", s.metrics.estimate_window);
   e << YAML::EndMap;
+  if (!s.timeline.empty()) {
+    e << YAML::Key << "timeline" << YAML::Value << YAML::BeginSeq;
+    for (const auto& ev : s.timeline) {
+      e << YAML::BeginMap;
+      kvd(e, "at", ev.at);
+      switch (ev.kind) {
+        case TimelineEvent::Kind::Start: kv(e, "start", ev.target); break;
+        case TimelineEvent::Kind::Stop: kv(e, "stop", ev.target); break;
+        case TimelineEvent::Kind::Kill: kv(e, "kill", ev.target); break;
+        case TimelineEvent::Kind::Disturbance:
+          e << YAML::Key << "disturbance" << YAML::Value << YAML::BeginMap;
+          kvm(e, "W", ev.W);
+          kvm(e, "V", ev.V);
+          if (ev.w0) {
+            e << YAML::Key << "w0" << YAML::Value;
+            emit_vector(e, *ev.w0);
+          }
+          e << YAML::EndMap;
+          break;
+      }
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
   e << YAML::Key << "run" << YAML::Value << YAML::BeginMap;
+  kv(e, "mode", std::string(s.run.mode == RunMode::Lockstep ? "lockstep" : "realtime"));
+  kvd(e, "bumpless_time", s.run.bumpless_time);
   kvd(e, "start_timeout", s.run.start_timeout);
   kvd(e, "stall_timeout", s.run.stall_timeout);
   kvd(e, "resend_period", s.run.resend_period);

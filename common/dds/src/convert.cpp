@@ -124,6 +124,9 @@ Status to_core(const msg::ComponentStatus& m) {
   s.pid = m.pid();
   for (const auto& e : m.matches()) s.matches.push_back({static_cast<Topic>(e.topic()), e.writer(), e.matched()});
   s.message = m.message();
+  const auto& st = m.stats();
+  s.stats = {st.samples(), st.latency_p50_ms(), st.latency_p99_ms(), st.latency_max_ms(), st.deadline_misses(),
+             st.owner_switches(), st.last_takeover_ms()};
   return s;
 }
 void to_dds(const Status& m, msg::ComponentStatus& out) {
@@ -142,6 +145,14 @@ void to_dds(const Status& m, msg::ComponentStatus& out) {
     out.matches().push_back(em);
   }
   out.message(m.message);
+  auto& st = out.stats();
+  st.samples(m.stats.samples);
+  st.latency_p50_ms(m.stats.latency_p50_ms);
+  st.latency_p99_ms(m.stats.latency_p99_ms);
+  st.latency_max_ms(m.stats.latency_max_ms);
+  st.deadline_misses(m.stats.deadline_misses);
+  st.owner_switches(m.stats.owner_switches);
+  st.last_takeover_ms(m.stats.last_takeover_ms);
 }
 
 RecordBatch to_core(const msg::RecordBatch& m) {

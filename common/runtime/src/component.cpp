@@ -61,6 +61,7 @@ void Component::publish_status() {
   s.matches = endpoint_.matches();
   s.message = state_message_;
   if (s.message.empty() && state_ != ComponentState::Done) s.message = waiting_for();
+  s.stats = loop_stats();
   endpoint_.publish(s);
 }
 
@@ -115,6 +116,7 @@ int Component::run() {
       auto deadline = has_output_ ? std::min(next_status, resend_at) : next_status;
       if (asserts) deadline = std::min(deadline, next_liveliness);
       if (!record_.text.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
+      deadline = std::min(deadline, wakeup_time());
       if (auto event = endpoint_.inbox().pop_until(deadline)) {
         dispatch(*event);
         const auto* d = std::get_if<Delivery>(&*event);
@@ -124,6 +126,7 @@ int Component::run() {
         }
       }
       const auto now = Clock::now();
+      if (now >= wakeup_time()) on_wakeup();
       if (has_output_ && now >= last_input + resend_after) {
         on_resend();
         last_input = now;

@@ -186,7 +186,7 @@ void ThreadLauncher::stop_all(std::chrono::milliseconds) {
 }
 
 void ThreadLauncher::signal(const std::string& name, int sig) {
-  if (sig != SIGKILL) return;
+  if (sig != SIGKILL && sig != SIGTERM) return;
   std::lock_guard lock(mutex_);
   const auto it = workers_.find(name);
   if (it != workers_.end()) it->second->stop();

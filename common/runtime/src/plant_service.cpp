@@ -1,5 +1,8 @@
 #include "dobcsim/services/plant_service.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace dobcsim::services {
@@ -9,7 +12,10 @@ PlantService::PlantService(const config::Scenario& scenario, Endpoint& endpoint,
     : Component("plant", Role::Plant, endpoint, options),
       time_(scenario.time),
       stepper_(scenario.plant.model, scenario.plant.integrator),
-      x_(scenario.plant.x0) {}
+      realtime_(scenario.run.mode == config::RunMode::Realtime),
+      blend_steps_(static_cast<std::uint64_t>(std::llround(scenario.run.bumpless_time / scenario.time.step))),
+      x_(scenario.plant.x0),
+      step_(scenario.time.step) {}
 
 std::optional<std::string> PlantService::owner() const {
   const RunCommand::Member* best = nullptr;
@@ -25,6 +31,11 @@ void PlantService::handle(const Delivery& delivery) {
   const auto m = stepper_.model().inputs();
   if (const auto* c = std::get_if<ControlCommand>(&delivery.message)) {
     writer_owner_[delivery.writer] = c->controller;
+    if (realtime_ && missed_ && c->stamp.step + 1 == k_ && c->controller == applied_owner_) {
+      // The command of a step that went out with the input held: measure how late it was, then drop it.
+      latencies_ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - missed_published_at_).count());
+      missed_ = false;
+    }
     if (c->stamp.step < k_ || c->stamp.step >= time_.steps) return;  // stale, or beyond the last interval
     if (c->u.size() != m) {
       throw std::invalid_argument("control command from '" + c->controller + "' at step " + std::to_string(c->stamp.step) +
@@ -39,12 +50,25 @@ void PlantService::handle(const Delivery& delivery) {
     }
     batches_.emplace(d->stamp.step, *d);
   }
+  if (realtime_) {
+    // A command that arrives in time is applied now; output k+1 still waits for its slot T_{k+1}.
+    if (published_ && k_ < time_.steps) {
+      if (const auto* cmd = owner_command()) integrate(cmd, cmd->controller);
+    }
+    return;
+  }
   advance();
 }
 
 void PlantService::on_run_until(std::uint64_t until_step, const RunCommand& command) {
   until_ = until_step;
   members_ = command.controllers;
+  if (realtime_) {
+    // (Re)anchor the wall clock so that the next sample goes out now: pacing resumes after a hold.
+    t0_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(step_ * static_cast<double>(published_ ? k_ + 1 : k_));
+    started_ = true;
+    return;
+  }
   advance();
 }
 
@@ -56,8 +80,14 @@ void PlantService::on_writer_liveliness(const WriterLiveliness& change) {
     lost_.erase(it->second);
   } else {
     lost_.insert(it->second);
+    std::fprintf(stderr, "plant: controller '%s' lost liveliness at step %llu\n", it->second.c_str(),
+                 static_cast<unsigned long long>(k_));
   }
-  advance();
+  if (!realtime_) advance();
+}
+
+void PlantService::on_resend() {
+  if (k_ > 0 || published_) publish(last_output_);
 }
 
 const Disturbance* PlantService::batch_for(std::uint64_t k) const {
@@ -67,13 +97,13 @@ const Disturbance* PlantService::batch_for(std::uint64_t k) const {
   return it->second.covers(k) ? &it->second : nullptr;
 }
 
-void PlantService::record_output(const Eigen::VectorXd& d, const Eigen::VectorXd& w) {
-  const auto& o = last_output_;
-  const auto m = stepper_.model().inputs();
-  Eigen::VectorXd row(o.x.size() + o.y.size() + m + d.size() + w.size());
-  // [x_k, y_k, u_{k−1}, d_k, w_k]; u_{k−1} does not exist at k = 0 and is written as 0 (never used)
-  row << o.x, o.y, (o.u_applied.size() == m ? o.u_applied : Eigen::VectorXd::Zero(m)), d, w;
-  record(o.stamp, row, o.u_source);
+const ControlCommand* PlantService::owner_command() const {
+  const auto who = owner();
+  if (!who) return nullptr;
+  const auto cmds = commands_.find(k_);
+  if (cmds == commands_.end()) return nullptr;
+  const auto cmd = cmds->second.find(*who);
+  return cmd == cmds->second.end() ? nullptr : &cmd->second;
 }
 
 std::string PlantService::waiting_for() const {
@@ -84,62 +114,133 @@ std::string PlantService::waiting_for() const {
   }
   const auto who = owner();
   if (!who) return "a live controller (none of the runner's list is alive)";
-  std::string out = "the command of '" + *who + "' for step " + k;
-  if (!batch_for(k_)) out += " and disturbance segment " + k;
-  return out;
+  return "the command of '" + *who + "' for step " + k;
 }
 
-void PlantService::on_resend() {
-  if (k_ > 0 || published_) publish(last_output_);
+LoopStats PlantService::loop_stats() const {
+  LoopStats s = stats_;
+  if (!latencies_ms_.empty()) {
+    auto v = latencies_ms_;
+    auto at = [&](double q) {
+      const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+      return v[i];
+    };
+    s.samples = v.size();
+    s.latency_p50_ms = at(0.50);
+    s.latency_p99_ms = at(0.99);
+    s.latency_max_ms = *std::max_element(v.begin(), v.end());
+  }
+  return s;
+}
+
+bool PlantService::publish_output() {
+  const Disturbance* seg = batch_for(k_);
+  if (seg == nullptr) return false;
+  const auto j = static_cast<Eigen::Index>(k_ - seg->stamp.step);
+  last_output_.stamp = {k_, time_.time_of(k_)};
+  last_output_.x = x_;
+  last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, seg->d.col(j));
+  last_output_.u_applied = u_prev_;
+  last_output_.u_source = u_prev_source_;
+  publish(last_output_);
+  published_at_ = Clock::now();
+  // [x_k, y_k, u_{k−1} applied, u_{k−1} commanded, d_k, w_k]; u_{k−1} does not exist at k = 0 and is written as 0
+  const auto m = stepper_.model().inputs();
+  const auto& o = last_output_;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd row(o.x.size() + o.y.size() + 2 * m + seg->d.rows() + seg->w.rows());
+  row << o.x, o.y, (k_ > 0 ? u_prev_ : zero), (k_ > 0 ? u_cmd_prev_ : zero), seg->d.col(j), seg->w.col(j);
+  record(o.stamp, row, o.u_source);
+  published_ = true;
+  set_step(k_);
+  if (k_ == time_.steps) {
+    set_state(ComponentState::Done, "all " + std::to_string(time_.steps) + " steps integrated");
+  } else {
+    set_state(ComponentState::Running);
+  }
+  return true;
+}
+
+void PlantService::integrate(const ControlCommand* cmd, const std::string& who) {
+  const auto now = Clock::now();
+  Eigen::VectorXd u;
+  if (cmd == nullptr) {  // real time, deadline missed: hold the previous input
+    ++stats_.deadline_misses;
+    missed_ = true;
+    missed_published_at_ = published_at_;
+    u = u_prev_.size() ? u_prev_ : Eigen::VectorXd::Zero(stepper_.model().inputs());
+    u_prev_source_ = applied_owner_ + " (held)";
+  } else {
+    latencies_ms_.push_back(std::chrono::duration<double, std::milli>(now - published_at_).count());
+    if (!applied_owner_.empty() && who != applied_owner_) {
+      // Bumpless transfer: start from the input that was applied and blend towards the new owner's.
+      blend_offset_ = (u_prev_.size() ? u_prev_ : cmd->u) - cmd->u;
+      blend_left_ = blend_steps_;
+      ++stats_.owner_switches;
+      stats_.last_takeover_ms = std::chrono::duration<double, std::milli>(now - last_command_at_).count();
+      std::fprintf(stderr, "plant: owner switch at step %llu (t = %g s): %s -> %s, |u_new - u_applied| = %g, takeover %.1f ms\n",
+                   static_cast<unsigned long long>(k_), time_.time_of(k_), applied_owner_.c_str(), who.c_str(),
+                   blend_offset_.norm(), stats_.last_takeover_ms);
+    }
+    applied_owner_ = who;
+    last_command_at_ = now;
+    u = cmd->u;
+    if (blend_left_ > 0) {
+      u += blend_offset_ * (static_cast<double>(blend_left_) / static_cast<double>(blend_steps_));  // linear ramp to 0
+      --blend_left_;
+    }
+    u_cmd_prev_ = cmd->u;
+    u_prev_source_ = who;
+  }
+  if (cmd == nullptr) u_cmd_prev_ = u;
+  const Disturbance& seg = *batch_for(k_);  // there since output k_ was published
+  x_ = stepper_.step(time_.time_of(k_), time_.time_of(k_ + 1), x_, u,
+                     {seg.W, seg.V, seg.w.col(static_cast<Eigen::Index>(k_ - seg.stamp.step))});
+  if (!x_.allFinite()) throw std::runtime_error("the plant state is not finite after step " + std::to_string(k_));
+  u_prev_ = u;
+  commands_.erase(commands_.begin(), commands_.upper_bound(k_));
+  ++k_;
+  published_ = false;
+  while (!batches_.empty() && batches_.begin()->second.stamp.step + batches_.begin()->second.count() <= k_) {
+    batches_.erase(batches_.begin());
+  }
 }
 
 void PlantService::advance() {
-  const auto N = time_.steps;
-  while (k_ <= N) {
+  while (k_ <= time_.steps) {
     if (!published_) {
       if (k_ >= until_) {
         set_state(ComponentState::Paused, "held before step " + std::to_string(k_));
         return;
       }
-      const Disturbance* seg = batch_for(k_);
-      if (seg == nullptr) return;
-      const auto j = static_cast<Eigen::Index>(k_ - seg->stamp.step);
-      last_output_.stamp = {k_, time_.time_of(k_)};
-      last_output_.x = x_;
-      last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, seg->d.col(j));
-      last_output_.u_applied = u_prev_;
-      last_output_.u_source = u_prev_source_;
-      publish(last_output_);
-      record_output(seg->d.col(j), seg->w.col(j));
-      published_ = true;
-      set_step(k_);
-      if (k_ == N) {
-        set_state(ComponentState::Done, "all " + std::to_string(N) + " steps integrated");
-        return;
-      }
-      set_state(ComponentState::Running);
+      if (!publish_output() || k_ == time_.steps) return;
     }
-    const auto who = owner();
-    if (!who) {
-      set_state(ComponentState::Running, "no live controller to take commands from");
+    const auto* cmd = owner_command();
+    if (cmd == nullptr) return;
+    integrate(cmd, cmd->controller);
+  }
+}
+
+PlantService::Clock::time_point PlantService::wakeup_time() const {
+  if (!realtime_ || !started_ || k_ > time_.steps) return Clock::time_point::max();
+  if (!published_) return k_ < until_ ? deadline(k_) : Clock::time_point::max();  // sample k goes out at T_k
+  return k_ < time_.steps ? deadline(k_ + 1) : Clock::time_point::max();       // u_k is due by T_{k+1}
+}
+
+void PlantService::on_wakeup() {
+  if (published_ && k_ < time_.steps) {
+    integrate(nullptr, {});  // the owner's command did not come in time
+  }
+  if (!published_ && k_ <= time_.steps) {
+    if (k_ >= until_) {
+      set_state(ComponentState::Paused, "held before step " + std::to_string(k_));
       return;
     }
-    const auto cmds = commands_.find(k_);
-    if (cmds == commands_.end()) return;
-    const auto cmd = cmds->second.find(*who);
-    if (cmd == cmds->second.end()) return;
-    const Disturbance& seg = *batch_for(k_);  // there since output k_ was published
-    x_ = stepper_.step(time_.time_of(k_), time_.time_of(k_ + 1), x_, cmd->second.u,
-                       {seg.W, seg.V, seg.w.col(static_cast<Eigen::Index>(k_ - seg.stamp.step))});
-    if (!x_.allFinite()) throw std::runtime_error("the plant state is not finite after step " + std::to_string(k_));
-    u_prev_ = cmd->second.u;
-    u_prev_source_ = *who;
-    commands_.erase(commands_.begin(), commands_.upper_bound(k_));
-    ++k_;
-    while (!batches_.empty() && batches_.begin()->second.stamp.step + batches_.begin()->second.count() <= k_) {
-      batches_.erase(batches_.begin());
+    if (!publish_output()) {
+      // The generator is behind (it should be far ahead): publish as soon as the segment comes, re-anchoring.
+      t0_ += std::chrono::milliseconds(1);
     }
-    published_ = false;
   }
 }
 

@@ -36,6 +36,7 @@ std::string csv_header(const config::Scenario& s) {
   names(h, "x", m.states());
   names(h, "y", m.outputs());
   names(h, "u", m.inputs());
+  names(h, "ucmd", m.inputs());
   h += ",controller";
   names(h, "d", s.disturbance.V.rows());
   names(h, "w", s.disturbance.W.rows());
@@ -78,21 +79,22 @@ void Recorder::on_message(const Message& message) {
 }
 
 void Recorder::take_plant(const RecordBatch& b) {
-  // [x_k, y_k, u_{k−1}, d_k, w_k]
-  if (b.values.cols() != n_ + p_ + m_ + m_ + q_) throw std::runtime_error("the plant's record has the wrong width");
+  // [x_k, y_k, u_{k−1} applied, u_{k−1} commanded, d_k, w_k]
+  if (b.values.cols() != n_ + p_ + 3 * m_ + q_) throw std::runtime_error("the plant's record has the wrong width");
   for (Eigen::Index j = 0; j < b.values.rows(); ++j) {
     const auto k = b.stamp.step + static_cast<std::uint64_t>(j);
     const Eigen::VectorXd r = b.values.row(j).transpose();
     if (k < steps_ && k >= next_row_) {
-      set_once(rows_[k].plant, PlantRow{r.segment(0, n_), r.segment(n_, p_), r.segment(n_ + p_ + m_, m_), r.tail(q_)},
+      set_once(rows_[k].plant, PlantRow{r.segment(0, n_), r.segment(n_, p_), r.segment(n_ + p_ + 2 * m_, m_), r.tail(q_)},
                "the plant state", k, &same_plant<PlantRow, PlantRow>);
     }
     if (k >= 1 && k - 1 >= next_row_ && k - 1 < steps_) {
       auto& prev = rows_[k - 1];
-      const Eigen::VectorXd u = r.segment(n_ + p_, m_);
+      const Eigen::VectorXd u = r.segment(n_ + p_, m_), u_cmd = r.segment(n_ + p_ + m_, m_);
       const std::string& source = b.text.at(static_cast<std::size_t>(j));
-      if (prev.u && (*prev.u != u || prev.u_source != source)) conflict("the applied input", k - 1);
+      if (prev.u && (*prev.u != u || prev.u_source != source || prev.u_cmd != u_cmd)) conflict("the applied input", k - 1);
       prev.u = u;
+      prev.u_cmd = u_cmd;
       prev.u_source = source;
     }
   }
@@ -131,6 +133,7 @@ void Recorder::write_ready_rows() {
     append(line, r.plant->x);
     append(line, r.plant->y);
     append(line, *r.u);
+    append(line, r.u_cmd);
     line += ',';
     line += r.u_source;
     append(line, r.plant->d);
@@ -138,6 +141,8 @@ void Recorder::write_ready_rows() {
     recording_.t.push_back(t);
     recording_.x.push_back(r.plant->x);
     recording_.u.push_back(*r.u);
+    recording_.u_cmd.push_back(r.u_cmd);
+    recording_.source.push_back(r.u_source);
     recording_.d.push_back(r.plant->d);
     for (const auto& o : observers_) {
       const auto& e = r.estimates.at(o);

@@ -6,11 +6,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace dobcsim::services {
@@ -32,22 +34,28 @@ struct Runner::Impl {
   Endpoint& endpoint;
   Launcher& launcher;
   const RunnerOptions& options;
-  std::vector<PlannedComponent> plan;
-  std::vector<EndpointSpec> specs;
+  std::map<std::string, PlannedComponent> running;  // launched (or joined) and expected alive
+  std::vector<RunCommand::Member> members;          // whom the plant may obey
   std::map<std::string, Seen> seen;
   std::map<std::string, std::string> exited;  // name → how
+  std::set<std::string> expected_exit;        // stopped or killed by the timeline
+  std::set<std::string> joining;              // started (or appeared) and not yet a member
+  std::size_t next_event = 0;
   std::ofstream csv;
   Recorder recorder;
-  enum class Phase { Starting, Running, Finishing, Done } phase = Phase::Starting;
+  enum class Phase { Starting, Running, Holding, Joining, Finishing, Done } phase = Phase::Starting;
+  std::uint64_t hold_step = 0;  // the plant may publish samples < hold_step
   std::uint64_t command_seq = 0;
   RunCommand last_command;
   Clock::time_point started = Clock::now();
+  Clock::time_point phase_since = Clock::now();
   Clock::time_point last_progress = Clock::now();
   Clock::time_point last_print = Clock::now();
   Clock::time_point last_command_sent = Clock::now();
   std::uint64_t rows_at_last_progress = 0;
   std::string verdict;
   bool failed = false;
+  std::vector<std::string> notes;  // things worth saying that are not failures (a controller failed over)
   struct PendingFault {
     InjectedFault fault;
     bool done = false;
@@ -57,17 +65,19 @@ struct Runner::Impl {
   int last_decile = -1;
 
   Impl(const config::Scenario& scenario, Endpoint& ep, Launcher& l, const RunnerOptions& o)
-      : s(scenario), endpoint(ep), launcher(l), options(o), plan(plan_components(scenario)),
+      : s(scenario), endpoint(ep), launcher(l), options(o),
         csv(o.out_dir / "recording.csv", std::ios::binary | std::ios::trunc), recorder(scenario, &csv) {
     if (!csv) throw std::runtime_error("cannot write " + (o.out_dir / "recording.csv").string());
     for (const auto& f : o.faults) pending_faults.push_back({f, false});
-    for (const auto& c : plan) specs.push_back(c.endpoint());
-    specs.push_back(endpoint.spec());
+    for (const auto& c : initial_components(s)) running[c.name] = c;
+    for (const auto& c : s.controllers) {
+      if (c.launch == config::Launch::Start) members.push_back({c.name, c.strength});
+    }
   }
 
   std::string who(const std::string& name) const {
     std::string role = "component";
-    for (const auto& c : plan) {
+    for (const auto& c : plan_components(s)) {
       if (c.name == name) role = std::string(role_name(c.role));
     }
     const std::string pid = launcher.describe(name);
@@ -91,17 +101,72 @@ struct Runner::Impl {
     last_command.kind = kind;
     last_command.until_step = until;
     last_command.reason = reason;
-    last_command.controllers.clear();
-    for (const auto& c : s.controllers) last_command.controllers.push_back({c.name, c.strength});
+    last_command.controllers = members;
     endpoint.publish(last_command);
     last_command_sent = Clock::now();
+  }
+
+  void set_phase(Phase p) {
+    phase = p;
+    phase_since = Clock::now();
+  }
+
+  bool is_controller(const std::string& name) const {
+    for (const auto& c : s.controllers) {
+      if (c.name == name) return true;
+    }
+    return false;
+  }
+  std::size_t live_members() const {
+    std::size_t n = 0;
+    for (const auto& m : members) n += exited.count(m.name) == 0 ? 1 : 0;
+    return n;
+  }
+
+  void on_child_exit(const LocalEvent& l) {
+    exited[l.name] = l.text;
+    running.erase(l.name);
+    if (phase == Phase::Finishing && l.code == 0) return;
+    if (expected_exit.count(l.name) != 0) return;  // the timeline stopped or killed it
+    const auto it = seen.find(l.name);
+    const std::string why = it != seen.end() && it->second.status.state == ComponentState::Failed ? ": " + it->second.status.message
+                                                                                                 : std::string();
+    if (is_controller(l.name) && live_members() > 0 && why.empty()) {
+      notes.push_back(who(l.name) + " " + l.text + " during the run; the plant failed over to the next live controller");
+      std::fprintf(stderr, "\n[%s] %s\n", s.name.c_str(), notes.back().c_str());
+      return;
+    }
+    fault(who(l.name) + " " + l.text + why + (is_controller(l.name) ? " and no other controller is alive" : ""));
+  }
+
+  void on_status(const Status& st) {
+    const bool first = seen.count(st.name) == 0;
+    seen[st.name] = {st, Clock::now()};
+    if (st.state == ComponentState::Failed) fault(who(st.name) + " failed: " + st.message);
+    // A controller started by hand (launch: manual) joins at the next step boundary.
+    if (first && st.role == Role::Controller && running.count(st.name) == 0 && exited.count(st.name) == 0) {
+      bool manual = false;
+      for (const auto& c : s.controllers) manual = manual || (c.name == st.name && c.launch == config::Launch::Manual);
+      if (!manual) {
+        if (st.name != "" && !is_controller(st.name)) fault("an unknown controller '" + st.name + "' joined the domain");
+        return;
+      }
+      running[st.name] = find_component(s, Role::Controller, st.name);
+      joining.insert(st.name);
+      std::fprintf(stderr, "\n[%s] controller '%s' appeared (pid %d): it joins at the next step boundary\n", s.name.c_str(),
+                   st.name.c_str(), st.pid);
+      if (phase == Phase::Running) {
+        hold_step = 0;  // hold at the next boundary, wherever the plant is
+        send(RunCommandKind::RunUntil, hold_step, "join of " + st.name);
+        set_phase(Phase::Holding);
+      }
+    }
   }
 
   void on_event(const Event& ev) {
     if (const auto* d = std::get_if<Delivery>(&ev)) {
       if (const auto* st = std::get_if<Status>(&d->message)) {
-        seen[st->name] = {*st, Clock::now()};
-        if (st->state == ComponentState::Failed) fault(who(st->name) + " failed: " + st->message);
+        on_status(*st);
         return;
       }
       try {
@@ -115,32 +180,33 @@ struct Runner::Impl {
       if (l->kind == LocalEvent::Kind::StopRequested) {
         fault("interrupted (" + l->text + ")");
       } else {
-        exited[l->name] = l->text;
-        if (phase != Phase::Finishing || l->code != 0) {
-          const auto it = seen.find(l->name);
-          const std::string why = it != seen.end() && it->second.status.state == ComponentState::Failed
-                                      ? ": " + it->second.status.message
-                                      : std::string();
-          fault(who(l->name) + " " + l->text + why);
-        }
+        on_child_exit(*l);
       }
     }
   }
 
+  std::vector<EndpointSpec> specs() const {
+    std::vector<EndpointSpec> v;
+    for (const auto& [name, c] : running) v.push_back(c.endpoint());
+    v.push_back(endpoint.spec());
+    return v;
+  }
+
+  /// Components that are not ready, or whose endpoints have not matched all the peers they must.
   std::vector<std::string> not_ready() const {
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < plan.size(); ++i) {
-      const auto it = seen.find(plan[i].name);
+    const auto all = specs();
+    for (const auto& [name, c] : running) {
+      const auto it = seen.find(name);
       if (it == seen.end()) {
-        out.push_back(who(plan[i].name) + ": no status received");
+        out.push_back(who(name) + ": no status received");
         continue;
       }
-      const auto missing = missing_matches(expected_matches(specs[i], specs), it->second.status.matches);
-      for (const auto& m : missing) out.push_back(who(plan[i].name) + ": " + m);
+      for (const auto& m : missing_matches(expected_matches(c.endpoint(), all), it->second.status.matches)) {
+        out.push_back(who(name) + ": " + m);
+      }
     }
-    for (const auto& m : missing_matches(expected_matches(endpoint.spec(), specs), endpoint.matches())) {
-      out.push_back("runner: " + m);
-    }
+    for (const auto& m : missing_matches(expected_matches(endpoint.spec(), all), endpoint.matches())) out.push_back("runner: " + m);
     return out;
   }
 
@@ -149,6 +215,8 @@ struct Runner::Impl {
     for (const auto& x : v) out += (out.empty() ? "" : "; ") + x;
     return out;
   }
+
+  std::uint64_t next_hold() const { return next_event < s.timeline.size() ? s.timeline[next_event].step : s.time.steps + 1; }
 
   void print_progress(bool final) {
     if (!options.progress) return;
@@ -161,10 +229,43 @@ struct Runner::Impl {
     if (!tty && !final && decile == last_decile) return;
     last_decile = decile;
     const double eta = rate > 0 ? static_cast<double>(N - rows) / rate : 0.0;
-    std::fprintf(stderr, "%s[%s] step %llu/%llu (%5.1f%%) t = %.3f s · %.0f steps/s · %s %.1f s%s", tty ? "\r" : "",
+    std::string extra;
+    if (s.run.mode == config::RunMode::Realtime) {
+      if (const auto it = seen.find("plant"); it != seen.end()) {
+        const auto& st = it->second.status.stats;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, " · latency p50 %.3f p99 %.3f max %.3f ms · %llu misses", st.latency_p50_ms,
+                      st.latency_p99_ms, st.latency_max_ms, static_cast<unsigned long long>(st.deadline_misses));
+        extra = buf;
+      }
+    }
+    std::fprintf(stderr, "%s[%s] step %llu/%llu (%5.1f%%) t = %.3f s · %.0f steps/s · %s %.1f s%s%s", tty ? "\r" : "",
                  s.name.c_str(), static_cast<unsigned long long>(rows), static_cast<unsigned long long>(N), pct,
-                 s.time.time_of(rows), rate, final ? "took" : "ETA", final ? el : eta, tty && !final ? "" : "\n");
+                 s.time.time_of(rows), rate, final ? "took" : "ETA", final ? el : eta, extra.c_str(), tty && !final ? "" : "\n");
     std::fflush(stderr);
+  }
+
+  // The plant holds before sample hold_step: act on the timeline events at that step (or on joins).
+  void act_at_hold() {
+    while (next_event < s.timeline.size() && s.timeline[next_event].step == hold_step) {
+      const auto& e = s.timeline[next_event++];
+      using K = config::TimelineEvent::Kind;
+      if (e.kind == K::Disturbance) continue;  // the generator has it already
+      std::fprintf(stderr, "\n[%s] t = %g s (step %llu): %s %s\n", s.name.c_str(), e.at, static_cast<unsigned long long>(e.step),
+                   e.kind == K::Start ? "start" : e.kind == K::Stop ? "stop" : "kill", e.target.c_str());
+      if (e.kind == K::Start) {
+        const auto c = find_component(s, Role::Controller, e.target);
+        running[c.name] = c;
+        joining.insert(c.name);
+        launcher.start(c);
+      } else {
+        expected_exit.insert(e.target);
+        launcher.signal(e.target, e.kind == K::Kill ? SIGKILL : SIGTERM);
+        std::erase_if(members, [&](const auto& m) { return m.name == e.target; });
+        running.erase(e.target);
+      }
+    }
+    set_phase(Phase::Joining);
   }
 
   void tick() {
@@ -172,8 +273,9 @@ struct Runner::Impl {
     if (phase == Phase::Starting) {
       const auto missing = not_ready();
       if (missing.empty()) {
-        send(RunCommandKind::RunUntil, s.time.steps + 1, "start");
-        phase = Phase::Running;
+        hold_step = next_hold();
+        send(RunCommandKind::RunUntil, hold_step, "start");
+        set_phase(Phase::Running);
         started = now;
         last_progress = now;
       } else if (seconds_since(started) > s.run.start_timeout) {
@@ -181,13 +283,7 @@ struct Runner::Impl {
       }
       return;
     }
-    if (phase != Phase::Running) return;
-    for (auto& f : pending_faults) {
-      if (!f.done && recorder.rows_written() >= f.fault.at_step) {
-        launcher.signal(f.fault.name, f.fault.signal);
-        f.done = true;
-      }
-    }
+    if (phase == Phase::Finishing || phase == Phase::Done) return;
     if (recorder.rows_written() != rows_at_last_progress) {
       rows_at_last_progress = recorder.rows_written();
       last_progress = now;
@@ -200,17 +296,63 @@ struct Runner::Impl {
       endpoint.publish(last_command);
       last_command_sent = now;
     }
+    for (auto& f : pending_faults) {
+      if (!f.done && recorder.rows_written() >= f.fault.at_step) {
+        launcher.signal(f.fault.name, f.fault.signal);
+        f.done = true;
+      }
+    }
     for (const auto& [name, st] : seen) {
-      if (exited.count(name) == 0 && now - st.at > options.heartbeat_timeout) {
+      if (exited.count(name) == 0 && running.count(name) != 0 && now - st.at > options.heartbeat_timeout) {
         fault(who(name) + " stopped answering: no heartbeat for " +
               config::format_double(std::chrono::duration<double>(now - st.at).count()) + " s (last at step " +
               std::to_string(st.status.step) + ")");
         return;
       }
     }
-    if (std::chrono::duration<double>(now - last_progress).count() > s.run.stall_timeout) {
+    const auto plant = seen.find("plant");
+    const bool plant_holds = plant != seen.end() && plant->second.status.state == ComponentState::Paused;
+    if (phase == Phase::Holding && !plant_holds && seconds_since(phase_since) > s.run.stall_timeout) {
+      fault("the plant did not hold at a step boundary within " + config::format_double(s.run.stall_timeout) + " s");
+      return;
+    }
+    if (phase == Phase::Holding && plant_holds) {
+      // The plant's status step is the last sample it published; it holds before the next one.
+      hold_step = plant->second.status.step + 1;
+      act_at_hold();
+    } else if (phase == Phase::Running && hold_step <= s.time.steps && plant_holds &&
+               plant->second.status.step + 1 == hold_step) {
+      act_at_hold();
+    }
+    if (phase == Phase::Joining) {
+      const auto missing = not_ready();
+      bool exits_done = true;
+      for (const auto& name : expected_exit) exits_done = exits_done && (exited.count(name) != 0 || launcher.describe(name) == "external");
+      if (missing.empty() && exits_done) {
+        for (const auto& name : joining) {
+          for (const auto& c : s.controllers) {
+            if (c.name == name) members.push_back({c.name, c.strength});
+          }
+        }
+        joining.clear();
+        if (live_members() == 0) {
+          fault("the timeline left the plant without a controller at step " + std::to_string(hold_step));
+          return;
+        }
+        hold_step = next_hold();
+        send(RunCommandKind::RunUntil, hold_step, "resume");
+        set_phase(Phase::Running);
+        last_progress = now;
+      } else if (seconds_since(phase_since) > s.run.start_timeout) {
+        fault("a component did not join within " + config::format_double(s.run.start_timeout) + " s: " + join(missing));
+        return;
+      }
+      return;
+    }
+    if (phase == Phase::Running && std::chrono::duration<double>(now - last_progress).count() > s.run.stall_timeout) {
       std::string states;
       for (const auto& [name, st] : seen) {
+        if (exited.count(name)) continue;
         states += "; " + name + " at step " + std::to_string(st.status.step) + " (" + std::string(state_name(st.status.state)) +
                   (st.status.message.empty() ? "" : ", waiting for " + st.status.message) + ")";
       }
@@ -221,26 +363,24 @@ struct Runner::Impl {
     if (recorder.complete()) {
       print_progress(true);
       send(RunCommandKind::Stop, 0, "complete");
-      phase = Phase::Finishing;
+      set_phase(Phase::Finishing);
       last_progress = now;
     }
   }
 
-  bool all_exited() const {
-    for (const auto& c : plan) {
-      if (exited.count(c.name) == 0) return false;
-    }
-    return true;
-  }
+  bool all_exited() const { return running.empty(); }
 
   RunResult run() {
-    for (const auto& c : plan) launcher.start(c);
+    for (const auto& [name, c] : running) launcher.start(c);
     started = Clock::now();
     while (!failed && phase != Phase::Done) {
       if (auto ev = endpoint.inbox().pop_until(Clock::now() + std::chrono::milliseconds(50))) {
         on_event(*ev);
-        // Drain what is queued before the (comparatively costly) supervision checks.
-        continue_draining();
+        for (int i = 0; i < 256 && !failed; ++i) {  // drain what is queued before the supervision checks
+          auto more = endpoint.inbox().pop_until(Clock::now());
+          if (!more) break;
+          on_event(*more);
+        }
       }
       if (failed) break;
       tick();
@@ -262,6 +402,7 @@ struct Runner::Impl {
     RunResult result;
     result.rows = recorder.rows_written();
     result.wall_seconds = seconds_since(started);
+    if (const auto it = seen.find("plant"); it != seen.end()) result.stats = it->second.status.stats;
     result.exit_code = failed ? kRunFailed : kRunOk;
     result.verdict = failed ? verdict
                             : "completed " + std::to_string(result.rows) + " steps in " +
@@ -271,24 +412,28 @@ struct Runner::Impl {
                                              s.metrics.estimate_window);
       std::ofstream(options.out_dir / "metrics.json", std::ios::binary | std::ios::trunc) << record::metrics_json(m, s.name);
     }
+    write_run_json(result);
+    return result;
+  }
+
+  void write_run_json(const RunResult& result) const {
     nlohmann::ordered_json j;
     j["scenario"] = s.name;
     j["status"] = failed ? "failed" : "ok";
     j["verdict"] = result.verdict;
+    j["notes"] = notes;
+    j["mode"] = s.run.mode == config::RunMode::Lockstep ? "lockstep" : "realtime";
     j["rows"] = result.rows;
     j["steps"] = s.time.steps;
     j["wall_seconds"] = result.wall_seconds;
     j["steps_per_second"] = result.wall_seconds > 0 ? static_cast<double>(result.rows) / result.wall_seconds : 0.0;
+    const auto& st = result.stats;
+    j["plant_loop"] = {{"samples", st.samples},
+                       {"latency_ms", {{"p50", st.latency_p50_ms}, {"p99", st.latency_p99_ms}, {"max", st.latency_max_ms}}},
+                       {"deadline_misses", st.deadline_misses},
+                       {"owner_switches", st.owner_switches},
+                       {"last_takeover_ms", st.last_takeover_ms}};
     std::ofstream(options.out_dir / "run.json", std::ios::trunc) << j.dump(2) << "\n";
-    return result;
-  }
-
-  void continue_draining() {
-    for (int i = 0; i < 256 && !failed; ++i) {
-      auto ev = endpoint.inbox().pop_until(Clock::now());
-      if (!ev) return;
-      on_event(*ev);
-    }
   }
 };
 

@@ -19,6 +19,15 @@ std::vector<PlannedComponent> plan_components(const config::Scenario& s) {
   return out;
 }
 
+std::vector<PlannedComponent> initial_components(const config::Scenario& s) {
+  std::vector<PlannedComponent> out;
+  for (const auto& c : plan_components(s)) {
+    if (c.role == Role::Controller && s.controller(c.name).launch != config::Launch::Start) continue;
+    out.push_back(c);
+  }
+  return out;
+}
+
 PlannedComponent find_component(const config::Scenario& s, Role role, const std::string& name) {
   std::string known;
   for (const auto& c : plan_components(s)) {

@@ -74,12 +74,17 @@ struct ObserverSettings {
 
 enum class ControllerLaw { Dobc, Robust, StateFeedback };
 
+/// When the runner starts a controller: at the start of the run, at a timeline event, or never (someone starts
+/// it by hand, and it joins the run when it appears).
+enum class Launch { Start, Timeline, Manual };
+
 struct ControllerSettings {
   std::string name;
   ControllerLaw law = ControllerLaw::Dobc;
   Eigen::MatrixXd K;         ///< m×n; for robust, the Petersen–Hollot K_r computed at load
   std::string observer;      ///< the observer whose d̂ a DOBC law uses
   int strength = 100;        ///< ownership strength: the live controller with the highest strength drives the plant
+  Launch launch = Launch::Start;
   std::optional<control::RobustDesign> robust;      ///< law == Robust
   std::optional<control::RobustGainResult> robust_result;
   std::optional<DesignedGain> designed;  ///< set when K came from `design:` (LMI (16))
@@ -91,10 +96,27 @@ struct MetricsSettings {
   double estimate_window = 5.0;  ///< max |d − d̂| over [T − estimate_window, T] [s]
 };
 
+enum class RunMode { Lockstep, Realtime };
+
 struct RunSettings {
+  RunMode mode = RunMode::Lockstep;  ///< lockstep: deterministic; realtime: the plant is paced by the wall clock at 1/h
+  double bumpless_time = 0.2;   ///< [s] after the plant changes controller, the jump in u is blended out over this time
   double start_timeout = 30.0;  ///< [s] wall clock allowed for all components to start and match
   double stall_timeout = 10.0;  ///< [s] wall clock without progress before a component is declared stuck
   double resend_period = 0.05;  ///< [s] wall clock before a waiting component re-sends its last sample
+};
+
+/// A scripted event at a step boundary (docs/scenarios.md): the runner holds the plant before sample `step`,
+/// acts, and releases it, so the same timeline gives the same recording on every run.
+struct TimelineEvent {
+  enum class Kind { Start, Stop, Kill, Disturbance } kind = Kind::Start;
+  double at = 0.0;         ///< [s]
+  std::uint64_t step = 0;  ///< the first sample after the event: round(at / h)
+  std::string target;      ///< the controller (start, stop, kill)
+  // Disturbance: from `step` on, w_k = e^{W (t_k − t_event)} w_event, d_k = V w_k; w_event = w0 if given, else
+  // the previous exosystem's w(t_event). The exosystem keeps its size.
+  Eigen::MatrixXd W, V;
+  std::optional<Eigen::VectorXd> w0;
 };
 
 struct Scenario {
@@ -108,6 +130,7 @@ struct Scenario {
   std::vector<ControllerSettings> controllers;
   MetricsSettings metrics;
   RunSettings run;
+  std::vector<TimelineEvent> timeline;  ///< sorted by step
 
   const ObserverSettings& observer(const std::string& name) const;      ///< throws std::out_of_range
   const ControllerSettings& controller(const std::string& name) const;  ///< throws std::out_of_range

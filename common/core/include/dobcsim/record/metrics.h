@@ -5,6 +5,10 @@
 //   per state x_i:   peak |x_i| and RMS of x_i over the samples t_k ∈ [window_start, T); also peak |x_i| over [0, T)
 //   control u_j:     peak |u_j| and RMS over the same window
 //   per observer:    max |d − d̂| over t_k ∈ [T − estimate_window, T) (max over the components of d)
+//   per switch of the controller driving the plant (step k_s where the source changes):
+//                    the raw jump |u_cmd(k_s) − u(k_s − 1)| a plain switch would have applied, the jump actually
+//                    applied |u(k_s) − u(k_s − 1)| (after bumpless blending), and peak |x_i|, peak |u| over
+//                    [t_s, t_s + switch_window] against the same window before the switch
 #include <Eigen/Core>
 
 #include <map>
@@ -20,6 +24,19 @@ struct Recording {
   std::vector<Eigen::VectorXd> u;
   std::vector<Eigen::VectorXd> d;
   std::map<std::string, std::vector<Eigen::VectorXd>> d_hat;  ///< per observer
+  std::vector<Eigen::VectorXd> u_cmd;   ///< the owner's command before blending (optional: empty = same as u)
+  std::vector<std::string> source;      ///< the controller u came from (optional)
+};
+
+struct SwitchFigures {
+  std::uint64_t step = 0;
+  double t = 0.0;
+  std::string from, to;
+  double raw_jump = 0.0;      ///< |u_cmd(k_s) − u(k_s − 1)|
+  double applied_jump = 0.0;  ///< |u(k_s) − u(k_s − 1)|
+  std::vector<double> peak_x_before, peak_x_after;
+  double peak_u_before = 0.0, peak_u_after = 0.0;
+  double max_du_before = 0.0, max_du_after = 0.0;  ///< largest one-step change of u in each window
 };
 
 struct SignalFigures {
@@ -36,10 +53,12 @@ struct Metrics {
   std::vector<SignalFigures> states;
   std::vector<SignalFigures> inputs;
   std::map<std::string, double> max_estimate_error;  ///< per observer, over the estimate window
+  std::vector<SwitchFigures> switches;
 };
 
 /// Throws std::invalid_argument if the recording is empty or its vectors have different lengths.
-Metrics compute_metrics(const Recording& recording, double duration, double window_start, double estimate_window);
+Metrics compute_metrics(const Recording& recording, double duration, double window_start, double estimate_window,
+                        double switch_window = 2.0);
 
 /// The metrics as pretty JSON (stable key order, shortest round-trip numbers).
 std::string metrics_json(const Metrics& metrics, const std::string& scenario_name);

@@ -56,6 +56,11 @@ class Component {
   virtual void on_resend() = 0;
   /// What the component waits for now, for the status heartbeat ("" if nothing). Called on the loop thread.
   virtual std::string waiting_for() const { return {}; }
+  /// Loop statistics for the status (the plant reports them).
+  virtual LoopStats loop_stats() const { return {}; }
+  /// A wall-clock wake-up the component wants (real-time pacing): on_wakeup() runs at or after this time.
+  virtual std::chrono::steady_clock::time_point wakeup_time() const { return std::chrono::steady_clock::time_point::max(); }
+  virtual void on_wakeup() {}
 
   void publish(const Message& message);
   /// Adds step `stamp`'s row to this component's record (see RecordBatch for each role's columns). Rows go out

@@ -95,6 +95,17 @@ struct EndpointMatch {
   std::int32_t matched = 0;  ///< peers currently matched
 };
 
+/// The plant's wall-clock figures of the loop (measurement only, never an input to a result).
+struct LoopStats {
+  std::uint64_t samples = 0;        ///< steps measured
+  double latency_p50_ms = 0.0;      ///< from publishing x_k to receiving the owner's u_k
+  double latency_p99_ms = 0.0;
+  double latency_max_ms = 0.0;
+  std::uint64_t deadline_misses = 0;  ///< real-time mode: steps that went out with the previous command held
+  std::uint64_t owner_switches = 0;
+  double last_takeover_ms = 0.0;    ///< wall time from the old owner's last command to the new owner's first
+};
+
 /// dobcsim/run/status — each component's state, published on change and as a heartbeat.
 struct Status {
   std::string name;
@@ -105,6 +116,7 @@ struct Status {
   std::int32_t pid = 0;
   std::vector<EndpointMatch> matches;
   std::string message;  ///< why it failed, or what it waits for
+  LoopStats stats;      ///< the plant's; zero for the others
 };
 
 /// dobcsim/record — what a component did, for the recorder, `count` consecutive steps at a time (one message

@@ -25,8 +25,8 @@ class Launcher {
   virtual void start(const PlannedComponent& component) = 0;
   /// Asks every running component to stop, waits up to `grace`, then kills what is left; returns when all ended.
   virtual void stop_all(std::chrono::milliseconds grace) = 0;
-  /// Sends a signal to one component: SIGKILL ends it at once, SIGSTOP freezes it (processes only; a thread
-  /// treats SIGKILL as an immediate stop request and ignores other signals). Unknown names are ignored.
+  /// Sends a signal to one component: SIGKILL ends it at once, SIGTERM asks it to stop, SIGSTOP freezes it
+  /// (processes only; a thread treats SIGKILL and SIGTERM as a stop request). Unknown names are ignored.
   virtual void signal(const std::string& name, int sig) = 0;
   /// "pid 1234" or "thread"; empty if unknown.
   virtual std::string describe(const std::string& name) const = 0;

@@ -1,25 +1,32 @@
 #pragma once
-// Plant service: model (1) integrated sample by sample; the clock of the lockstep loop.
+// Plant service: model (1) integrated sample by sample; the clock of the loop.
 //
-//   Inputs:  dobcsim/control      u_k from the owning controller
+//   Inputs:  dobcsim/control      u_k from the controllers (all of them: ownership is decided here)
 //            dobcsim/disturbance  batches of exosystem segments (W, V, w_k), ahead of time
 //            dobcsim/run/command  RunUntil(S): publish samples k < S; the controllers it may obey
 //   Output:  dobcsim/plant/output (x_k, y_k, u_{k−1}) for k = 0..N
-//            dobcsim/record       [x_k, y_k, u_{k−1}, d_k, w_k] and the controller of u_{k−1}
+//            dobcsim/record       [x_k, y_k, u_{k−1} applied, u_{k−1} commanded, d_k, w_k] and the owner of u_{k−1}
 //
-// Step k: when segment k is there (and k < S), publish output k with y_k = C0 x_k + F02 f02 + D0 d_k; when the
-// owner's command for k is there, integrate [t_k, t_{k+1}] with u_k held (sim::PlantStepper) and go to k + 1.
-// Owner rule: of the controllers the runner listed that are still alive, the one with the highest ownership
-// strength (ties: the name that sorts first). Commands from others are kept for the record but not applied.
-// A controller is dropped while its writer has lost liveliness; the plant then waits for the next owner.
+// Lockstep (deterministic): when segment k is there (and k < S), publish output k with
+// y_k = C0 x_k + F02 f02 + D0 d_k; when the owner's command for k is there, integrate [t_k, t_{k+1}] with u_k held
+// (sim::PlantStepper) and go to k + 1.
+// Real time: sample k goes out at wall time T_k = T_0 + k h; the owner's command must arrive before T_{k+1}, or the
+// step is a deadline miss and the previous input is held. The plant never waits longer than the step.
+//
+// Owner rule: of the controllers in the runner's latest list whose dobcsim/control writer is alive (MANUAL_BY_TOPIC
+// liveliness), the one with the highest strength; ties go to the name that sorts first. When the owner changes,
+// the jump u_new − u_applied is blended out linearly over run.bumpless_time (bumpless transfer), and the switch is
+// logged with its wall-clock takeover time.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/sim/plant_stepper.h"
 
+#include <chrono>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace dobcsim::services {
 
@@ -31,30 +38,54 @@ class PlantService final : public runtime::Component {
   std::optional<std::string> owner() const;
 
  private:
+  using Clock = std::chrono::steady_clock;
   void handle(const runtime::Delivery& delivery) override;
   void on_run_until(std::uint64_t until_step, const runtime::RunCommand& command) override;
   void on_writer_liveliness(const runtime::WriterLiveliness& change) override;
   void on_resend() override;
   std::string waiting_for() const override;
-  void advance();
-  void record_output(const Eigen::VectorXd& d, const Eigen::VectorXd& w);
+  runtime::LoopStats loop_stats() const override;
+  Clock::time_point wakeup_time() const override;
+  void on_wakeup() override;
+
+  void advance();                  // lockstep
+  bool publish_output();           // output k_, if its segment is there; false otherwise
+  /// Integrates [t_k, t_{k+1}] with the command `cmd` from `who` (nullptr: hold the previous input) and moves on.
+  void integrate(const runtime::ControlCommand* cmd, const std::string& who);
+  const runtime::Disturbance* batch_for(std::uint64_t k) const;
+  const runtime::ControlCommand* owner_command() const;  // the owner's command for k_, if it is there
+  Clock::time_point deadline(std::uint64_t k) const { return t0_ + std::chrono::duration_cast<Clock::duration>(step_ * static_cast<double>(k)); }
 
   config::TimeSettings time_;
   sim::PlantStepper stepper_;
+  bool realtime_;
+  std::uint64_t blend_steps_;
   std::uint64_t k_ = 0;
   Eigen::VectorXd x_;
-  bool published_ = false;       // output k_ has been published
-  std::uint64_t until_ = 0;      // may publish samples k < until_
+  bool published_ = false;   // output k_ has been published
+  std::uint64_t until_ = 0;  // may publish samples k < until_
+  bool started_ = false;
   runtime::PlantOutput last_output_;  // the latest published sample, re-sent as is
-  Eigen::VectorXd u_prev_;            // u_{k−1} and its controller, for output k
+  Eigen::VectorXd u_prev_, u_cmd_prev_;  // u_{k−1} applied and as commanded, and its owner, for output k
   std::string u_prev_source_;
   std::map<std::uint64_t, runtime::Disturbance> batches_;  // by first sample
-  /// The batch holding segment k, or nullptr.
-  const runtime::Disturbance* batch_for(std::uint64_t k) const;
   std::map<std::uint64_t, std::map<std::string, runtime::ControlCommand>> commands_;
   std::vector<runtime::RunCommand::Member> members_;
   std::set<std::string> lost_;                      // controllers whose writer lost liveliness
   std::map<std::string, std::string> writer_owner_;  // DDS writer id → controller name
+  // Bumpless transfer
+  std::string applied_owner_;
+  Eigen::VectorXd blend_offset_;
+  std::uint64_t blend_left_ = 0;
+  // Wall-clock measurement and real-time pacing (never inputs to a result)
+  std::chrono::duration<double> step_;
+  Clock::time_point t0_;
+  Clock::time_point published_at_;
+  Clock::time_point last_command_at_;
+  bool missed_ = false;                   // the last step went out with the input held
+  Clock::time_point missed_published_at_;  // when its sample was published
+  std::vector<double> latencies_ms_;
+  runtime::LoopStats stats_;
 };
 
 }  // namespace dobcsim::services

@@ -4,7 +4,7 @@
 // loses no complete step.
 //
 // Row k: t_k, x_k, y_k, u_k (the input the plant held over [t_k, t_{k+1}), reported with sample k+1), the
-// controller it came from, d_k and w_k (as the plant saw them), and each observer's d̂_k, ŵ_k. Numbers are written
+// owner's command before bumpless blending (ucmd), the controller it came from, d_k and w_k (as the plant saw them), and each observer's d̂_k, ŵ_k. Numbers are written
 // as the shortest text that reads back to the same double, so equal runs give equal bytes.
 // A step reported twice must be reported identically; a conflicting duplicate is an error.
 #include "dobcsim/config/scenario.h"
@@ -45,6 +45,7 @@ class Recorder {
   struct Row {
     std::optional<PlantRow> plant;
     std::optional<Eigen::VectorXd> u;
+    Eigen::VectorXd u_cmd;
     std::string u_source;
     std::map<std::string, Estimate> estimates;
   };

@@ -1,13 +1,22 @@
 #pragma once
 // The runner: launches the components of a scenario, holds them at a start barrier until every endpoint has
-// matched its peers (both sides, so no first sample is lost), releases the lockstep, records every step, and
-// supervises. Its verdict names the component at fault when one dies, fails, rejects a sample, stops
-// answering (no heartbeat) or stops making progress; it then stops the others and keeps the recording up to
-// the last complete step.
+// matched its peers (both sides, so no first sample is lost), releases the loop, records every step, plays the
+// scenario's timeline, and supervises.
 //
-//   Inputs:  every data topic (for the recording), dobcsim/run/status (readiness, heartbeats, failures),
+// Timeline (lockstep and real time alike): for an event at step k_e the runner sends RunUntil(k_e), waits until
+// the plant holds before sample k_e, acts (start a controller and wait until it has matched everyone; stop or kill
+// one), updates the list of controllers the plant may obey, and releases the plant. So a scripted swap happens at
+// the same step on every run. A controller with launch: manual that appears (started by hand) joins the same way
+// at the next step boundary. Disturbance events need no hold: the generator knows them in advance.
+//
+// Verdicts name the component at fault when one dies, fails, rejects a sample, stops answering (no heartbeat)
+// or stops making progress; the runner then stops the others and keeps the recording up to the last complete step.
+// A controller that dies is not fatal while another controller of the plant's list is alive: the plant fails
+// over to it (liveliness); with none left the run stops.
+//
+//   Inputs:  dobcsim/record (the recording), dobcsim/run/status (readiness, heartbeats, failures, loop figures),
 //            the launcher's ChildExited events
-//   Output:  dobcsim/run/command  RunUntil(N + 1) with the controllers the plant may obey, then Stop or Abort
+//   Output:  dobcsim/run/command  RunUntil(k) with the controllers the plant may obey, then Stop or Abort
 //   Files:   <out>/recording.csv, <out>/metrics.json (on success), <out>/run.json (always)
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/runtime/endpoint.h"
@@ -16,6 +25,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace dobcsim::services {
 
@@ -41,6 +51,7 @@ struct RunResult {
   std::string verdict;
   std::uint64_t rows = 0;
   double wall_seconds = 0.0;
+  runtime::LoopStats stats;  ///< the plant's last report
 };
 
 class Runner {

@@ -22,6 +22,8 @@ struct PlannedComponent {
 
 /// Plant, disturbance generator, every observer and every controller of the scenario, in that order.
 std::vector<PlannedComponent> plan_components(const config::Scenario& scenario);
+/// The components the runner starts at the beginning: all but controllers with launch: timeline or manual.
+std::vector<PlannedComponent> initial_components(const config::Scenario& scenario);
 /// The component named `name` with role `role` in the scenario; throws std::invalid_argument naming the
 /// names that exist if there is none.
 PlannedComponent find_component(const config::Scenario& scenario, runtime::Role role, const std::string& name);

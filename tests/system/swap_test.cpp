@@ -1,0 +1,149 @@
+// Live swap, standby failover, timelines, manual joins and the real-time mode, over Fast DDS on loopback.
+#include "../runtime/test_support.h"
+#include "subprocess.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace dobcsim {
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kBin = DOBCSIM_BIN_DIR;
+
+class Swap : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::fresh_dir("swap"); }
+  void TearDown() override {
+    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string scenario(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  testing::Completed run(std::vector<std::string> args, const std::string& log) {
+    args.insert(args.begin(), kBin + "/dobcsim-run");
+    return testing::run(args, dir_ / log);
+  }
+  nlohmann::json json(const fs::path& p) { return nlohmann::json::parse(testing::read_file(p)); }
+  std::size_t lines(const fs::path& p) {
+    const auto s = testing::read_file(p);
+    return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+  }
+  fs::path dir_;
+};
+
+// The A4D timeline demo, shortened: robust from 0, DOBC joins at 2 s, DOBC killed at 4 s, robust takes over.
+std::string short_timeline() {
+  return "include: " + testing::a4d("timeline.yaml") +
+         "\ntime: {duration: 6}\nmetrics: {window_start: 1, estimate_window: 1}\n"
+         "timeline:\n  - {at: 2.0, start: dobc}\n  - {at: 4.0, kill: dobc}\n";
+}
+
+TEST_F(Swap, AScriptedSwapHappensAtTheDocumentedStepsAndRerunsAreByteIdentical) {
+  const auto s = scenario("timeline.yaml", short_timeline());
+  const auto a = run({s, "--out", (dir_ / "a").string(), "--domain", "130", "-q", "--no-plots"}, "a.log");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const auto b = run({s, "--out", (dir_ / "b").string(), "--domain", "130", "-q", "--no-plots"}, "b.log");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const auto c = run({s, "--out", (dir_ / "c").string(), "--in-process", "-q", "--no-plots"}, "c.log");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const auto csv = testing::read_file(dir_ / "a/recording.csv");
+  EXPECT_EQ(csv, testing::read_file(dir_ / "b/recording.csv")) << "rerun differs";
+  EXPECT_EQ(csv, testing::read_file(dir_ / "c/recording.csv")) << "distributed differs from in-process";
+  const auto m = json(dir_ / "a/metrics.json");
+  ASSERT_EQ(m["switches"].size(), 2u) << m.dump(1);
+  EXPECT_EQ(m["switches"][0]["step"], 2000);
+  EXPECT_EQ(m["switches"][0]["from"], "robust");
+  EXPECT_EQ(m["switches"][0]["to"], "dobc");
+  EXPECT_EQ(m["switches"][1]["step"], 4000);
+  EXPECT_EQ(m["switches"][1]["to"], "robust");
+  // Bumpless: the raw command jumps, the applied input does not (it is blended out over 0.2 s).
+  EXPECT_GT(double(m["switches"][0]["raw_jump_u"]), 10.0);
+  EXPECT_LT(double(m["switches"][0]["applied_jump_u"]), 1e-9);
+  EXPECT_LT(double(m["switches"][0]["max_step_du_after"]), double(m["switches"][0]["raw_jump_u"]) / 50);
+  // Every step is present, the controller column says who drove the plant.
+  EXPECT_EQ(lines(dir_ / "a/recording.csv"), 6001u);
+  EXPECT_NE(csv.find("\n1999,"), std::string::npos);
+  const auto row = [&](int k) {
+    const auto at = csv.find("\n" + std::to_string(k) + ",");
+    return csv.substr(at + 1, csv.find('\n', at + 1) - at - 1);
+  };
+  EXPECT_NE(row(1999).find(",robust,"), std::string::npos) << row(1999);
+  EXPECT_NE(row(2000).find(",dobc,"), std::string::npos) << row(2000);
+  EXPECT_NE(row(3999).find(",dobc,"), std::string::npos) << row(3999);
+  EXPECT_NE(row(4000).find(",robust,"), std::string::npos) << row(4000);
+}
+
+TEST_F(Swap, SigkillOfTheActiveControllerWithAStandbyLosesNoStep) {
+  const auto s = scenario("standby.yaml", "include: " + testing::a4d("standby.yaml") +
+                                              "\ntime: {duration: 6}\nmetrics: {window_start: 1, estimate_window: 1}\n");
+  const auto r = run({s, "--out", (dir_ / "sb").string(), "--domain", "131", "-q", "--no-plots", "--fault", "kill:dobc@2000"},
+                     "sb.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("failed over"), std::string::npos) << r.output;
+  EXPECT_EQ(lines(dir_ / "sb/recording.csv"), 6001u);
+  const auto m = json(dir_ / "sb/metrics.json");
+  ASSERT_EQ(m["switches"].size(), 1u);
+  EXPECT_EQ(m["switches"][0]["from"], "dobc");
+  EXPECT_EQ(m["switches"][0]["to"], "robust");
+  EXPECT_GE(int(m["switches"][0]["step"]), 2000);
+  for (int i = 0; i < 4; ++i) EXPECT_LT(double(m["states"][i]["peak_abs_all"]), 100.0) << "x" << i + 1 << " bounded";
+  const auto run_json = json(dir_ / "sb/run.json");
+  EXPECT_EQ(run_json["plant_loop"]["owner_switches"], 1);
+  EXPECT_GT(double(run_json["plant_loop"]["last_takeover_ms"]), 0.0);
+}
+
+TEST_F(Swap, WithoutAStandbyTheRunnerStopsWithAVerdict) {
+  const auto s = scenario("dobc.yaml", "include: " + testing::a4d("dobc.yaml") +
+                                           "\ntime: {duration: 6}\nmetrics: {window_start: 1, estimate_window: 1}\n");
+  const auto r = run({s, "--out", (dir_ / "ns").string(), "--domain", "132", "-q", "--no-plots", "--fault", "kill:dobc@1000"},
+                     "ns.log");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("controller 'dobc'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no other controller is alive"), std::string::npos) << r.output;
+}
+
+TEST_F(Swap, AControllerStartedByHandJoinsAtAStepBoundary) {
+  const auto s = scenario("manual.yaml", "include: " + testing::a4d("timeline.yaml") +
+                                             "\ntime: {duration: 25}\nmetrics: {window_start: 1, estimate_window: 1}\n"
+                                             "timeline: null\ncontrollers: {dobc: {launch: manual}}\n");
+  const auto out = dir_ / "man";
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", out.string(), "--domain", "134", "-q", "--no-plots"}, dir_ / "man.log");
+  // Wait until the run is under way (the resolved scenario is written before the components start).
+  for (int i = 0; i < 100 && !fs::exists(out / "recording.csv"); ++i) std::this_thread::sleep_for(100ms);
+  std::this_thread::sleep_for(2s);
+  testing::Child joiner({kBin + "/dobcsim-controller", "--scenario", (out / "scenario.yaml").string(), "--name", "dobc",
+                         "--domain", "134"},
+                        dir_ / "joiner.log");
+  EXPECT_EQ(runner.wait(120s), 0) << testing::read_file(dir_ / "man.log");
+  EXPECT_EQ(joiner.wait(10s), 0) << "the joiner exits when the run stops";
+  const auto m = json(out / "metrics.json");
+  ASSERT_EQ(m["switches"].size(), 1u) << m.dump(1);
+  EXPECT_EQ(m["switches"][0]["to"], "dobc");
+  EXPECT_NE(testing::read_file(dir_ / "man.log").find("joins at the next step boundary"), std::string::npos);
+}
+
+TEST_F(Swap, AShortRealTimeRunCompletesAndReportsItsLatency) {
+  const auto s = scenario("rt.yaml", "include: " + testing::a4d("dobc.yaml") +
+                                         "\ntime: {duration: 2}\nmetrics: {window_start: 1, estimate_window: 0.5}\n");
+  const auto r = run({s, "--out", (dir_ / "rt").string(), "--domain", "133", "--realtime", "--no-plots"}, "rt.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(lines(dir_ / "rt/recording.csv"), 2001u);
+  const auto j = json(dir_ / "rt/run.json");
+  EXPECT_EQ(j["mode"], "realtime");
+  // Figures are reported (the benchmark judges them; the machine is shared, so no timing is asserted here).
+  EXPECT_GT(int(j["plant_loop"]["samples"]), 0);
+  EXPECT_GT(double(j["plant_loop"]["latency_ms"]["p50"]), 0.0);
+  EXPECT_GE(double(j["plant_loop"]["latency_ms"]["max"]), double(j["plant_loop"]["latency_ms"]["p99"]));
+  EXPECT_NE(r.output.find("latency p50"), std::string::npos) << "the live view shows the latency";
+  // Paced by the wall clock at 1/h: 2000 steps cannot take much less than 2 s.
+  EXPECT_GT(double(j["wall_seconds"]), 1.9);
+}
+
+}  // namespace
+}  // namespace dobcsim
