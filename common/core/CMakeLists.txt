@@ -8,6 +8,7 @@ add_library(dobcsim_core
   src/plant_stepper.cpp
   src/disturbance_observer.cpp
   src/full_order_observer.cpp
+  src/zoh.cpp
   src/control_law.cpp
   src/riccati.cpp
   src/config_node.cpp

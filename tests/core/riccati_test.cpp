@@ -39,12 +39,7 @@ Eigen::MatrixXd eigenvector_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd
 
 TEST(Riccati, PetersenHollotOnA4dAgreesWithTheEigenvectorMethod) {
   const auto p = testing::a4d_plant();
-  RobustDesign d;
-  d.Q = Eigen::MatrixXd::Identity(4, 4);
-  d.D = Eigen::MatrixXd::Zero(4, 1);
-  d.D(2, 0) = 50;
-  d.E = Eigen::MatrixXd::Zero(1, 4);
-  d.E(0, 1) = 1;
+  auto d = testing::a4d_robust_design(0.1);
   for (double eps : {0.01, 0.1, 0.3}) {
     d.epsilon = eps;
     const auto r = petersen_hollot_gain(p.A0, p.B0, d);
@@ -62,12 +57,7 @@ TEST(Riccati, PetersenHollotOnA4dAgreesWithTheEigenvectorMethod) {
 
 TEST(Riccati, EpsilonOutsideTheSolvableRangeIsRefusedWithTheReason) {
   const auto p = testing::a4d_plant();
-  RobustDesign d;
-  d.Q = Eigen::MatrixXd::Identity(4, 4);
-  d.D = Eigen::MatrixXd::Zero(4, 1);
-  d.D(2, 0) = 50;
-  d.E = Eigen::MatrixXd::Zero(1, 4);
-  d.E(0, 1) = 1;
+  auto d = testing::a4d_robust_design(0.1);
   d.epsilon = 0.5;
   try {
     petersen_hollot_gain(p.A0, p.B0, d);

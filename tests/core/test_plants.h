@@ -1,5 +1,6 @@
 #pragma once
 // Plants shared by the core tests: the paper's A4D example (Section 5) and small closed-form cases.
+#include "dobcsim/control/riccati.h"
 #include "dobcsim/model/plant_model.h"
 
 #include <Eigen/Core>
@@ -31,6 +32,18 @@ inline Eigen::MatrixXd a4d_W() { return (Eigen::MatrixXd(2, 2) << 0, 5, -5, 0).f
 inline Eigen::MatrixXd a4d_V() { return (Eigen::MatrixXd(1, 2) << 25, 0).finished(); }
 inline Eigen::MatrixXd a4d_L() { return (Eigen::MatrixXd(2, 4) << 0, 0.1255, 0.0008, 0, 0, 0.6470, -0.0019, 0).finished(); }
 inline Eigen::MatrixXd a4d_K() { return (Eigen::MatrixXd(1, 4) << 2.3165, 9.9455, 4.0004, 13.8525).finished(); }
+
+/// The Petersen–Hollot uncertainty of A4D: D = 50 e3, E = e2ᵀ, Q = I.
+inline control::RobustDesign a4d_robust_design(double epsilon) {
+  control::RobustDesign d;
+  d.epsilon = epsilon;
+  d.Q = Eigen::MatrixXd::Identity(4, 4);
+  d.D = Eigen::MatrixXd::Zero(4, 1);
+  d.D(2, 0) = 50;
+  d.E = Eigen::MatrixXd::Zero(1, 4);
+  d.E(0, 1) = 1;
+  return d;
+}
 
 /// ẋ = a x + b (u + d): scalar, linear, no nonlinearity.
 inline model::PlantModel scalar_plant(double a, double b) {

@@ -1,6 +1,6 @@
 #include "dobcsim/estimation/disturbance_observer.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include "dobcsim/estimation/zoh.h"
 
 #include <stdexcept>
 
@@ -29,13 +29,9 @@ DisturbanceObserver::DisturbanceObserver(const model::PlantModel& plant, Eigen::
   G_ << L_ * plant_.A0 - M_ * L_, L_ * plant_.B0, L_ * plant_.F01;
 
   if (discretization == Discretization::ZeroOrderHold) {
-    const auto cols = G_.cols();
-    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(q + cols, q + cols);
-    block.topLeftCorner(q, q) = M_ * h_;
-    block.topRightCorner(q, cols) = G_ * h_;
-    const Eigen::MatrixXd e = block.exp();
-    Phi_ = e.topLeftCorner(q, q);
-    Gamma_ = e.topRightCorner(q, cols);
+    auto zoh = zoh_discretize(M_, G_, h_);
+    Phi_ = std::move(zoh.Phi);
+    Gamma_ = std::move(zoh.Gamma);
   } else {
     Phi_ = Eigen::MatrixXd::Identity(q, q) + h_ * M_;
     Gamma_ = h_ * G_;

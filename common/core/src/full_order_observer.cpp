@@ -1,6 +1,6 @@
 #include "dobcsim/estimation/full_order_observer.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include "dobcsim/estimation/zoh.h"
 
 #include <stdexcept>
 
@@ -33,13 +33,9 @@ FullOrderObserver::FullOrderObserver(const model::PlantModel& plant, Eigen::Matr
   // ż̂ = (A − LC) ẑ + G ξ,  ξ = [u; y; f01; f02],  G = [B, L, F1, −L F2]
   Eigen::MatrixXd G(n + q, m + p + q1 + q2);
   G << B_, L_, F1_, -L_ * plant_.F02;
-  const auto N = n + q, cols = G.cols();
-  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(N + cols, N + cols);
-  block.topLeftCorner(N, N) = M_ * h;
-  block.topRightCorner(N, cols) = G * h;
-  const Eigen::MatrixXd e = block.exp();
-  Phi_ = e.topLeftCorner(N, N);
-  Gamma_ = e.topRightCorner(N, cols);
+  auto zoh = zoh_discretize(M_, G, h);
+  Phi_ = std::move(zoh.Phi);
+  Gamma_ = std::move(zoh.Gamma);
 }
 
 Eigen::VectorXd FullOrderObserver::initial_z(const Eigen::Ref<const Eigen::VectorXd>& x_hat0,

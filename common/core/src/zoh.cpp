@@ -1,0 +1,16 @@
+#include "dobcsim/estimation/zoh.h"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+namespace dobcsim::estimation {
+
+ZohMatrices zoh_discretize(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double h) {
+  const auto n = M.rows(), cols = G.cols();
+  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(n + cols, n + cols);
+  block.topLeftCorner(n, n) = M * h;
+  block.topRightCorner(n, cols) = G * h;
+  const Eigen::MatrixXd e = block.exp();
+  return {e.topLeftCorner(n, n), e.topRightCorner(n, cols)};
+}
+
+}  // namespace dobcsim::estimation
