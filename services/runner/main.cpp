@@ -116,7 +116,9 @@ int main(int argc, char** argv) {
                                           "terminals), then run and record as usual")
       ->excludes("--in-process");
   app.add_flag("--realtime", o.realtime, "Pace the plant by the wall clock at 1/h instead of the lockstep: a late "
-                                          "command is a deadline miss and the last input is held");
+                                          "command is a deadline miss and the last input is held. Not with --external: "
+                                          "components started elsewhere read their own scenario (set run.mode: realtime there)")
+      ->excludes("--external");
   app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every component to start and match "
                                                      "(default: the scenario's run.start_timeout)")
       ->check(CLI::PositiveNumber);

@@ -28,6 +28,26 @@ TEST(Metrics, SineRmsAndPeakAndEstimateWindow) {
   EXPECT_DOUBLE_EQ(m.max_estimate_error.at("obs"), 0.25);
 }
 
+// Owner changes a -> b at step 3; "b (held)" (a deadline miss in real time) keeps owner b, so there is one switch;
+// an empty first owner (no command yet) is not a switch.
+TEST(Metrics, SwitchesIgnoreHeldInputs) {
+  Recording r;
+  const std::vector<std::string> source = {"", "a", "a (held)", "b", "b (held)", "b (held)", "b"};
+  for (std::size_t k = 0; k < source.size(); ++k) {
+    r.t.push_back(0.1 * static_cast<double>(k));
+    r.x.push_back(Eigen::VectorXd::Zero(1));
+    r.u.push_back(Eigen::VectorXd::Constant(1, k < 3 ? 1.0 : 4.0));
+    r.d.push_back(Eigen::VectorXd::Zero(1));
+    r.source.push_back(source[k]);
+  }
+  const auto m = compute_metrics(r, 0.6, 0.0, 0.1, 0.2);
+  ASSERT_EQ(m.switches.size(), 1u);
+  EXPECT_EQ(m.switches[0].step, 3u);
+  EXPECT_EQ(m.switches[0].from, "a");
+  EXPECT_EQ(m.switches[0].to, "b");
+  EXPECT_DOUBLE_EQ(m.switches[0].applied_jump, 3.0);
+}
+
 TEST(Metrics, RefusesRaggedRecordings) {
   Recording r;
   r.t = {0.0, 1.0};

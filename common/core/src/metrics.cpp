@@ -55,13 +55,21 @@ Metrics compute_metrics(const Recording& r, double duration, double window_start
     m.max_estimate_error[name] = worst;
   }
   if (r.source.size() == n) {
+    // A held input (real time: the owner's command missed its deadline, "NAME (held)") keeps its owner.
+    const auto owner = [&r](std::size_t k) {
+      static const std::string held = " (held)";
+      const std::string& s = r.source[k];
+      return s.size() >= held.size() && s.compare(s.size() - held.size(), held.size(), held) == 0 ? s.substr(0, s.size() - held.size()) : s;
+    };
     for (std::size_t k = 1; k < n; ++k) {
-      if (r.source[k] == r.source[k - 1] || r.source[k - 1].empty()) continue;
+      const std::string from = owner(k - 1);
+      const std::string to = owner(k);
+      if (to == from || from.empty()) continue;
       SwitchFigures f;
       f.step = k;
       f.t = r.t[k];
-      f.from = r.source[k - 1];
-      f.to = r.source[k];
+      f.from = from;
+      f.to = to;
       const Eigen::VectorXd& cmd = r.u_cmd.size() == n ? r.u_cmd[k] : r.u[k];
       f.raw_jump = (cmd - r.u[k - 1]).norm();
       f.applied_jump = (r.u[k] - r.u[k - 1]).norm();

@@ -1,0 +1,76 @@
+# dobcsim images. Build from the repository root (the context), with Docker or podman:
+#   docker build -f docker/Dockerfile --target runtime -t localhost/dobcsim:runtime .
+#   podman build -f docker/Dockerfile --target runtime -t localhost/dobcsim:runtime .
+#   podman build -f docker/Dockerfile --target test -t localhost/dobcsim:test .   # fails if a test fails
+# Stages: build (dev packages, compile, install to /opt/dobcsim), test (the whole test suite), runtime (the
+# default: runtime libraries, python3-matplotlib and /opt/dobcsim; entrypoint docker/entrypoint.sh).
+# Only the files the C++ build reads are copied before compiling, so editing docs or docker/ rebuilds nothing.
+
+FROM debian:bookworm AS build
+ARG JOBS=""
+# The same packages as a native build, from the same script (its apt layer stays cached until it changes).
+COPY scripts/install-deps.sh /src/scripts/install-deps.sh
+RUN /src/scripts/install-deps.sh \
+ && apt-get clean && rm -rf /var/lib/apt/lists/*
+WORKDIR /src
+COPY CMakeLists.txt ./
+COPY cmake cmake
+COPY idl idl
+COPY config config
+COPY scenarios scenarios
+COPY scripts/dobcsim-plot scripts/dobcsim-plot
+COPY common common
+COPY services services
+COPY tests tests
+# Everything that is installed (the tests are added in the test stage, in the same build folder, so only they are
+# compiled there); RelWithDebInfo like scripts/build.sh, so the container's binaries compute the same bytes as a
+# native build; installed stripped. runtime-packages.txt: the Debian packages of the libraries they load.
+RUN cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/opt/dobcsim \
+      -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF >/dev/null \
+ && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
+ && cmake --install /src/build --strip >/dev/null \
+ && for f in /opt/dobcsim/bin/*; do ldd "$f" 2>/dev/null | awk '/=> \// { print $3 }'; done | sort -u >/tmp/libs \
+ && : >/tmp/pkgs && while read -r lib; do \
+      dpkg -S "$(readlink -f "$lib")" >>/tmp/pkgs 2>/dev/null || dpkg -S "$lib" >>/tmp/pkgs 2>/dev/null \
+        || dpkg -S "${lib#/usr}" >>/tmp/pkgs 2>/dev/null || { echo "no Debian package has $lib" >&2; exit 1; }; \
+    done </tmp/libs \
+ && cut -d: -f1 /tmp/pkgs | sort -u >/opt/dobcsim/share/dobcsim/runtime-packages.txt && rm -f /tmp/libs /tmp/pkgs \
+ && echo "runtime packages: $(tr '\n' ' ' </opt/dobcsim/share/dobcsim/runtime-packages.txt)"
+
+FROM build AS test
+ARG JOBS=""
+# Unit, in-process and multi-process tests (Fast DDS on the build container's own loopback); a failing test
+# fails the build.
+RUN cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
+ && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
+ && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900
+
+FROM debian:bookworm AS runtime
+ENV PATH=/opt/dobcsim/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+    MPLCONFIGDIR=/var/cache/dobcsim/matplotlib
+# The runtime libraries known so far and what dobcsim-plot needs: one cached layer. python3-munkres satisfies
+# python3-fonttools' "python3-scipy | python3-munkres", which otherwise brings scipy, pythran, g++ and boost (+500 MB).
+RUN apt-get update -qq \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+      libfastrtps2.9 libfastcdr1 libfoonathan-memory0.7.2 libtinyxml2-9 libssl3 libsqlite3-0 \
+      libsundials-cvode6 libyaml-cpp0.7 libsdp0 liblapack3 libblas3 libgfortran5 \
+      python3 python3-matplotlib python3-munkres \
+ && apt-get clean && rm -rf /var/lib/apt/lists/* \
+ && mkdir -p "$MPLCONFIGDIR" && python3 -c "import matplotlib.pyplot" && chmod -R a+rwX /var/cache/dobcsim
+COPY --from=build /opt/dobcsim /opt/dobcsim
+# Any library package the build stage found that the layer above lacks (none: no apt at all), then a check that
+# every executable loads and answers --help.
+RUN missing=$(for p in $(cat /opt/dobcsim/share/dobcsim/runtime-packages.txt); do \
+                dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || echo "$p"; done) \
+ && if [ -n "$missing" ]; then \
+      echo "installing runtime packages not in the cached layer: $missing" \
+      && apt-get update -qq \
+      && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $missing \
+      && apt-get clean && rm -rf /var/lib/apt/lists/*; \
+    fi \
+ && ! ldd /opt/dobcsim/bin/dobcsim-* 2>/dev/null | grep 'not found' \
+ && for f in /opt/dobcsim/bin/dobcsim-*; do "$f" --help >/dev/null || { echo "$f --help failed" >&2; exit 1; }; done
+COPY docker/entrypoint.sh /usr/local/bin/dobcsim-entrypoint
+WORKDIR /out
+ENTRYPOINT ["/usr/local/bin/dobcsim-entrypoint"]
+CMD ["help"]
