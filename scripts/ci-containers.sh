@@ -174,6 +174,22 @@ runner_progress() {
   [[ -n $rid ]] || return 0
   podman logs "$rid" 2>&1 | grep -Eo 'step [0-9]+/[0-9]+ \( *[0-9.]+ ?%\)' | tail -1 || true
 }
+# Waits (up to 120 s: containers starting, then the run) until the runner's progress is at least $1 % while the
+# compose run $3 (a pid) goes on; sets `progress` and returns 0 if it is then below $2 %, else returns 1.
+await_progress() {
+  local lo=$1 hi=$2 up=$3
+  for _ in $(seq 1 600); do
+    progress=$(runner_progress)
+    if [[ $progress =~ \(\ *([0-9]+)(\.[0-9]+)?\ ?%\) ]] && ((BASH_REMATCH[1] >= lo)); then
+      ((BASH_REMATCH[1] < hi)) && return 0
+      echo "the run was already at $progress (wanted below $hi %)" >&2
+      return 1
+    fi
+    kill -0 "$up" 2>/dev/null || return 1
+    sleep 0.2
+  done
+  return 1
+}
 
 begin "fault: controller that cannot start"
 # dobc.yaml has no controller 'robust': the controller exits 64 at once; the runner waits for 'dobc' in vain.
@@ -199,23 +215,13 @@ mkdir -p "$OUT"
 compose up --no-color --abort-on-container-exit --exit-code-from runner >"$work/fault-kill.log" 2>&1 &
 up_pid=$!
 killed=0
-for _ in $(seq 1 600); do # up to 120 s for the containers to start and the run to pass 1 %
-  progress=$(runner_progress)
-  if [[ $progress =~ \(\ *([0-9]+)(\.[0-9]+)?\ ?%\) ]] && ((BASH_REMATCH[1] >= 1)); then
-    if ((BASH_REMATCH[1] >= 80)); then
-      echo "the run was at $progress before the controller could be killed" >&2
-      break
-    fi
-    ctr=$(ctr_of controller)
-    if podman exec "$ctr" sh -c 'kill -KILL "$(cat /run/dobcsim-component.pid)"'; then
-      killed=1
-      echo "killed the controller process in container ${ctr:0:12} when the runner printed: $progress"
-    fi
-    break
+if await_progress 1 80 "$up_pid"; then
+  ctr=$(ctr_of controller)
+  if podman exec "$ctr" sh -c 'kill -KILL "$(cat /run/dobcsim-component.pid)"'; then
+    killed=1
+    echo "killed the controller process in container ${ctr:0:12} when the runner printed: $progress"
   fi
-  kill -0 "$up_pid" 2>/dev/null || break
-  sleep 0.2
-done
+fi
 r=0
 wait "$up_pid" || r=$?
 compose down --remove-orphans --timeout 5 >/dev/null 2>&1 || true
@@ -242,26 +248,16 @@ mkdir -p "$OUT"
 compose up --no-color --abort-on-container-exit --exit-code-from runner >"$work/join.log" 2>&1 &
 up_pid=$!
 joined=0
-for _ in $(seq 1 600); do # up to 120 s for the containers to start and the run to pass 5 %
-  progress=$(runner_progress)
-  if [[ $progress =~ \(\ *([0-9]+)(\.[0-9]+)?\ ?%\) ]] && ((BASH_REMATCH[1] >= 5)); then
-    if ((BASH_REMATCH[1] >= 60)); then
-      echo "the run was at $progress before the controller could be started" >&2
-      break
-    fi
-    if podman run -d --rm --network "$network" --label "com.docker.compose.project=$project" "$image" controller \
-      --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/join.yaml --name dobc --domain "$DOBCSIM_DOMAIN" \
-      --dds-profile dobcsim.network >"$work/join-run.log" 2>&1; then
-      joined=1
-      echo "started controller dobc in a new container when the runner printed: $progress"
-    else
-      cat "$work/join-run.log" >&2
-    fi
-    break
+if await_progress 5 60 "$up_pid"; then
+  if podman run -d --rm --network "$network" --label "com.docker.compose.project=$project" "$image" controller \
+    --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/join.yaml --name dobc --domain "$DOBCSIM_DOMAIN" \
+    --dds-profile dobcsim.network >"$work/join-run.log" 2>&1; then
+    joined=1
+    echo "started controller dobc in a new container when the runner printed: $progress"
+  else
+    cat "$work/join-run.log" >&2
   fi
-  kill -0 "$up_pid" 2>/dev/null || break
-  sleep 0.2
-done
+fi
 r=0
 wait "$up_pid" || r=$?
 compose down --remove-orphans --timeout 5 >/dev/null 2>&1 || true
