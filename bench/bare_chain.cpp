@@ -125,9 +125,9 @@ int main(int argc, char** argv) {
       auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
       auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
       fdds::DataWriterQos wq;
-      pub->get_datawriter_qos_from_profile("dobcsim/plant/output", wq);
+      pub->get_datawriter_qos_from_profile("dobcsim/data", wq);
       fdds::DataReaderQos rq;
-      sub->get_datareader_qos_from_profile("dobcsim/plant/output", rq);
+      sub->get_datareader_qos_from_profile("dobcsim/data", rq);
       hop.writer = pub->create_datawriter(out, wq, &hop, fdds::StatusMask::publication_matched());
       sub->create_datareader(in, rq, &hop, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
       const auto give_up = Clock::now() + std::chrono::seconds(30);
@@ -189,9 +189,9 @@ int main(int argc, char** argv) {
   auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataWriterQos wq;
-  pub->get_datawriter_qos_from_profile("dobcsim/plant/output", wq);
+  pub->get_datawriter_qos_from_profile("dobcsim/data", wq);
   fdds::DataReaderQos rq;
-  sub->get_datareader_qos_from_profile("dobcsim/plant/output", rq);
+  sub->get_datareader_qos_from_profile("dobcsim/data", rq);
   hop.writer = pub->create_datawriter(out, wq, &hop, fdds::StatusMask::publication_matched());
   sub->create_datareader(in, rq, &hop, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
   std::atomic<bool> stop{false};

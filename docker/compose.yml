@@ -10,7 +10,8 @@
 #   SCENARIO        dobc | robust: scenarios/a4d/$SCENARIO.yaml (default dobc)
 #   CONTROLLER      the controller of that scenario to run: dobc | robust (default dobc; must match SCENARIO)
 #   OBSERVER        the observer to run (default dob)
-#   DOBCSIM_DOMAIN  DDS domain id, 0..232 (default 0): unique per concurrent run, also across hosts on the bridge
+#   DOBCSIM_DOMAIN  DDS domain id, 0..232 (default 0)
+#   DOBCSIM_RUN_ID  the run id every component joins (default compose): concurrent runs need different ids (or domains)
 #   OUT             host folder for the outputs (default ../out/a4d-compose, relative to this file); the run
 #                   goes to $OUT/a4d-$SCENARIO (recording.csv, metrics.json, run.json, scenario.yaml, *.png)
 #   START_TIMEOUT   seconds for every component to start and match (default 60)
@@ -39,25 +40,25 @@ services:
     <<: *dobcsim
     command: >-
       plant --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/${SCENARIO:-dobc}.yaml
-      --domain ${DOBCSIM_DOMAIN:-0} --dds-profile dobcsim.network
+      --domain ${DOBCSIM_DOMAIN:-0} --run-id ${DOBCSIM_RUN_ID:-compose} --dds-profile dobcsim.network
 
   disturbance:
     <<: *dobcsim
     command: >-
       disturbance --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/${SCENARIO:-dobc}.yaml
-      --domain ${DOBCSIM_DOMAIN:-0} --dds-profile dobcsim.network
+      --domain ${DOBCSIM_DOMAIN:-0} --run-id ${DOBCSIM_RUN_ID:-compose} --dds-profile dobcsim.network
 
   observer:
     <<: *dobcsim
     command: >-
       observer --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/${SCENARIO:-dobc}.yaml --name ${OBSERVER:-dob}
-      --domain ${DOBCSIM_DOMAIN:-0} --dds-profile dobcsim.network
+      --domain ${DOBCSIM_DOMAIN:-0} --run-id ${DOBCSIM_RUN_ID:-compose} --dds-profile dobcsim.network
 
   controller:
     <<: *dobcsim
     command: >-
       controller --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/${SCENARIO:-dobc}.yaml --name ${CONTROLLER:-dobc}
-      --domain ${DOBCSIM_DOMAIN:-0} --dds-profile dobcsim.network
+      --domain ${DOBCSIM_DOMAIN:-0} --run-id ${DOBCSIM_RUN_ID:-compose} --dds-profile dobcsim.network
 
   runner:
     <<: *dobcsim
@@ -68,7 +69,7 @@ services:
       - ${OUT:-../out/a4d-compose}:/out
     command: >-
       run /opt/dobcsim/share/dobcsim/scenarios/a4d/${SCENARIO:-dobc}.yaml --external
-      --domain ${DOBCSIM_DOMAIN:-0} --dds-profile dobcsim.network --out /out/a4d-${SCENARIO:-dobc}
+      --domain ${DOBCSIM_DOMAIN:-0} --run-id ${DOBCSIM_RUN_ID:-compose} --dds-profile dobcsim.network --out /out/a4d-${SCENARIO:-dobc}
       --start-timeout ${START_TIMEOUT:-60} ${RUNNER_ARGS:-}
 
 networks:

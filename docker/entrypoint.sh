@@ -3,7 +3,7 @@
 #   plant|disturbance|observer|controller|run|reference|plot [ARGS...]   (each takes --help)
 #   help                                                                 this text
 # Example: podman run --rm --network NET localhost/dobcsim:runtime controller \
-#            --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/dobc.yaml --name dobc --domain 7 --dds-profile dobcsim.network
+#            --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/dobc.yaml --name dobc --domain 7 --run-id compose --dds-profile dobcsim.network
 #
 # DOBCSIM_HOLD_ON_EXIT=1 (set by docker/compose.yml for the four components): when the component ends, for any
 # reason, the container does not end with it but waits until it is stopped. The runner notices the component is

@@ -1,13 +1,13 @@
 # Topic types, generated from dobcsim.idl by fastddsgen at build time (never committed).
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(DOBCSIM_IDL ${CMAKE_CURRENT_SOURCE_DIR}/dobcsim.idl)
+set(DOBCSIM_IDL ${CMAKE_CURRENT_SOURCE_DIR}/dobcsim.idl CACHE INTERNAL "the topic types")
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/dobcsim/msg)
 set(gen_files ${gen_dir}/dobcsim.cxx ${gen_dir}/dobcsim.h ${gen_dir}/dobcsimPubSubTypes.cxx ${gen_dir}/dobcsimPubSubTypes.h)
 add_custom_command(
   OUTPUT ${gen_files}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
-  COMMAND ${FASTDDSGEN} -replace -cs -d ${gen_dir} ${DOBCSIM_IDL}
+  COMMAND ${FASTDDSGEN} -replace -d ${gen_dir} ${DOBCSIM_IDL}
   DEPENDS ${DOBCSIM_IDL}
   COMMENT "fastddsgen: generating the topic types from dobcsim.idl"
   VERBATIM)

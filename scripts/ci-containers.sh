@@ -250,7 +250,7 @@ up_pid=$!
 joined=0
 if await_progress 5 60 "$up_pid"; then
   if podman run -d --rm --network "$network" --label "com.docker.compose.project=$project" "$image" controller \
-    --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/join.yaml --name dobc --domain "$DOBCSIM_DOMAIN" \
+    --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/join.yaml --name dobc --domain "$DOBCSIM_DOMAIN" --run-id compose \
     --dds-profile dobcsim.network >"$work/join-run.log" 2>&1; then
     joined=1
     echo "started controller dobc in a new container when the runner printed: $progress"

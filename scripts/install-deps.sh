@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib                   # plots (run with /usr/bin/python3)
   procps iproute2
+  cyclonedds-tools                             # idlc: checks that idl/dobcsim.idl is standard IDL 4
 )
 if [[ ${1:-} == --containers ]]; then
   packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose)

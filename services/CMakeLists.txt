@@ -1,18 +1,15 @@
-# The executables: four services and the runner. Each main is thin; the logic lives in the libraries.
-add_library(dobcsim_cli STATIC common/service_main.cpp common/signals.cpp)
-add_library(dobcsim::cli ALIAS dobcsim_cli)
-target_link_libraries(dobcsim_cli PUBLIC dobcsim::dds dobcsim::runtime CLI11::CLI11)
-dobcsim_set_warnings(dobcsim_cli)
+# The executables: four services and the runner. Each main is thin; the logic lives in the libraries (the services'
+# mains are dobcsim::sdk's, the same a user's component uses).
 
 foreach(svc plant disturbance observer controller)
   add_executable(dobcsim-${svc} ${svc}/main.cpp)
-  target_link_libraries(dobcsim-${svc} PRIVATE dobcsim::cli)
+  target_link_libraries(dobcsim-${svc} PRIVATE dobcsim::sdk)
   dobcsim_set_warnings(dobcsim-${svc})
   install(TARGETS dobcsim-${svc} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
 add_executable(dobcsim-run runner/main.cpp)
-target_link_libraries(dobcsim-run PRIVATE dobcsim::cli nlohmann_json::nlohmann_json)
+target_link_libraries(dobcsim-run PRIVATE dobcsim::sdk CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(dobcsim-run PRIVATE DOBCSIM_SOURCE_SHARE_DIR="${DOBCSIM_SOURCE_SHARE_DIR}")
 dobcsim_set_warnings(dobcsim-run)
 install(TARGETS dobcsim-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -31,8 +31,19 @@ add_executable(dobcsim-inject-nan dds/inject_nan.cpp)
 target_link_libraries(dobcsim-inject-nan PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
-  SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp
+  SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
   LIBS dobcsim::runtime nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller
                  dobcsim-inject-nan)
+
+# The topic types must be standard IDL 4 (no fastddsgen-only leniency such as case-sensitive names): another
+# vendor's compiler (Eclipse Cyclone DDS's idlc, Debian's cyclonedds-tools) must accept idl/dobcsim.idl.
+find_program(DOBCSIM_IDLC idlc)
+if(DOBCSIM_IDLC)
+  add_test(NAME idl.accepted_by_cyclonedds_idlc
+           COMMAND ${CMAKE_COMMAND} -E chdir ${CMAKE_CURRENT_BINARY_DIR} ${DOBCSIM_IDLC} ${DOBCSIM_IDL})
+  set_tests_properties(idl.accepted_by_cyclonedds_idlc PROPERTIES LABELS unit)
+else()
+  message(STATUS "idlc (cyclonedds-tools) not found: the IDL conformance test is not built")
+endif()

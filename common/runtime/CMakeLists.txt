@@ -2,6 +2,7 @@
 # the four services, the recorder and the runner. Transport-agnostic: no Fast DDS header is included here.
 add_library(dobcsim_runtime
   src/messages.cpp
+  src/run_id.cpp
   src/inbox.cpp
   src/in_memory_bus.cpp
   src/wiring.cpp
@@ -10,6 +11,7 @@ add_library(dobcsim_runtime
   src/disturbance_service.cpp
   src/observer_service.cpp
   src/controller_service.cpp
+  src/controllers.cpp
   src/service_factory.cpp
   src/recorder.cpp
   src/launcher.cpp

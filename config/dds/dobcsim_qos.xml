@@ -61,13 +61,15 @@
       </rtps>
     </participant>
 
-    <!-- Lockstep data: reliable, volatile, KEEP_ALL. No sample is ever dropped for a slow reader: a writer whose
+    <!-- dobcsim/data: the QoS of every topic without a profile of its own (named after the topic): the lockstep
+         data (plant output, disturbance, estimate), the record batches, and any topic added to the registry.
+         Reliable, volatile, KEEP_ALL. No sample is ever dropped for a slow reader: a writer whose
          history is full of unacknowledged samples blocks (up to 10 s, then the write fails and the component
          reports it). The history holds 50000 samples because a reader whose process was killed stays matched,
          acknowledging nothing, until its participant's lease (5 s) expires: at 3000 steps/s that is 15000
          samples. Writers send a heartbeat every 20 ms (Fast DDS's default is 3 s), so acknowledged samples leave
          their history quickly. -->
-    <data_writer profile_name="dobcsim/plant/output">
+    <data_writer profile_name="dobcsim/data">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
@@ -82,67 +84,7 @@
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
-    <data_reader profile_name="dobcsim/plant/output">
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos>
-          <max_samples>50000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_reader>
-
-    <data_writer profile_name="dobcsim/disturbance">
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos>
-          <max_samples>50000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
-    </data_writer>
-    <data_reader profile_name="dobcsim/disturbance">
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos>
-          <max_samples>50000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_reader>
-
-    <data_writer profile_name="dobcsim/estimate">
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos>
-          <max_samples>50000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
-    </data_writer>
-    <data_reader profile_name="dobcsim/estimate">
+    <data_reader profile_name="dobcsim/data">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
@@ -161,36 +103,6 @@
          does). Controllers assert it every 50 ms; the lease is 200 ms. Ownership is SHARED at the DDS level: every
          controller's command reaches the plant and the recorder, and the plant applies the one of the strongest
          live controller (docs/protocol.md: deterministic at switch steps, and the standby's output is recorded). -->
-    <!-- Record batches for the recorder: one message per 50 steps and component. -->
-    <data_writer profile_name="dobcsim/record">
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos>
-          <max_samples>50000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
-    </data_writer>
-    <data_reader profile_name="dobcsim/record">
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos>
-          <max_samples>50000</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>50000</max_samples_per_instance><allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>10</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_reader>
 
     <!-- Commands: MANUAL_BY_TOPIC liveliness, the only kind that fails over in Fast DDS 2.9.1 (AUTOMATIC never
          does). Controllers assert it every 50 ms; the lease is 200 ms. Ownership is SHARED at the DDS level: every

@@ -86,6 +86,11 @@ int main(int argc, char** argv) {
       print("observer '" + o.name + "'", *o.designed, o.L);
     }
     for (auto& c : s.controllers) {
+      if (c.law == config::ControllerLaw::Component) {
+        std::printf("controller '%s' — component '%s': its own parameters, nothing to verify here\n", c.name.c_str(),
+                    c.component.c_str());
+        continue;
+      }
       if (c.law == config::ControllerLaw::Robust) {
         const auto& r = *c.robust_result;
         const auto range = control::petersen_hollot_epsilon_range(plant.A0, plant.B0, *c.robust);

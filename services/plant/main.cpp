@@ -1,7 +1,7 @@
 // dobcsim-plant: thin main; the service logic is services::PlantService in dobcsim::runtime.
-#include "../common/service_main.h"
+#include "dobcsim/sdk/main.h"
 
 int main(int argc, char** argv) {
-  return dobcsim::cli::service_main(argc, argv, dobcsim::runtime::Role::Plant,
+  return dobcsim::sdk::service_main(argc, argv, dobcsim::runtime::Role::Plant,
                                     "dobcsim plant: integrates model (1) sample by sample (CVODE) and publishes dobcsim/plant/output");
 }

@@ -1,9 +1,11 @@
 // dobcsim-run: runs one or more scenarios, each in its own output folder, then plots them (and, for several,
 // their comparison). Thin over services::Runner; see `dobcsim-run --help`.
-#include "../common/signals.h"
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/dds/dds_endpoint.h"
 #include "dobcsim/runtime/in_memory_bus.h"
+#include "dobcsim/runtime/run_id.h"
+#include "dobcsim/sdk/stop_signals.h"
+#include "dobcsim/services/launcher.h"
 #include "dobcsim/services/runner.h"
 
 #include <CLI/CLI.hpp>
@@ -13,6 +15,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -56,8 +59,16 @@ struct Options {
   bool quiet = false;
   fs::path bin_dir = self_dir();
   dds::DdsOptions dds;
+  std::string run_id;  ///< --run-id or $DOBCSIM_RUN_ID; empty: a new id per run
+  std::vector<fs::path> component_path;  ///< --component-path, then $DOBCSIM_COMPONENT_PATH, bin_dir, $PATH
   std::vector<std::string> faults;
 };
+
+// The id of the run of `s`: the given id (with several scenarios, "<id>.<scenario name>"), else a new one.
+std::string run_id_for(const config::Scenario& s, const Options& o, bool several) {
+  if (o.run_id.empty()) return runtime::make_run_id(s.name);
+  return several ? o.run_id + "." + s.name : o.run_id;
+}
 
 // "kill:NAME@STEP" or "stop:NAME@STEP".
 services::InjectedFault parse_fault(const std::string& text) {
@@ -74,34 +85,75 @@ services::InjectedFault parse_fault(const std::string& text) {
   return f;
 }
 
-services::RunResult run_one(const config::Scenario& s, const fs::path& dir, const Options& o, cli::StopSignals& signals) {
+// SIGINT/SIGTERM become a stop request in the runner's inbox while the returned object (declared after the
+// endpoint) lives.
+sdk::StopSignals::Armed arm(sdk::StopSignals& signals, runtime::Endpoint& ep) {
+  return signals.on_signal([&ep](int sig) {
+    ep.inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)});
+  });
+}
+
+// User components: found on the component path, and each one's own check of its section and params (on the
+// scenario file as the user wrote it, so errors name their file and line). Returns an exit code (0: all fine).
+int check_components(const config::Scenario& s, const std::string& file, const Options& o) {
+  for (const auto& c : services::plan_components(s)) {
+    if (c.component.empty()) continue;
+    if (o.in_process) {
+      std::fprintf(stderr, "dobcsim-run: [%s] controller '%s' is the component '%s', an executable of its own: in-process "
+                   "runs take only built-in laws; run it without --in-process\n", s.name.c_str(), c.name.c_str(),
+                   c.component.c_str());
+      return services::kRunBadInput;
+    }
+    if (o.external) continue;  // started elsewhere, with their own files
+    fs::path exe;
+    try {
+      exe = services::executable_for(c, o.bin_dir, o.component_path);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dobcsim-run: [%s] %s\n", s.name.c_str(), e.what());
+      return services::kRunSetupError;
+    }
+    if (run_program({exe.string(), "--check", "--scenario", file, "--name", c.name}) != 0) {
+      std::fprintf(stderr, "dobcsim-run: [%s] controller '%s' (%s) refused the scenario (its message is above)\n", s.name.c_str(),
+                   c.name.c_str(), exe.c_str());
+      return services::kRunBadInput;
+    }
+  }
+  return 0;
+}
+
+services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Options o, const std::string& run_id,
+                            sdk::StopSignals& signals) {
+  o.dds.run_id = run_id;
   services::RunnerOptions ropt;
   ropt.out_dir = dir;
+  ropt.run_id = run_id;
+  ropt.domain = o.dds.domain;
   ropt.progress = !o.quiet;
   for (const auto& f : o.faults) ropt.faults.push_back(parse_fault(f));
   if (o.external) {
     auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
-    signals.on_signal([&ep](int sig) { ep->inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)}); });
+    const auto armed = arm(signals, *ep);
     services::ExternalLauncher launcher;
     return services::Runner(s, *ep, launcher, ropt).run();
   }
   if (o.in_process) {
     runtime::InMemoryBus bus;
     auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
-    signals.on_signal([&ep](int sig) { ep->inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)}); });
+    const auto armed = arm(signals, *ep);
     services::ThreadLauncher launcher(s, bus, ep->inbox());
     return services::Runner(s, *ep, launcher, ropt).run();
   }
   auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
-  signals.on_signal([&ep](int sig) { ep->inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)}); });
-  services::ProcessLauncher launcher({o.bin_dir, dir / "scenario.yaml", o.dds.domain, o.dds.qos_file, dir / "logs"},
+  const auto armed = arm(signals, *ep);
+  services::ProcessLauncher launcher({o.bin_dir, dir / "scenario.yaml", o.dds.domain, run_id, o.dds.qos_file, dir / "logs",
+                                      o.component_path},
                                      services::plan_components(s), ep->inbox());
   return services::Runner(s, *ep, launcher, ropt).run();
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::StopSignals signals;
+  sdk::StopSignals signals;
   CLI::App app{"dobcsim-run: run scenarios as separate processes over Fast DDS (or in one process), record every step, "
                "compute the metrics and plot.\n\nExample: dobcsim-run scenarios/a4d/robust.yaml scenarios/a4d/dobc.yaml --out out/a4d"};
   Options o;
@@ -122,6 +174,11 @@ int main(int argc, char** argv) {
   app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every component to start and match "
                                                      "(default: the scenario's run.start_timeout)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--run-id", o.run_id, "Id of the run (default: $DOBCSIM_RUN_ID, else a new one per run). Runs on one "
+                                      "domain with different ids never see each other; components started by hand or "
+                                      "in containers join with the same --run-id. With several scenarios: ID.NAME each");
+  app.add_option("--component-path", o.component_path, "Folder to look in for user components (component: NAME), "
+                                                      "before $DOBCSIM_COMPONENT_PATH, the --bin-dir and $PATH; repeatable");
   app.add_option("--bin-dir", o.bin_dir, "Folder of the dobcsim-* service executables (default: beside dobcsim-run)");
   app.add_option("--qos", o.dds.qos_file, "Fast DDS XML profile file (default: the installed config/dds/dobcsim_qos.xml)");
   app.add_option("--dds-profile", o.dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
@@ -136,6 +193,22 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : services::kRunBadInput;
   }
 
+  o.run_id = runtime::run_id_or_env(o.run_id);
+  if (!o.run_id.empty() && !runtime::is_valid_run_id(o.run_id)) {
+    try {
+      runtime::require_valid_run_id(o.run_id);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "dobcsim-run: --run-id: %s\n", e.what());
+      return services::kRunBadInput;
+    }
+  }
+  if (const char* list = std::getenv("DOBCSIM_COMPONENT_PATH")) {
+    for (const auto& d : services::split_path_list(list)) o.component_path.push_back(d);
+  }
+  o.component_path.push_back(o.bin_dir);
+  if (const char* path = std::getenv("PATH")) {
+    for (const auto& d : services::split_path_list(path)) o.component_path.push_back(d);
+  }
   // Load everything first: a bad scenario is reported before anything runs.
   std::vector<config::Scenario> scenarios;
   try {
@@ -143,6 +216,9 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dobcsim-run: %s\n", e.what());
     return services::kRunBadInput;
+  }
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    if (const int code = check_components(scenarios[i], o.scenarios[i], o); code != 0) return code;
   }
   const bool several = scenarios.size() > 1;
   const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
@@ -166,14 +242,15 @@ int main(int argc, char** argv) {
         std::ofstream gains(dir / "gains.yaml", std::ios::trunc);
         config::write_gains(s, gains);
       }
+      const std::string run_id = run_id_for(s, o, several);
       if (!o.quiet) {
-        std::fprintf(stderr, "[%s] %s, domain %d, output %s\n", s.name.c_str(),
+        std::fprintf(stderr, "[%s] run %s, %s, domain %d, output %s\n", s.name.c_str(), run_id.c_str(),
                      o.in_process ? "in one process"
                      : o.external ? "waiting for externally started components over Fast DDS"
                                   : "separate processes over Fast DDS",
                      o.dds.domain, dir.c_str());
       }
-      r = run_one(s, dir, o, signals);
+      r = run_one(s, dir, o, run_id, signals);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "dobcsim-run: [%s] %s\n", s.name.c_str(), e.what());
       return services::kRunSetupError;

@@ -20,7 +20,9 @@ int main(int argc, char** argv) {
   CLI::App app{"dobcsim-inject-nan: publish NaN estimates (test tool)"};
   int domain = 0;
   std::string qos;
+  std::string run_id;
   app.add_option("--domain", domain)->required();
+  app.add_option("--run-id", run_id, "the run's id: its DDS partition is dobcsim/<id>")->required();
   app.add_option("--qos", qos)->required();
   CLI11_PARSE(app, argc, argv);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -32,9 +34,11 @@ int main(int argc, char** argv) {
   fdds::TypeSupport type(new dobcsim::msg::EstimatePubSubType());
   type.register_type(participant);
   auto* topic = participant->create_topic("dobcsim/estimate", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  pub_qos.partition().push_back(("dobcsim/" + run_id).c_str());
+  auto* pub = participant->create_publisher(pub_qos);
   fdds::DataWriterQos wqos;
-  pub->get_datawriter_qos_from_profile("dobcsim/estimate", wqos);
+  pub->get_datawriter_qos_from_profile("dobcsim/data", wqos);
   auto* writer = pub->create_datawriter(topic, wqos);
   dobcsim::msg::Estimate e;
   e.observer("dob");

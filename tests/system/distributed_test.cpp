@@ -117,10 +117,11 @@ TEST_F(Distributed, AComponentThatStopsAnsweringIsNamed) {
 
 TEST_F(Distributed, NonFiniteSamplesOnATopicAreRejectedAndReported) {
   const auto s = scenario("dobc.yaml", 60.0);
-  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "nan").string(), "--domain", "116", "--no-plots", "-q"},
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "nan").string(), "--domain", "116", "--run-id", "nan-test",
+                         "--no-plots", "-q"},
                         dir_ / "nan.log");
   std::this_thread::sleep_for(1500ms);
-  const auto inj = testing::run({kBin + "/dobcsim-inject-nan", "--domain", "116", "--qos",
+  const auto inj = testing::run({kBin + "/dobcsim-inject-nan", "--domain", "116", "--run-id", "nan-test", "--qos",
                                  testing::source_dir() + "/config/dds/dobcsim_qos.xml"}, dir_ / "inject.log", 20s);
   EXPECT_EQ(inj.exit_code, 0) << inj.output;
   EXPECT_EQ(runner.wait(30s), 1);

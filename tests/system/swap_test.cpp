@@ -113,19 +113,23 @@ TEST_F(Swap, AControllerStartedByHandJoinsAtAStepBoundary) {
                                              "\ntime: {duration: 25}\nmetrics: {window_start: 1, estimate_window: 1}\n"
                                              "timeline: null\ncontrollers: {dobc: {launch: manual}}\n");
   const auto out = dir_ / "man";
-  testing::Child runner({kBin + "/dobcsim-run", s, "--out", out.string(), "--domain", "134", "-q", "--no-plots"}, dir_ / "man.log");
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", out.string(), "--domain", "134", "--run-id", "manual-join", "-q",
+                         "--no-plots"},
+                        dir_ / "man.log");
   // Wait until the run is under way (the resolved scenario is written before the components start).
   for (int i = 0; i < 100 && !fs::exists(out / "recording.csv"); ++i) std::this_thread::sleep_for(100ms);
   std::this_thread::sleep_for(2s);
   testing::Child joiner({kBin + "/dobcsim-controller", "--scenario", (out / "scenario.yaml").string(), "--name", "dobc",
-                         "--domain", "134"},
+                         "--domain", "134", "--run-id", "manual-join"},
                         dir_ / "joiner.log");
   EXPECT_EQ(runner.wait(120s), 0) << testing::read_file(dir_ / "man.log");
   EXPECT_EQ(joiner.wait(10s), 0) << "the joiner exits when the run stops";
   const auto m = json(out / "metrics.json");
   ASSERT_EQ(m["switches"].size(), 1u) << m.dump(1);
   EXPECT_EQ(m["switches"][0]["to"], "dobc");
-  EXPECT_NE(testing::read_file(dir_ / "man.log").find("joins at the next step boundary"), std::string::npos);
+  const auto log = testing::read_file(dir_ / "man.log");
+  EXPECT_NE(log.find("joins at the next step boundary"), std::string::npos);
+  EXPECT_NE(log.find("--name dobc --domain 134 --run-id manual-join"), std::string::npos) << "the runner prints the join command";
 }
 
 TEST_F(Swap, AShortRealTimeRunCompletesAndReportsItsLatency) {

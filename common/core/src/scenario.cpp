@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <ostream>
 #include <regex>
@@ -302,21 +303,64 @@ std::vector<TimelineEvent> parse_timeline(const ConfigNode& node, const Scenario
   return out;
 }
 
+// The observer a controller names must exist.
+std::string parse_observer_ref(const ConfigNode& o, const Scenario& s) {
+  const std::string name = as_string(o);
+  bool found = false;
+  for (const auto& obs : s.observers) found = found || obs.name == name;
+  if (!found) o.fail("no observer named '" + name + "' in this scenario");
+  return name;
+}
+
+// component: NAME (an executable on the component path) or a path to one.
+std::string parse_component_ref(const ConfigNode& node) {
+  static const std::regex word("^[A-Za-z0-9_][A-Za-z0-9_.+-]{0,127}$");
+  const std::string v = as_string(node);
+  if (v.find('/') == std::string::npos && !std::regex_match(v, word)) {
+    node.fail("component '" + v + "' is not valid: expected the name of an executable on the component path "
+              "(letters, digits, '_', '.', '+', '-') or a path to one containing '/'");
+  }
+  if (v.empty() || v.size() > 4096) node.fail("component must be a name or a path");
+  if (v.find('/') == std::string::npos || v.front() == '/') return v;
+  // A relative path is relative to the file that says it (as includes are); kept absolute from here on.
+  const std::filesystem::path base = node.where().file ? std::filesystem::path(*node.where().file).parent_path() : std::filesystem::path();
+  return std::filesystem::absolute(base / v).lexically_normal().string();
+}
+
 ControllerSettings parse_controller(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
-  MapReader r(node, {"law", "K", "design", "observer", "strength", "launch", "epsilon", "Q", "D", "E"});
+  MapReader r(node, {"law", "component", "params", "K", "design", "observer", "strength", "launch", "epsilon", "Q", "D", "E"});
   ControllerSettings c;
   c.name = name;
+  c.where = node.where();
   const auto& plant = s.plant.model;
   const auto n = plant.states();
   const auto m = plant.inputs();
-  const std::string law = as_choice(r.required("law"), {"dobc", "robust", "state_feedback"});
-  c.law = law == "dobc" ? ControllerLaw::Dobc : law == "robust" ? ControllerLaw::Robust : ControllerLaw::StateFeedback;
   if (const auto* st = r.optional("strength")) c.strength = static_cast<int>(as_int(*st, 0, std::numeric_limits<int>::max()));
   if (const auto* l = r.optional("launch")) {
     const auto v = as_choice(*l, {"start", "timeline", "manual"});
     c.launch = v == "start" ? Launch::Start : v == "timeline" ? Launch::Timeline : Launch::Manual;
   }
+  if (const auto* comp = r.optional("component")) {
+    if (const auto* bad = r.optional("law")) bad->fail("give either law (built in) or component (your own), not both");
+    for (const char* k : {"K", "design", "epsilon", "Q", "D", "E"}) {
+      if (const auto* bad = r.optional(k)) {
+        bad->fail(std::string("'") + k + "' belongs to the built-in laws; a component takes its parameters in params: {...}");
+      }
+    }
+    c.law = ControllerLaw::Component;
+    c.component = parse_component_ref(*comp);
+    if (const auto* o = r.optional("observer")) c.observer = parse_observer_ref(*o, s);
+    if (const auto* p = r.optional("params")) {
+      if (!p->is_map() && !p->is_null()) p->fail("params must be a map, found " + p->brief());
+      c.params = *p;
+    }
+    r.finish();
+    return c;
+  }
+  if (const auto* p = r.optional("params")) p->fail("params apply to component: controllers; a built-in law takes its keys directly");
+  const std::string law = as_choice(r.required("law"), {"dobc", "robust", "state_feedback"});
+  c.law = law == "dobc" ? ControllerLaw::Dobc : law == "robust" ? ControllerLaw::Robust : ControllerLaw::StateFeedback;
   if (c.law == ControllerLaw::Robust) {
     for (const char* k : {"K", "design", "observer"}) {
       if (const auto* bad = r.optional(k)) bad->fail(std::string("a robust controller computes its gain; '") + k + "' does not apply");
@@ -371,10 +415,7 @@ ControllerSettings parse_controller(const std::string& name, const ConfigNode& n
     }
     if (c.law == ControllerLaw::Dobc) {
       if (const auto* o = r.optional("observer")) {
-        c.observer = as_string(*o);
-        bool found = false;
-        for (const auto& obs : s.observers) found = found || obs.name == c.observer;
-        if (!found) o->fail("no observer named '" + c.observer + "' in this scenario");
+        c.observer = parse_observer_ref(*o, s);
       } else if (s.observers.size() == 1) {
         c.observer = s.observers.front().name;
       } else {
@@ -402,6 +443,27 @@ void emit_matrix(YAML::Emitter& e, const Eigen::MatrixXd& m) {
     e << YAML::EndSeq;
   }
   e << YAML::EndSeq;
+}
+
+// A ConfigNode as it was written (scalars keep their text): user components' params go through unchanged.
+void emit_node(YAML::Emitter& e, const ConfigNode& n) {
+  switch (n.kind()) {
+    case ConfigNode::Kind::Null: e << YAML::Null; break;
+    case ConfigNode::Kind::Scalar: e << n.text(); break;
+    case ConfigNode::Kind::Sequence:
+      e << YAML::Flow << YAML::BeginSeq;
+      for (const auto& item : n.items()) emit_node(e, item);
+      e << YAML::EndSeq;
+      break;
+    case ConfigNode::Kind::Map:
+      e << YAML::BeginMap;
+      for (const auto& [k, v] : n.entries()) {
+        e << YAML::Key << k << YAML::Value;
+        emit_node(e, v);
+      }
+      e << YAML::EndMap;
+      break;
+  }
 }
 
 void emit_vector(YAML::Emitter& e, const Eigen::VectorXd& v) {
@@ -463,9 +525,12 @@ std::string to_string(ControllerLaw law) {
     case ControllerLaw::Dobc: return "dobc";
     case ControllerLaw::Robust: return "robust";
     case ControllerLaw::StateFeedback: return "state_feedback";
+    case ControllerLaw::Component: return "component";
   }
   return "?";
 }
+
+std::string ControllerSettings::kind_name() const { return law == ControllerLaw::Component ? component : to_string(law); }
 
 const ObserverSettings& Scenario::observer(const std::string& n) const {
   for (const auto& o : observers) {
@@ -600,10 +665,20 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   e << YAML::Key << "controllers" << YAML::Value << YAML::BeginMap;
   for (const auto& c : s.controllers) {
     e << YAML::Key << c.name << YAML::Value << YAML::BeginMap;
-    kv(e, "law", to_string(c.law));
+    if (c.law == ControllerLaw::Component) {
+      kv(e, "component", c.component);
+    } else {
+      kv(e, "law", to_string(c.law));
+    }
     kv(e, "strength", c.strength);
     if (c.launch != Launch::Start) kv(e, "launch", std::string(c.launch == Launch::Timeline ? "timeline" : "manual"));
-    if (c.robust) {
+    if (c.law == ControllerLaw::Component) {
+      if (!c.observer.empty()) kv(e, "observer", c.observer);
+      if (c.params) {
+        e << YAML::Key << "params" << YAML::Value;
+        emit_node(e, *c.params);
+      }
+    } else if (c.robust) {
       kvd(e, "epsilon", c.robust->epsilon);
       kvm(e, "Q", c.robust->Q);
       kvm(e, "D", c.robust->D);
@@ -696,7 +771,7 @@ void write_gains(const Scenario& s, std::ostream& out) {
   e << YAML::BeginMap;
   e << YAML::Key << "controllers" << YAML::Value << YAML::BeginMap;
   for (const auto& c : s.controllers) {
-    if (c.law == ControllerLaw::Robust) continue;
+    if (c.law == ControllerLaw::Robust || c.law == ControllerLaw::Component) continue;
     e << YAML::Key << c.name << YAML::Value << YAML::BeginMap;
     kvm(e, "K", c.K);
     e << YAML::EndMap;

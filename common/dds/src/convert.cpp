@@ -6,6 +6,11 @@
 namespace dobcsim::dds {
 using namespace runtime;
 
+// The IDL enums mirror the core's, value for value.
+static_assert(static_cast<int>(msg::STATE_FAILED) == static_cast<int>(ComponentState::Failed));
+static_assert(static_cast<int>(msg::ROLE_RUNNER) == static_cast<int>(Role::Runner));
+static_assert(static_cast<int>(msg::ABORT) == static_cast<int>(RunCommandKind::Abort));
+
 namespace {
 Eigen::VectorXd vec(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -38,8 +43,16 @@ void stamp(const StepStamp& s, msg::StepStamp& out) {
 }
 template <class T>
 T checked(T m) {
-  require_finite(m);
+  check_finite(m);
   return m;
+}
+// An enum value from the wire, range-checked: a peer built from another IDL version (or a rogue one) cannot
+// smuggle in a value the core has no name for.
+template <class E, class W>
+E enum_from_wire(W value, E last, const char* what) {
+  const auto v = static_cast<long long>(value);
+  if (v < 0 || v > static_cast<long long>(last)) throw std::invalid_argument(std::string("unknown ") + what + " " + std::to_string(v));
+  return static_cast<E>(v);
 }
 }  // namespace
 
@@ -55,7 +68,7 @@ void to_dds(const PlantOutput& m, msg::PlantOutput& out) {
 }
 
 Disturbance to_core(const msg::Disturbance& m) {
-  Disturbance d{stamp(m.stamp()), mat(m.w(), "w"), mat(m.d(), "d"), mat(m.W(), "W"), mat(m.V(), "V")};
+  Disturbance d{stamp(m.stamp()), mat(m.w(), "w"), mat(m.d(), "d"), mat(m.W_matrix(), "W"), mat(m.V_matrix(), "V")};
   if (d.W.rows() != d.W.cols() || d.w.rows() != d.W.rows() || d.V.cols() != d.W.rows() || d.d.rows() != d.V.rows() ||
       d.d.cols() != d.w.cols()) {
     throw std::invalid_argument("the shapes of w, d, W and V do not agree");
@@ -66,8 +79,8 @@ void to_dds(const Disturbance& m, msg::Disturbance& out) {
   stamp(m.stamp, out.stamp());
   mat(m.w, out.w());
   mat(m.d, out.d());
-  mat(m.W, out.W());
-  mat(m.V, out.V());
+  mat(m.W, out.W_matrix());
+  mat(m.V, out.V_matrix());
 }
 
 Estimate to_core(const msg::Estimate& m) {
@@ -94,7 +107,7 @@ void to_dds(const ControlCommand& m, msg::ControlCommand& out) {
 RunCommand to_core(const msg::RunCommand& m) {
   RunCommand c;
   c.seq = m.seq();
-  c.kind = static_cast<RunCommandKind>(m.kind());
+  c.kind = enum_from_wire(m.kind(), RunCommandKind::Abort, "run command kind");
   c.until_step = m.until_step();
   for (const auto& member : m.controllers()) c.controllers.push_back({member.name(), member.strength()});
   c.reason = m.reason();
@@ -117,12 +130,16 @@ void to_dds(const RunCommand& m, msg::RunCommand& out) {
 Status to_core(const msg::ComponentStatus& m) {
   Status s;
   s.name = m.name();
-  s.role = static_cast<Role>(m.role());
-  s.state = static_cast<ComponentState>(m.state());
+  s.role = enum_from_wire(m.role(), Role::Runner, "role");
+  s.state = enum_from_wire(m.state(), ComponentState::Failed, "component state");
   s.step = m.step();
   s.strength = m.strength();
   s.pid = m.pid();
-  for (const auto& e : m.matches()) s.matches.push_back({static_cast<Topic>(e.topic()), e.writer(), e.matched()});
+  for (const auto& e : m.matches()) {
+    const auto topic = topic_from_name(e.topic());
+    if (!topic) throw std::invalid_argument("unknown topic '" + e.topic() + "' in the endpoint matches");
+    s.matches.push_back({*topic, e.writer(), e.matched()});
+  }
   s.message = m.message();
   const auto& st = m.stats();
   s.stats = {st.samples(), st.latency_p50_ms(), st.latency_p99_ms(), st.latency_max_ms(), st.deadline_misses(),
@@ -139,7 +156,7 @@ void to_dds(const Status& m, msg::ComponentStatus& out) {
   out.matches().clear();
   for (const auto& e : m.matches) {
     msg::EndpointMatch em;
-    em.topic(static_cast<msg::TopicId>(e.topic));
+    em.topic(std::string(topic_name(e.topic)));
     em.writer(e.writer);
     em.matched(e.matched);
     out.matches().push_back(em);
@@ -156,8 +173,7 @@ void to_dds(const Status& m, msg::ComponentStatus& out) {
 }
 
 RecordBatch to_core(const msg::RecordBatch& m) {
-  if (static_cast<int>(m.role()) > static_cast<int>(Role::Runner)) throw std::invalid_argument("unknown role");
-  RecordBatch b{m.source(), static_cast<Role>(m.role()), stamp(m.stamp()), mat(m.values(), "values"), m.text()};
+  RecordBatch b{m.source(), enum_from_wire(m.role(), Role::Runner, "role"), stamp(m.stamp()), mat(m.values(), "values"), m.text()};
   if (b.text.size() != b.count()) throw std::invalid_argument("text has " + std::to_string(b.text.size()) + " rows, values " +
                                                               std::to_string(b.count()));
   return checked(std::move(b));

@@ -7,20 +7,11 @@
 
 namespace dobcsim::dds {
 
-runtime::PlantOutput to_core(const msg::PlantOutput& m);
-runtime::Disturbance to_core(const msg::Disturbance& m);
-runtime::Estimate to_core(const msg::Estimate& m);
-runtime::ControlCommand to_core(const msg::ControlCommand& m);
-runtime::RunCommand to_core(const msg::RunCommand& m);
-runtime::Status to_core(const msg::ComponentStatus& m);
-runtime::RecordBatch to_core(const msg::RecordBatch& m);
-
-void to_dds(const runtime::PlantOutput& m, msg::PlantOutput& out);
-void to_dds(const runtime::Disturbance& m, msg::Disturbance& out);
-void to_dds(const runtime::Estimate& m, msg::Estimate& out);
-void to_dds(const runtime::ControlCommand& m, msg::ControlCommand& out);
-void to_dds(const runtime::RunCommand& m, msg::RunCommand& out);
-void to_dds(const runtime::Status& m, msg::ComponentStatus& out);
-void to_dds(const runtime::RecordBatch& m, msg::RecordBatch& out);
+// One to_core and one to_dds per topic of the registry (DOBCSIM_TOPICS in dobcsim/runtime/messages.h).
+#define DOBCSIM_CONVERT_DECL_(id, core, idl, name) \
+  runtime::core to_core(const msg::idl& m);        \
+  void to_dds(const runtime::core& m, msg::idl& out);
+DOBCSIM_TOPICS(DOBCSIM_CONVERT_DECL_)
+#undef DOBCSIM_CONVERT_DECL_
 
 }  // namespace dobcsim::dds

@@ -2,6 +2,7 @@
 
 #include "convert.h"
 #include "dobcsim/msg/dobcsimPubSubTypes.h"
+#include "dobcsim/runtime/run_id.h"
 
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -23,28 +24,41 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 
 namespace dobcsim::dds {
 namespace fdds = eprosima::fastdds::dds;
 namespace fs = std::filesystem;
 using runtime::Topic;
 
-static_assert(static_cast<int>(msg::TOPIC_STATUS) == static_cast<int>(Topic::Status));
-static_assert(static_cast<int>(msg::TOPIC_RECORD) == static_cast<int>(Topic::Record));
-static_assert(static_cast<int>(msg::STATE_FAILED) == static_cast<int>(runtime::ComponentState::Failed));
-static_assert(static_cast<int>(msg::ROLE_RUNNER) == static_cast<int>(runtime::Role::Runner));
-static_assert(static_cast<int>(msg::ABORT) == static_cast<int>(runtime::RunCommandKind::Abort));
-
 namespace {
-// IDL type and generated TopicDataType of each topic.
-template <Topic T> struct TopicType;
-template <> struct TopicType<Topic::PlantOutput> { using Idl = msg::PlantOutput; using PubSub = msg::PlantOutputPubSubType; };
-template <> struct TopicType<Topic::Disturbance> { using Idl = msg::Disturbance; using PubSub = msg::DisturbancePubSubType; };
-template <> struct TopicType<Topic::Estimate> { using Idl = msg::Estimate; using PubSub = msg::EstimatePubSubType; };
-template <> struct TopicType<Topic::Control> { using Idl = msg::ControlCommand; using PubSub = msg::ControlCommandPubSubType; };
-template <> struct TopicType<Topic::RunCommand> { using Idl = msg::RunCommand; using PubSub = msg::RunCommandPubSubType; };
-template <> struct TopicType<Topic::Status> { using Idl = msg::ComponentStatus; using PubSub = msg::ComponentStatusPubSubType; };
-template <> struct TopicType<Topic::Record> { using Idl = msg::RecordBatch; using PubSub = msg::RecordBatchPubSubType; };
+constexpr const char* kDataProfile = "dobcsim/data";
+
+// The IDL type and generated TopicDataType of each topic of the registry.
+template <Topic T>
+struct TopicType;
+#define DOBCSIM_TOPIC_TYPE_(id, core, idl, name) \
+  template <>                                    \
+  struct TopicType<Topic::id> {                  \
+    using Idl = msg::idl;                        \
+    using PubSub = msg::idl##PubSubType;         \
+  };
+DOBCSIM_TOPICS(DOBCSIM_TOPIC_TYPE_)
+#undef DOBCSIM_TOPIC_TYPE_
+
+// Calls f(std::integral_constant<Topic, T>) for the topic t: turns a run-time topic into a compile-time one.
+template <class F>
+decltype(auto) with_topic(Topic t, F&& f) {
+  switch (t) {
+#define DOBCSIM_TOPIC_CASE_(id, core, idl, name) \
+  case Topic::id: return f(std::integral_constant<Topic, Topic::id>{});
+    DOBCSIM_TOPICS(DOBCSIM_TOPIC_CASE_)
+#undef DOBCSIM_TOPIC_CASE_
+  }
+  throw std::logic_error("unknown topic");
+}
 
 std::string handle_id(const fdds::InstanceHandle_t& h) {
   static const char* hex = "0123456789abcdef";
@@ -58,16 +72,7 @@ std::string handle_id(const fdds::InstanceHandle_t& h) {
 }
 
 fdds::TypeSupport type_of(Topic t) {
-  switch (t) {
-    case Topic::PlantOutput: return fdds::TypeSupport(new TopicType<Topic::PlantOutput>::PubSub());
-    case Topic::Disturbance: return fdds::TypeSupport(new TopicType<Topic::Disturbance>::PubSub());
-    case Topic::Estimate: return fdds::TypeSupport(new TopicType<Topic::Estimate>::PubSub());
-    case Topic::Control: return fdds::TypeSupport(new TopicType<Topic::Control>::PubSub());
-    case Topic::RunCommand: return fdds::TypeSupport(new TopicType<Topic::RunCommand>::PubSub());
-    case Topic::Status: return fdds::TypeSupport(new TopicType<Topic::Status>::PubSub());
-    case Topic::Record: return fdds::TypeSupport(new TopicType<Topic::Record>::PubSub());
-  }
-  throw std::logic_error("unknown topic");
+  return with_topic(t, [](auto topic) { return fdds::TypeSupport(new typename TopicType<decltype(topic)::value>::PubSub()); });
 }
 
 struct ReaderListener : fdds::DataReaderListener {
@@ -112,16 +117,9 @@ struct TypedReaderListener final : ReaderListener {
 };
 
 std::unique_ptr<ReaderListener> make_reader_listener(Topic t, runtime::Inbox* inbox) {
-  switch (t) {
-    case Topic::PlantOutput: return std::make_unique<TypedReaderListener<Topic::PlantOutput>>(t, inbox);
-    case Topic::Disturbance: return std::make_unique<TypedReaderListener<Topic::Disturbance>>(t, inbox);
-    case Topic::Estimate: return std::make_unique<TypedReaderListener<Topic::Estimate>>(t, inbox);
-    case Topic::Control: return std::make_unique<TypedReaderListener<Topic::Control>>(t, inbox);
-    case Topic::RunCommand: return std::make_unique<TypedReaderListener<Topic::RunCommand>>(t, inbox);
-    case Topic::Status: return std::make_unique<TypedReaderListener<Topic::Status>>(t, inbox);
-    case Topic::Record: return std::make_unique<TypedReaderListener<Topic::Record>>(t, inbox);
-  }
-  throw std::logic_error("unknown topic");
+  return with_topic(t, [&](auto topic) -> std::unique_ptr<ReaderListener> {
+    return std::make_unique<TypedReaderListener<decltype(topic)::value>>(t, inbox);
+  });
 }
 
 struct WriterListener final : fdds::DataWriterListener {
@@ -131,16 +129,14 @@ struct WriterListener final : fdds::DataWriterListener {
   }
 };
 
-// One reusable IDL sample per written topic, filled by to_dds and written.
-struct Samples {
-  msg::PlantOutput plant_output;
-  msg::Disturbance disturbance;
-  msg::Estimate estimate;
-  msg::ControlCommand control;
-  msg::RunCommand run_command;
-  msg::ComponentStatus status;
-  msg::RecordBatch record;
+// One reusable IDL sample per topic, filled by to_dds and written: element T is TopicType<T>::Idl.
+template <class Seq>
+struct SamplesOf;
+template <std::size_t... I>
+struct SamplesOf<std::index_sequence<I...>> {
+  using type = std::tuple<typename TopicType<static_cast<Topic>(I)>::Idl...>;
 };
+using Samples = SamplesOf<std::make_index_sequence<runtime::kTopicCount>>::type;
 
 class DdsEndpoint final : public runtime::Endpoint {
  public:
@@ -165,8 +161,14 @@ class DdsEndpoint final : public runtime::Endpoint {
     if (options.domain < 0 || options.domain > 232) throw std::runtime_error("DDS domain id must be in 0..232");
     participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), pqos);
     if (participant_ == nullptr) throw std::runtime_error("cannot create the DDS participant for " + spec_.name);
-    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    // Everything of a run lives in its own partition: readers and writers of other runs never match.
+    runtime::require_valid_run_id(options.run_id);
+    fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+    fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    pub_qos.partition().push_back(run_partition(options.run_id).c_str());
+    sub_qos.partition().push_back(run_partition(options.run_id).c_str());
+    publisher_ = participant_->create_publisher(pub_qos);
+    subscriber_ = participant_->create_subscriber(sub_qos);
     if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS publisher/subscriber");
     for (Topic t : spec_.writes) create_writer(t);
     for (Topic t : spec_.reads) create_reader(t);
@@ -188,14 +190,9 @@ class DdsEndpoint final : public runtime::Endpoint {
     runtime::require_finite(message);
     void* data = std::visit(
         [this](const auto& m) -> void* {
-          using M = std::decay_t<decltype(m)>;
-          if constexpr (std::is_same_v<M, runtime::PlantOutput>) return fill(m, samples_.plant_output);
-          if constexpr (std::is_same_v<M, runtime::Disturbance>) return fill(m, samples_.disturbance);
-          if constexpr (std::is_same_v<M, runtime::Estimate>) return fill(m, samples_.estimate);
-          if constexpr (std::is_same_v<M, runtime::ControlCommand>) return fill(m, samples_.control);
-          if constexpr (std::is_same_v<M, runtime::RunCommand>) return fill(m, samples_.run_command);
-          if constexpr (std::is_same_v<M, runtime::Status>) return fill(m, samples_.status);
-          if constexpr (std::is_same_v<M, runtime::RecordBatch>) return fill(m, samples_.record);
+          auto& sample = std::get<static_cast<std::size_t>(runtime::topic_of_type<std::decay_t<decltype(m)>>())>(samples_);
+          to_dds(m, sample);
+          return &sample;
         },
         message);
     if (!it->second.writer->write(data)) {
@@ -224,12 +221,6 @@ class DdsEndpoint final : public runtime::Endpoint {
   }
 
  private:
-  template <class M, class Idl>
-  static void* fill(const M& m, Idl& out) {
-    to_dds(m, out);
-    return &out;
-  }
-
   fdds::Topic* topic(Topic t) {
     if (const auto it = topics_.find(t); it != topics_.end()) return it->second;
     fdds::TypeSupport type = type_of(t);
@@ -243,11 +234,14 @@ class DdsEndpoint final : public runtime::Endpoint {
     return topic;
   }
 
+  // The QoS profile of a topic: the one named after it, else the default data profile (kDataProfile).
   void create_writer(Topic t) {
     fdds::DataWriterQos qos;
-    const std::string profile(runtime::topic_name(t));
+    std::string profile(runtime::topic_name(t));
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) profile = kDataProfile;
     if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("no data_writer profile '" + profile + "' in the QoS file");
+      throw std::runtime_error("no data_writer profile '" + std::string(runtime::topic_name(t)) + "' or '" + kDataProfile +
+                               "' in the QoS file");
     }
     Writer w;
     w.listener = std::make_unique<WriterListener>();
@@ -258,9 +252,11 @@ class DdsEndpoint final : public runtime::Endpoint {
 
   void create_reader(Topic t) {
     fdds::DataReaderQos qos;
-    const std::string profile(runtime::topic_name(t));
+    std::string profile(runtime::topic_name(t));
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) profile = kDataProfile;
     if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("no data_reader profile '" + profile + "' in the QoS file");
+      throw std::runtime_error("no data_reader profile '" + std::string(runtime::topic_name(t)) + "' or '" + kDataProfile +
+                               "' in the QoS file");
     }
     Reader r;
     r.listener = make_reader_listener(t, &inbox_);
@@ -290,6 +286,8 @@ class DdsEndpoint final : public runtime::Endpoint {
   Samples samples_;
 };
 }  // namespace
+
+std::string run_partition(const std::string& run_id) { return "dobcsim/" + run_id; }
 
 fs::path default_qos_file() {
   if (const char* env = std::getenv("DOBCSIM_QOS_FILE"); env != nullptr && *env != '\0') return env;

@@ -6,9 +6,6 @@ namespace dobcsim::services {
 using namespace runtime;
 
 namespace {
-control::ControlLaw make_law(const config::ControllerSettings& c) {
-  return control::ControlLaw(c.law == config::ControllerLaw::Dobc ? control::LawKind::Dobc : control::LawKind::StateFeedback, c.K);
-}
 void require_size(const Eigen::VectorXd& v, Eigen::Index n, const char* what, const std::string& from, std::uint64_t k) {
   if (v.size() != n) {
     throw std::invalid_argument(std::string(what) + " from '" + from + "' at step " + std::to_string(k) + " has " +
@@ -17,25 +14,29 @@ void require_size(const Eigen::VectorXd& v, Eigen::Index n, const char* what, co
 }
 }  // namespace
 
-ControllerService::ControllerService(const config::Scenario& scenario, const std::string& name, Endpoint& endpoint,
-                                     ComponentOptions options)
+ControllerService::ControllerService(const config::Scenario& scenario, const std::string& name,
+                                     std::unique_ptr<sdk::ControlLaw> law, Endpoint& endpoint, ComponentOptions options)
     : Component(name, Role::Controller, endpoint, options),
       time_(scenario.time),
-      law_(make_law(scenario.controller(name))),
+      law_(std::move(law)),
+      needs_estimate_(scenario.controller(name).needs_estimate()),
       observer_(scenario.controller(name).observer),
-      strength_(scenario.controller(name).strength) {
+      strength_(scenario.controller(name).strength),
+      n_(scenario.plant.model.states()),
+      m_(scenario.plant.model.inputs()) {
+  if (!law_) throw std::invalid_argument("controller '" + name + "' has no control law");
   set_strength(strength_);
 }
 
 void ControllerService::handle(const Delivery& delivery) {
-  const auto n = law_.K().cols();
-  if (const auto* out = std::get_if<PlantOutput>(&delivery.message); out && !law_.needs_estimate()) {
+  const auto n = n_;
+  if (const auto* out = std::get_if<PlantOutput>(&delivery.message); out && !needs_estimate_) {
     require_size(out->x, n, "the state", "plant", out->stamp.step);
     pending_[out->stamp.step] = {out->stamp, {out->x, Eigen::VectorXd()}};
-  } else if (const auto* est = std::get_if<Estimate>(&delivery.message); est && law_.needs_estimate()) {
+  } else if (const auto* est = std::get_if<Estimate>(&delivery.message); est && needs_estimate_) {
     if (est->observer != observer_) return;
     require_size(est->x_hat, n, "the state of the estimate", est->observer, est->stamp.step);
-    require_size(est->d_hat, law_.K().rows(), "d̂", est->observer, est->stamp.step);
+    require_size(est->d_hat, m_, "d̂", est->observer, est->stamp.step);
     pending_[est->stamp.step] = {est->stamp, {est->x_hat, est->d_hat}};
   } else {
     return;
@@ -54,7 +55,12 @@ void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x,
   last_.stamp = stamp;
   last_.controller = name();
   last_.strength = strength_;
-  last_.u = law_.evaluate(x, d_hat);  // u = −d̂ + K x (DOBC) or u = K x
+  last_.u = law_->update(sdk::ControlInput{stamp.step, stamp.t, x, d_hat});  // u_k = g(k, t_k, x_k, d̂_k; ξ_k)
+  if (last_.u.size() != m_) {
+    throw std::invalid_argument("the law of '" + name() + "' returned " + std::to_string(last_.u.size()) + " inputs at step " +
+                                std::to_string(stamp.step) + ", the plant has " + std::to_string(m_));
+  }
+  check_finite_field(last_.u, "u");
   publish(last_);
   record(stamp, last_.u);  // [u_k]
   set_step(stamp.step);

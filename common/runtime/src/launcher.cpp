@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
+#include <utility>
 #include <stdexcept>
 
 namespace dobcsim::services {
@@ -25,6 +27,35 @@ std::string executable_name(Role role) {
   return "?";
 }
 
+std::vector<fs::path> split_path_list(const std::string& list) {
+  std::vector<fs::path> out;
+  std::size_t from = 0;
+  while (from <= list.size()) {
+    const auto to = std::min(list.find(':', from), list.size());
+    if (to > from) out.emplace_back(list.substr(from, to - from));
+    from = to + 1;
+  }
+  return out;
+}
+
+fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, const std::vector<fs::path>& search) {
+  if (c.component.empty()) return bin_dir / executable_name(c.role);
+  const fs::path given(c.component);
+  if (given.is_absolute()) {
+    if (::access(given.c_str(), X_OK) != 0) throw std::runtime_error("component " + given.string() + " of " + c.name + " is not an executable file");
+    return given;
+  }
+  std::string looked;
+  for (const auto& dir : search) {
+    const fs::path candidate = dir / given;
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0) return candidate;
+    looked += (looked.empty() ? "" : ", ") + dir.string();
+  }
+  throw std::runtime_error("component '" + c.component + "' of controller '" + c.name + "' was not found on the component " +
+                           "path (looked in: " + looked + "); build or install it, or pass --component-path DIR");
+}
+
 std::string describe_wait_status(int status) {
   if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) {
@@ -40,8 +71,13 @@ ProcessLauncher::ProcessLauncher(ProcessOptions options, const std::vector<Plann
     : options_(std::move(options)), events_(events) {
   std::string missing;
   for (const auto& c : components) {
+    if (!c.component.empty()) {
+      executables_[c.name] = executable_for(c, options_.bin_dir, options_.component_path);  // throws, naming the path searched
+      continue;
+    }
     const fs::path exe = options_.bin_dir / executable_name(c.role);
     if (::access(exe.c_str(), X_OK) != 0) missing += (missing.empty() ? "" : ", ") + exe.string();
+    executables_[c.name] = exe;
   }
   if (!missing.empty()) {
     throw std::runtime_error("cannot start the run: missing or not executable: " + missing +
@@ -53,9 +89,10 @@ ProcessLauncher::ProcessLauncher(ProcessOptions options, const std::vector<Plann
 ProcessLauncher::~ProcessLauncher() { stop_all(std::chrono::milliseconds(2000)); }
 
 void ProcessLauncher::start(const PlannedComponent& c) {
-  const fs::path exe = options_.bin_dir / executable_name(c.role);
+  const auto known = executables_.find(c.name);
+  const fs::path exe = known != executables_.end() ? known->second : executable_for(c, options_.bin_dir, options_.component_path);
   std::vector<std::string> args = {exe.string(), "--scenario", options_.scenario_file.string(), "--domain",
-                                   std::to_string(options_.domain)};
+                                   std::to_string(options_.domain), "--run-id", options_.run_id};
   if (c.role == Role::Observer || c.role == Role::Controller) {
     args.insert(args.end(), {"--name", c.name});
   }
@@ -88,10 +125,12 @@ void ProcessLauncher::start(const PlannedComponent& c) {
   auto child = std::make_unique<Child>();
   child->pid = pid;
   Child* raw = child.get();
+  std::unique_ptr<Child> earlier;  // the same component started again (a timeline): its process has ended
   {
     std::lock_guard lock(mutex_);
-    children_[c.name] = std::move(child);
+    earlier = std::exchange(children_[c.name], std::move(child));
   }
+  if (earlier && earlier->reaper.joinable()) earlier->reaper.join();
   raw->reaper = std::thread([this, raw, pid, name = c.name] {
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {

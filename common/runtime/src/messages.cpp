@@ -8,15 +8,20 @@ namespace dobcsim::runtime {
 
 std::string_view topic_name(Topic topic) {
   switch (topic) {
-    case Topic::PlantOutput: return "dobcsim/plant/output";
-    case Topic::Disturbance: return "dobcsim/disturbance";
-    case Topic::Estimate: return "dobcsim/estimate";
-    case Topic::Control: return "dobcsim/control";
-    case Topic::RunCommand: return "dobcsim/run/command";
-    case Topic::Status: return "dobcsim/run/status";
-    case Topic::Record: return "dobcsim/record";
+#define DOBCSIM_TOPIC_NAME_(id, core, idl, name) \
+  case Topic::id: return name;
+    DOBCSIM_TOPICS(DOBCSIM_TOPIC_NAME_)
+#undef DOBCSIM_TOPIC_NAME_
   }
   return "?";
+}
+
+std::optional<Topic> topic_from_name(std::string_view text) {
+#define DOBCSIM_TOPIC_FROM_NAME_(id, core, idl, name) \
+  if (text == name) return Topic::id;
+  DOBCSIM_TOPICS(DOBCSIM_TOPIC_FROM_NAME_)
+#undef DOBCSIM_TOPIC_FROM_NAME_
+  return std::nullopt;
 }
 
 std::string_view role_name(Role role) {
@@ -42,67 +47,25 @@ std::string_view state_name(ComponentState state) {
   return "?";
 }
 
-Topic topic_of(const Message& message) {
-  struct Visitor {
-    Topic operator()(const PlantOutput&) const { return Topic::PlantOutput; }
-    Topic operator()(const Disturbance&) const { return Topic::Disturbance; }
-    Topic operator()(const Estimate&) const { return Topic::Estimate; }
-    Topic operator()(const ControlCommand&) const { return Topic::Control; }
-    Topic operator()(const RunCommand&) const { return Topic::RunCommand; }
-    Topic operator()(const Status&) const { return Topic::Status; }
-    Topic operator()(const RecordBatch&) const { return Topic::Record; }
-  };
-  return std::visit(Visitor{}, message);
-}
+Topic topic_of(const Message& message) { return static_cast<Topic>(message.index()); }
 
-namespace {
-void check(const Eigen::MatrixXd& m, const char* field) {
-  for (Eigen::Index i = 0; i < m.size(); ++i) {
-    if (!std::isfinite(m.data()[i])) {
-      std::ostringstream os;
-      os << field << "[" << i + 1 << "] = " << m.data()[i] << " is not finite";
-      throw std::invalid_argument(os.str());
+void check_finite_field(const Eigen::Ref<const Eigen::MatrixXd>& m, const char* field) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      if (!std::isfinite(m(i, j))) {
+        std::ostringstream os;
+        os << field << "[" << j * m.rows() + i + 1 << "] = " << m(i, j) << " is not finite";
+        throw std::invalid_argument(os.str());
+      }
     }
   }
 }
-void check_t(const StepStamp& s) {
+void check_finite_time(const StepStamp& s) {
   if (!std::isfinite(s.t)) throw std::invalid_argument("t is not finite");
 }
-}  // namespace
 
 void require_finite(const Message& message) {
-  struct Visitor {
-    void operator()(const PlantOutput& m) const {
-      check_t(m.stamp);
-      check(m.x, "x");
-      check(m.y, "y");
-      check(m.u_applied, "u_applied");
-    }
-    void operator()(const Disturbance& m) const {
-      check_t(m.stamp);
-      check(m.w, "w");
-      check(m.d, "d");
-      check(m.W, "W");
-      check(m.V, "V");
-    }
-    void operator()(const Estimate& m) const {
-      check_t(m.stamp);
-      check(m.d_hat, "d_hat");
-      check(m.w_hat, "w_hat");
-      check(m.x_hat, "x_hat");
-    }
-    void operator()(const ControlCommand& m) const {
-      check_t(m.stamp);
-      check(m.u, "u");
-    }
-    void operator()(const RunCommand&) const {}
-    void operator()(const Status&) const {}
-    void operator()(const RecordBatch& m) const {
-      check_t(m.stamp);
-      check(m.values, "values");
-    }
-  };
-  std::visit(Visitor{}, message);
+  std::visit([](const auto& m) { check_finite(m); }, message);
 }
 
 }  // namespace dobcsim::runtime

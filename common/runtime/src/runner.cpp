@@ -370,7 +370,18 @@ struct Runner::Impl {
 
   bool all_exited() const { return running.empty(); }
 
+  // Controllers with launch: manual wait for someone to start them: say how (with this run's id and domain).
+  void print_join_commands() const {
+    for (const auto& c : s.controllers) {
+      if (c.launch != config::Launch::Manual) continue;
+      std::fprintf(stderr, "[%s] controller '%s' joins when started by hand: dobcsim-controller --scenario %s --name %s "
+                   "--domain %d --run-id %s\n", s.name.c_str(), c.name.c_str(), (options.out_dir / "scenario.yaml").c_str(),
+                   c.name.c_str(), options.domain, options.run_id.c_str());
+    }
+  }
+
   RunResult run() {
+    print_join_commands();
     for (const auto& [name, c] : running) launcher.start(c);
     started = Clock::now();
     while (!failed && phase != Phase::Done) {
@@ -419,6 +430,8 @@ struct Runner::Impl {
   void write_run_json(const RunResult& result) const {
     nlohmann::ordered_json j;
     j["scenario"] = s.name;
+    j["run_id"] = options.run_id;
+    j["domain"] = options.domain;
     j["status"] = failed ? "failed" : "ok";
     j["verdict"] = result.verdict;
     j["notes"] = notes;

@@ -12,10 +12,10 @@ using runtime::Role;
 
 std::vector<PlannedComponent> plan_components(const config::Scenario& s) {
   std::vector<PlannedComponent> out;
-  out.push_back({Role::Plant, "plant", false, 0});
-  out.push_back({Role::Disturbance, "disturbance", false, 0});
-  for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0});
-  for (const auto& c : s.controllers) out.push_back({Role::Controller, c.name, c.needs_estimate(), c.strength});
+  out.push_back({Role::Plant, "plant", false, 0, {}});
+  out.push_back({Role::Disturbance, "disturbance", false, 0, {}});
+  for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0, {}});
+  for (const auto& c : s.controllers) out.push_back({Role::Controller, c.name, c.needs_estimate(), c.strength, c.component});
   return out;
 }
 
@@ -40,12 +40,15 @@ PlannedComponent find_component(const config::Scenario& s, Role role, const std:
 }
 
 std::unique_ptr<runtime::Component> make_service(const config::Scenario& s, const PlannedComponent& c,
-                                                 runtime::Endpoint& endpoint, runtime::ComponentOptions options) {
+                                                 runtime::Endpoint& endpoint, runtime::ComponentOptions options,
+                                                 const Catalog& catalog) {
   switch (c.role) {
     case Role::Plant: return std::make_unique<PlantService>(s, endpoint, options);
     case Role::Disturbance: return std::make_unique<DisturbanceService>(s, endpoint, options);
     case Role::Observer: return std::make_unique<ObserverService>(s, c.name, endpoint, options);
-    case Role::Controller: return std::make_unique<ControllerService>(s, c.name, endpoint, options);
+    case Role::Controller:
+      return std::make_unique<ControllerService>(s, c.name, sdk::make_control_law(catalog.controllers, s, s.controller(c.name)),
+                                                 endpoint, options);
     case Role::Runner: break;
   }
   throw std::invalid_argument("the runner is not a service");

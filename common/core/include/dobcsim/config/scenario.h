@@ -10,6 +10,7 @@
 //   disturbance: W, V, w0, lookahead (steps the generator may run ahead of the plant)
 //   observers:   name → {kind: disturbance, L, w_hat0, discretization}
 //   controllers: name → {law: dobc | robust | state_feedback, K | (epsilon, Q, D, E), observer, strength}
+//                or {component: NAME, observer, strength, params: {...}} (a user component, docs/sdk.md)
 //   metrics:     window_start [s], estimate_window [s]
 //   run:         start_timeout, stall_timeout, resend_period [s] (wall-clock supervision only)
 //   derived:     written by the runner (the robust gain and its certificate); ignored when read
@@ -72,7 +73,8 @@ struct ObserverSettings {
   std::optional<DesignedGain> designed;  ///< set when L came from `design:` (LMI (17) or (12))
 };
 
-enum class ControllerLaw { Dobc, Robust, StateFeedback };
+/// A built-in law, or Component: a controller of the user's own (`component: NAME`, docs/sdk.md).
+enum class ControllerLaw { Dobc, Robust, StateFeedback, Component };
 
 /// When the runner starts a controller: at the start of the run, at a timeline event, or never (someone starts
 /// it by hand, and it joins the run when it appears).
@@ -81,6 +83,11 @@ enum class Launch { Start, Timeline, Manual };
 struct ControllerSettings {
   std::string name;
   ControllerLaw law = ControllerLaw::Dobc;
+  /// law == Component: the component, as the scenario names it: an executable on the component path
+  /// ("saturated-dobc") or a path to one, relative to the scenario's folder ("./bin/my-law")
+  std::string component;
+  std::optional<ConfigNode> params;  ///< law == Component: its `params:` (checked by the component's own schema)
+  SourceLocation where;              ///< of this controller's section, for errors found later (params)
   Eigen::MatrixXd K;         ///< m×n; for robust, the Petersen–Hollot K_r computed at load
   std::string observer;      ///< the observer whose d̂ a DOBC law uses
   int strength = 100;        ///< ownership strength: the live controller with the highest strength drives the plant
@@ -88,7 +95,10 @@ struct ControllerSettings {
   std::optional<control::RobustDesign> robust;      ///< law == Robust
   std::optional<control::RobustGainResult> robust_result;
   std::optional<DesignedGain> designed;  ///< set when K came from `design:` (LMI (16))
-  bool needs_estimate() const { return law == ControllerLaw::Dobc; }
+  /// A DOBC law, or a component that names an observer, reads dobcsim/estimate; the others the plant output.
+  bool needs_estimate() const { return law == ControllerLaw::Dobc || (law == ControllerLaw::Component && !observer.empty()); }
+  /// What the controller runs: the law's name, or the component's.
+  std::string kind_name() const;
 };
 
 struct MetricsSettings {

@@ -16,10 +16,16 @@
 namespace dobcsim::dds {
 
 struct DdsOptions {
-  int domain = 0;                        ///< DDS domain id, 0..232; one per concurrent run
+  int domain = 0;                        ///< DDS domain id, 0..232; several runs may share one
+  /// The run this participant belongs to: every publisher and subscriber is in the DDS partition
+  /// run_partition(run_id) only, so runs on one domain never see each other's samples (docs/protocol.md).
+  std::string run_id;
   std::filesystem::path qos_file;        ///< empty: the installed or source-tree config/dds/dobcsim_qos.xml
   std::string participant_profile = "dobcsim.loopback";  ///< or "dobcsim.network" (containers)
 };
+
+/// The DDS partition of a run: "dobcsim/<run_id>".
+std::string run_partition(const std::string& run_id);
 
 /// Creates the participant and its entities. Throws std::runtime_error naming what could not be created (the
 /// profile file, a profile, the participant, a topic, a writer or reader).

@@ -9,19 +9,44 @@
 // Disturbance batch. Every component also reports what it did, a batch of steps at a time, as a RecordBatch.
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
 namespace dobcsim::runtime {
 
-enum class Topic : std::uint8_t { PlantOutput, Disturbance, Estimate, Control, RunCommand, Status, Record };
-inline constexpr Topic kAllTopics[] = {Topic::PlantOutput, Topic::Disturbance, Topic::Estimate, Topic::Control,
-                                       Topic::RunCommand,  Topic::Status,      Topic::Record};
+/// The topic registry: one line per topic, X(id, core message type, IDL type in idl/dobcsim.idl, DDS topic name).
+/// Everything per topic is derived from it: the Topic enum, the Message variant, topic_name(), topic_from_name(),
+/// topic_of(), and in the DDS adapter the type support, readers, writers and the conversion calls. A new topic is
+/// this line, its struct and check_finite() below, its IDL struct, and its to_core()/to_dds() in
+/// common/dds/src/convert.cpp; its QoS is the XML profile named after the topic, else the profile "dobcsim/data".
+/// Who writes and reads it is the wiring (wiring.cpp).
+#define DOBCSIM_TOPICS(X)                                                    \
+  X(PlantOutput, PlantOutput, PlantOutput, "dobcsim/plant/output")           \
+  X(Disturbance, Disturbance, Disturbance, "dobcsim/disturbance")            \
+  X(Estimate, Estimate, Estimate, "dobcsim/estimate")                        \
+  X(Control, ControlCommand, ControlCommand, "dobcsim/control")              \
+  X(RunCommand, RunCommand, RunCommand, "dobcsim/run/command")               \
+  X(Status, Status, ComponentStatus, "dobcsim/run/status")                   \
+  X(Record, RecordBatch, RecordBatch, "dobcsim/record")
+
+#define DOBCSIM_TOPIC_ENUM_(id, core, idl, name) id,
+enum class Topic : std::uint8_t { DOBCSIM_TOPICS(DOBCSIM_TOPIC_ENUM_) };
+#undef DOBCSIM_TOPIC_ENUM_
+#define DOBCSIM_TOPIC_COUNT_(id, core, idl, name) +1
+inline constexpr std::size_t kTopicCount = 0 DOBCSIM_TOPICS(DOBCSIM_TOPIC_COUNT_);
+#undef DOBCSIM_TOPIC_COUNT_
+
 /// The DDS topic name, e.g. "dobcsim/plant/output".
 std::string_view topic_name(Topic topic);
+/// The topic of a DDS topic name; std::nullopt for a name that is not in the registry.
+std::optional<Topic> topic_from_name(std::string_view name);
 
 enum class Role : std::uint8_t { Plant, Disturbance, Observer, Controller, Runner };
 std::string_view role_name(Role role);
@@ -133,11 +158,75 @@ struct RecordBatch {
   std::uint64_t count() const { return static_cast<std::uint64_t>(values.rows()); }
 };
 
-using Message = std::variant<PlantOutput, Disturbance, Estimate, ControlCommand, RunCommand, Status, RecordBatch>;
+/// Every message, in the registry's order: a Message's index() is its Topic.
+namespace detail {
+template <class... T>
+struct TypeList {};
+template <class List>
+struct VariantOfTail;
+template <class First, class... Rest>
+struct VariantOfTail<TypeList<First, Rest...>> {
+  using type = std::variant<Rest...>;
+};
+}  // namespace detail
+#define DOBCSIM_TOPIC_TYPE_(id, core, idl, name) , core
+using Message = detail::VariantOfTail<detail::TypeList<void DOBCSIM_TOPICS(DOBCSIM_TOPIC_TYPE_)>>::type;
+#undef DOBCSIM_TOPIC_TYPE_
+static_assert(std::variant_size_v<Message> == kTopicCount);
+
+/// The topic of a message type, at compile time: topic_of_type<ControlCommand>() == Topic::Control.
+template <class M>
+constexpr Topic topic_of_type() {
+  constexpr std::size_t index = []<std::size_t... I>(std::index_sequence<I...>) {
+    std::size_t found = kTopicCount;
+    ((std::is_same_v<M, std::variant_alternative_t<I, Message>> ? void(found = I) : void()), ...);
+    return found;
+  }(std::make_index_sequence<kTopicCount>{});
+  static_assert(index < kTopicCount, "not a message type of the topic registry");
+  return static_cast<Topic>(index);
+}
+/// The topic of a message: static_cast<Topic>(message.index()).
 Topic topic_of(const Message& message);
 
-/// Throws std::invalid_argument naming the first non-finite field ("x[2] = nan"). Used on every sample that
-/// arrives from a topic and on every sample before it is published.
+/// Throw std::invalid_argument naming the field and entry ("x[2] = nan is not finite"); entries count column-major
+/// from 1 (for a vector: its index).
+void check_finite_field(const Eigen::Ref<const Eigen::MatrixXd>& m, const char* field);
+void check_finite_time(const StepStamp& stamp);
+
+/// Finiteness of the numbers a message carries, one overload per message type (a topic without one does not
+/// compile): throws std::invalid_argument naming the first non-finite field.
+inline void check_finite(const PlantOutput& m) {
+  check_finite_time(m.stamp);
+  check_finite_field(m.x, "x");
+  check_finite_field(m.y, "y");
+  check_finite_field(m.u_applied, "u_applied");
+}
+inline void check_finite(const Disturbance& m) {
+  check_finite_time(m.stamp);
+  check_finite_field(m.w, "w");
+  check_finite_field(m.d, "d");
+  check_finite_field(m.W, "W");
+  check_finite_field(m.V, "V");
+}
+inline void check_finite(const Estimate& m) {
+  check_finite_time(m.stamp);
+  check_finite_field(m.d_hat, "d_hat");
+  check_finite_field(m.w_hat, "w_hat");
+  check_finite_field(m.x_hat, "x_hat");
+}
+inline void check_finite(const ControlCommand& m) {
+  check_finite_time(m.stamp);
+  check_finite_field(m.u, "u");
+}
+inline void check_finite(const RunCommand&) {}
+inline void check_finite(const Status&) {}
+inline void check_finite(const RecordBatch& m) {
+  check_finite_time(m.stamp);
+  check_finite_field(m.values, "values");
+}
+
+/// check_finite() of whatever message it holds. Used on every sample that arrives from a topic and on every sample
+/// before it is published.
 void require_finite(const Message& message);
 
 }  // namespace dobcsim::runtime

@@ -1,27 +1,29 @@
 #pragma once
-// Controller service: a static law evaluated at every sample (control::ControlLaw).
+// Controller service: runs a control law of the SDK (sdk::ControlLaw: a built-in one or a user's) at every sample.
 //
 //   Input:   DOBC:           dobcsim/estimate      d̂_k with the state it goes with (x_k measured, or x̂_k), from
 //                                                  the observer the scenario names
 //            state feedback: dobcsim/plant/output  x_k
-//   Output:  dobcsim/control  u_k = −d̂_k + K x_k (DOBC) or u_k = K x_k (robust, state feedback), with this
-//                             controller's name and strength, for k = k₀..N−1
+//            (a user component: the estimate if it names an observer, else the plant output)
+//   Output:  dobcsim/control  u_k = law.update(k, t_k, x_k, d̂_k), e.g. −d̂_k + K x_k (DOBC) or K x_k (robust), with
+//                             this controller's name and strength, for k = k₀..N−1
 //
 // It starts at the first sample it receives (k₀), so it can join a running loop, answers in step order and
 // never skips a step.
 #include "dobcsim/config/scenario.h"
-#include "dobcsim/control/control_law.h"
+#include "dobcsim/sdk/controller.h"
 #include "dobcsim/runtime/component.h"
 
 #include <map>
+#include <memory>
 #include <optional>
 
 namespace dobcsim::services {
 
 class ControllerService final : public runtime::Component {
  public:
-  ControllerService(const config::Scenario& scenario, const std::string& name, runtime::Endpoint& endpoint,
-                    runtime::ComponentOptions options);
+  ControllerService(const config::Scenario& scenario, const std::string& name, std::unique_ptr<sdk::ControlLaw> law,
+                    runtime::Endpoint& endpoint, runtime::ComponentOptions options);
 
  private:
   void handle(const runtime::Delivery& delivery) override;
@@ -31,9 +33,11 @@ class ControllerService final : public runtime::Component {
   void answer(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
 
   config::TimeSettings time_;
-  control::ControlLaw law_;
+  std::unique_ptr<sdk::ControlLaw> law_;
+  bool needs_estimate_;
   std::string observer_;
   std::int32_t strength_;
+  Eigen::Index n_, m_;  // states, inputs
   std::optional<std::uint64_t> next_;
   std::map<std::uint64_t, std::pair<runtime::StepStamp, std::pair<Eigen::VectorXd, Eigen::VectorXd>>> pending_;
   runtime::ControlCommand last_;

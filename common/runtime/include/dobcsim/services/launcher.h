@@ -36,12 +36,25 @@ struct ProcessOptions {
   std::filesystem::path bin_dir;        ///< where dobcsim-plant etc. are
   std::filesystem::path scenario_file;  ///< the resolved scenario every component loads
   int domain = 0;
+  std::string run_id;                   ///< passed to every component (--run-id)
   std::filesystem::path qos_file;       ///< empty: the components' default
   std::filesystem::path log_dir;        ///< stdout and stderr of each component go to <log_dir>/<name>.log
+  /// Where user components (`component: NAME`) are looked for, in order (the runner puts --component-path,
+  /// $DOBCSIM_COMPONENT_PATH, the folder of the dobcsim executables, then $PATH here).
+  std::vector<std::filesystem::path> component_path;
 };
 
 /// The executable that runs a role: "dobcsim-plant", "dobcsim-disturbance", "dobcsim-observer", "dobcsim-controller".
 std::string executable_name(runtime::Role role);
+
+/// The executable of a planned component: the role's in `bin_dir`, or a user component's: an absolute path as
+/// given, else the first executable file of that name in `search`. Throws std::runtime_error listing where it
+/// looked if there is none.
+std::filesystem::path executable_for(const PlannedComponent& component, const std::filesystem::path& bin_dir,
+                                     const std::vector<std::filesystem::path>& search);
+
+/// The directories of a PATH-like list ("a:b:c"; empty entries skipped).
+std::vector<std::filesystem::path> split_path_list(const std::string& list);
 
 class ProcessLauncher final : public Launcher {
  public:
@@ -61,6 +74,7 @@ class ProcessLauncher final : public Launcher {
   };
   ProcessOptions options_;
   runtime::Inbox& events_;
+  std::map<std::string, std::filesystem::path> executables_;  // resolved once, before anything starts
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Child>> children_;
 };

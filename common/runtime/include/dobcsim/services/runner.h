@@ -38,6 +38,8 @@ struct InjectedFault {
 
 struct RunnerOptions {
   std::filesystem::path out_dir;
+  std::string run_id;   ///< written to run.json; the components of the run were given the same id
+  int domain = 0;       ///< for the join commands the runner prints
   bool progress = true;   ///< progress line on stderr
   std::chrono::milliseconds heartbeat_timeout{3000};
   std::vector<InjectedFault> faults;

@@ -4,6 +4,7 @@
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/runtime/wiring.h"
+#include "dobcsim/sdk/controller.h"
 
 #include <memory>
 #include <string>
@@ -17,6 +18,7 @@ struct PlannedComponent {
   std::string name;
   bool needs_estimate = false;
   std::int32_t strength = 0;
+  std::string component;  ///< a user component's executable (name on the component path, or absolute path); "" built in
   runtime::EndpointSpec endpoint() const { return runtime::endpoint_spec(role, name, needs_estimate); }
 };
 
@@ -28,8 +30,16 @@ std::vector<PlannedComponent> initial_components(const config::Scenario& scenari
 /// names that exist if there is none.
 PlannedComponent find_component(const config::Scenario& scenario, runtime::Role role, const std::string& name);
 
+/// The component kinds an executable (or an in-process run) can build; by default the paper's built-in ones.
+struct Catalog {
+  std::vector<sdk::ControllerComponent> controllers = sdk::builtin_controllers();
+};
+
+/// The service for `component`. Throws config::ConfigError if the catalog lacks the controller's law or component,
+/// or its params are bad.
 std::unique_ptr<runtime::Component> make_service(const config::Scenario& scenario, const PlannedComponent& component,
-                                                 runtime::Endpoint& endpoint, runtime::ComponentOptions options);
+                                                 runtime::Endpoint& endpoint, runtime::ComponentOptions options,
+                                                 const Catalog& catalog = Catalog{});
 
 /// ComponentOptions from the scenario's run section.
 runtime::ComponentOptions component_options(const config::Scenario& scenario);

@@ -1,0 +1,95 @@
+#include "dobcsim/sdk/main.h"
+
+#include "dobcsim/config/scenario.h"
+#include "dobcsim/dds/dds_endpoint.h"
+#include "dobcsim/runtime/run_id.h"
+#include "dobcsim/sdk/stop_signals.h"
+#include "dobcsim/services/service_factory.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+namespace dobcsim::sdk {
+namespace {
+
+int component_main(int argc, char** argv, runtime::Role role, const std::string& description,
+                   const services::Catalog& catalog) {
+  StopSignals signals;  // first: block SIGINT/SIGTERM before any thread exists
+  CLI::App app{description};
+  std::string scenario_file;
+  std::string name = role == runtime::Role::Plant ? "plant" : "disturbance";
+  dds::DdsOptions dds;
+  bool check = false;
+  bool list_params = false;
+  const bool named = role == runtime::Role::Observer || role == runtime::Role::Controller;
+  auto* scenario_opt = app.add_option("-s,--scenario", scenario_file, "Scenario file (YAML), usually the resolved one the runner wrote")
+                           ->check(CLI::ExistingFile);
+  CLI::Option* name_opt = nullptr;
+  if (named) name_opt = app.add_option("-n,--name", name, "Which of the scenario's " + std::string(runtime::role_name(role)) + "s to run");
+  app.add_option("-d,--domain", dds.domain, "DDS domain id (0..232); every component of a run uses the same one")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--run-id", dds.run_id, "The run to join (the runner prints its id; default: $DOBCSIM_RUN_ID)");
+  app.add_option("--qos", dds.qos_file, "Fast DDS XML profile file (default: the installed config/dds/dobcsim_qos.xml)");
+  app.add_option("--dds-profile", dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
+  if (role == runtime::Role::Controller) {
+    app.add_flag("--check", check, "Load the scenario, build the named controller (checking its params) and exit: 0 if it "
+                                   "is runnable, 64 with the error otherwise. Joins no DDS domain");
+    app.add_flag("--params", list_params, "Print the parameters of each controller this executable provides and exit");
+  }
+  try {
+    app.parse(argc, argv);
+    if (list_params) {
+      for (const auto& c : catalog.controllers) {
+        std::printf("## %s\n\n%s\n\n%s\n", c.name.c_str(), c.description.c_str(),
+                    c.schema.specs().empty() ? "(no params: it takes the scenario's keys)\n" : c.schema.markdown().c_str());
+      }
+      return runtime::kExitDone;
+    }
+    if (scenario_opt->count() == 0) throw CLI::RequiredError("--scenario");
+    if (name_opt != nullptr && name_opt->count() == 0) throw CLI::RequiredError("--name");
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : runtime::kExitUsage;
+  }
+  const std::string prog = argv[0];
+  try {
+    const auto scenario = config::load_scenario(scenario_file);
+    const auto planned = services::find_component(scenario, role, name);
+    if (check) {
+      sdk::make_control_law(catalog.controllers, scenario, scenario.controller(name));
+      return runtime::kExitDone;
+    }
+    dds.run_id = runtime::run_id_or_env(dds.run_id);
+    runtime::require_valid_run_id(dds.run_id);
+    auto endpoint = dds::make_dds_endpoint(planned.endpoint(), dds);
+    auto service = services::make_service(scenario, planned, *endpoint, services::component_options(scenario), catalog);
+    const auto armed = signals.on_signal([&service](int) { service->request_stop(); });
+    const int code = service->run();
+    if (code == runtime::kExitFailed) std::fprintf(stderr, "%s: '%s' failed (see its status)\n", prog.c_str(), name.c_str());
+    return code;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
+    return runtime::kExitUsage;
+  } catch (const std::invalid_argument& e) {  // a bad run id or name
+    std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
+    return runtime::kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
+    return runtime::kExitFailed;
+  }
+}
+
+}  // namespace
+
+int controller_main(int argc, char** argv, std::vector<ControllerComponent> components, const std::string& description) {
+  services::Catalog catalog;
+  catalog.controllers = std::move(components);
+  return component_main(argc, argv, runtime::Role::Controller, description, catalog);
+}
+
+int service_main(int argc, char** argv, runtime::Role role, const std::string& description) {
+  return component_main(argc, argv, role, description, services::Catalog{});
+}
+
+}  // namespace dobcsim::sdk

@@ -1,0 +1,92 @@
+// Runs that share a DDS domain are isolated by their run ids (DDS partition "dobcsim/<run id>"): several runs
+// started together on one domain each give the bytes of the same run alone. Each test has its own domain ids.
+#include "../runtime/test_support.h"
+#include "subprocess.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <set>
+
+namespace dobcsim {
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kBin = DOBCSIM_BIN_DIR;
+
+class Isolation : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::fresh_dir("isolation");
+    shm_before_ = testing::fastdds_shm_files();
+  }
+  void TearDown() override {
+    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
+    EXPECT_EQ(testing::fastdds_shm_files(), shm_before_) << "shared-memory files left behind";
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string scenario(const std::string& base, double duration) {
+    const auto path = dir_ / ("s-" + base);
+    std::ofstream(path) << "include: " << testing::a4d(base) << "\ntime: {duration: " << duration
+                        << "}\nmetrics: {window_start: " << duration / 2 << ", estimate_window: " << duration / 4 << "}\n";
+    return path.string();
+  }
+  std::vector<std::string> runner_args(const std::string& s, const fs::path& out, int domain) const {
+    return {kBin + "/dobcsim-run", s, "--out", out.string(), "--domain", std::to_string(domain), "--no-plots", "-q"};
+  }
+  fs::path dir_;
+  std::vector<std::string> shm_before_;
+};
+
+TEST_F(Isolation, FourRunsStartedTogetherOnOneDomainEachGiveTheBytesOfTheRunAlone) {
+  const std::vector<std::string> scenarios = {scenario("dobc.yaml", 3.0), scenario("robust.yaml", 3.0)};
+  // Alone: one run at a time, on a domain of its own.
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const auto r = testing::run(runner_args(scenarios[i], dir_ / ("alone" + std::to_string(i)), 141), dir_ / "alone.log");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  // Together: four runners (two of each scenario, same names, same components) at once on domain 140.
+  std::vector<std::unique_ptr<testing::Child>> runs;
+  for (int j = 0; j < 4; ++j) {
+    runs.push_back(std::make_unique<testing::Child>(runner_args(scenarios[j % 2], dir_ / ("together" + std::to_string(j)), 140),
+                                                    dir_ / ("together" + std::to_string(j) + ".log")));
+  }
+  std::set<std::string> ids;
+  for (int j = 0; j < 4; ++j) {
+    const auto name = "together" + std::to_string(j);
+    ASSERT_EQ(runs[j]->wait(180s), 0) << testing::read_file(dir_ / (name + ".log"));
+    const auto alone = dir_ / ("alone" + std::to_string(j % 2));
+    EXPECT_EQ(testing::read_file(dir_ / name / "recording.csv"), testing::read_file(alone / "recording.csv")) << name;
+    EXPECT_EQ(testing::read_file(dir_ / name / "metrics.json"), testing::read_file(alone / "metrics.json")) << name;
+    const auto j_run = nlohmann::json::parse(testing::read_file(dir_ / name / "run.json"));
+    EXPECT_EQ(j_run["domain"], 140);
+    ids.insert(j_run["run_id"].get<std::string>());
+  }
+  EXPECT_EQ(ids.size(), 4u) << "every run has its own id";
+}
+
+TEST_F(Isolation, AGivenRunIdIsUsedAndABadOneIsRefused) {
+  const auto s = scenario("dobc.yaml", 0.5);
+  const auto ok = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / "ok").string(), "--domain", "142", "--run-id",
+                                "lab-7.trial_2", "--no-plots"},
+                               dir_ / "ok.log");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("run lab-7.trial_2"), std::string::npos) << "the id is printed: " << ok.output;
+  EXPECT_EQ(nlohmann::json::parse(testing::read_file(dir_ / "ok/run.json"))["run_id"], "lab-7.trial_2");
+
+  const auto bad = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / "bad").string(), "--run-id", "a*b"}, dir_ / "bad.log");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("run id 'a*b' is not valid"), std::string::npos) << bad.output;
+
+  // A component needs the id of the run it joins.
+  const auto none = testing::run({kBin + "/dobcsim-controller", "--scenario", s, "--name", "dobc", "--domain", "142"},
+                                 dir_ / "none.log");
+  EXPECT_EQ(none.exit_code, 64) << none.output;
+  EXPECT_NE(none.output.find("no run id: pass --run-id"), std::string::npos) << none.output;
+}
+
+}  // namespace
+}  // namespace dobcsim
