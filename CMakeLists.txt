@@ -39,6 +39,7 @@ add_subdirectory(common)
 add_subdirectory(services)
 
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/config)
+include(DobcsimPackage)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/scenarios)
 install(PROGRAMS scripts/dobcsim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
 

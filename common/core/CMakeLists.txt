@@ -37,5 +37,5 @@ target_link_libraries(dobcsim_core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
-set_target_properties(dobcsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(dobcsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 dobcsim_set_warnings(dobcsim_core)

@@ -22,5 +22,5 @@ target_include_directories(dobcsim_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dobcsim_runtime PUBLIC dobcsim::core Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
-set_target_properties(dobcsim_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(dobcsim_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime)
 dobcsim_set_warnings(dobcsim_runtime)

@@ -61,7 +61,11 @@ ParamSpec spec(std::string name, ParamKind kind, std::string unit, std::string d
   return p;
 }
 
-ConfigNode parse_default(const ParamSpec& p) { return ConfigNode::parse(*p.default_text, "<default of " + p.name + ">"); }
+// The declared default, as if written in a scenario (a document is a map, so it is parsed as {value: TEXT}).
+ConfigNode parse_default(const ParamSpec& p) {
+  const auto doc = ConfigNode::parse("value: " + *p.default_text, "<default of " + p.name + ">");
+  return *doc.find("value");
+}
 }  // namespace
 
 ParamSchema& ParamSchema::add(ParamSpec spec) {

@@ -298,6 +298,9 @@ fs::path default_qos_file() {
     const fs::path installed = exe.parent_path().parent_path() / "share/dobcsim" / rel;
     if (fs::exists(installed)) return installed;
   }
+  // A user's component installed elsewhere finds the QoS file of the dobcsim it was built against.
+  const fs::path prefix = fs::path(DOBCSIM_INSTALL_SHARE_DIR) / rel;
+  if (fs::exists(prefix)) return prefix;
   const fs::path source = fs::path(DOBCSIM_SOURCE_SHARE_DIR) / rel;
   if (fs::exists(source)) return source;
   throw std::runtime_error("cannot find " + rel.string() + " (set DOBCSIM_QOS_FILE or pass --qos)");
