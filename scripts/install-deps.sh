@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib                   # plots (run with /usr/bin/python3)
   procps iproute2
+  pybind11-dev python3-dev python3-numpy        # Python control laws (dobcsim-py-controller)
   cyclonedds-tools                             # idlc: checks that idl/dobcsim.idl is standard IDL 4
 )
 if [[ ${1:-} == --containers ]]; then

@@ -112,7 +112,10 @@ int check_components(const config::Scenario& s, const std::string& file, const O
       std::fprintf(stderr, "dobcsim-run: [%s] %s\n", s.name.c_str(), e.what());
       return services::kRunSetupError;
     }
-    if (run_program({exe.string(), "--check", "--scenario", file, "--name", c.name}) != 0) {
+    std::vector<std::string> check = {exe.string()};
+    for (auto& a : services::component_args(c)) check.push_back(std::move(a));
+    check.insert(check.end(), {"--check", "--scenario", file, "--name", c.name});
+    if (run_program(check) != 0) {
       std::fprintf(stderr, "dobcsim-run: [%s] controller '%s' (%s) refused the scenario (its message is above)\n", s.name.c_str(),
                    c.name.c_str(), exe.c_str());
       return services::kRunBadInput;

@@ -312,10 +312,21 @@ std::string parse_observer_ref(const ConfigNode& o, const Scenario& s) {
   return name;
 }
 
-// component: NAME (an executable on the component path) or a path to one.
+// component: NAME (an executable on the component path), a path to one, or python:FILE (a Python law).
 std::string parse_component_ref(const ConfigNode& node) {
   static const std::regex word("^[A-Za-z0-9_][A-Za-z0-9_.+-]{0,127}$");
-  const std::string v = as_string(node);
+  static const std::string python = "python:";
+  const std::string given = as_string(node);
+  const bool is_python = given.rfind(python, 0) == 0;
+  const std::string v = is_python ? given.substr(python.size()) : given;
+  if (is_python) {
+    if (v.size() < 4 || v.substr(v.size() - 3) != ".py") node.fail("expected python:FILE.py (a Python file that defines class Law), found '" + given + "'");
+    const std::filesystem::path base = node.where().file ? std::filesystem::path(*node.where().file).parent_path() : std::filesystem::path();
+    const auto file = std::filesystem::path(v).is_absolute() ? std::filesystem::path(v) : std::filesystem::absolute(base / v).lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) node.fail("no Python file " + file.string());
+    return python + file.string();
+  }
   if (v.find('/') == std::string::npos && !std::regex_match(v, word)) {
     node.fail("component '" + v + "' is not valid: expected the name of an executable on the component path "
               "(letters, digits, '_', '.', '+', '-') or a path to one containing '/'");

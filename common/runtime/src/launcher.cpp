@@ -38,8 +38,26 @@ std::vector<fs::path> split_path_list(const std::string& list) {
   return out;
 }
 
+namespace {
+constexpr std::string_view kPython = "python:";
+bool is_python(const std::string& component) { return component.rfind(kPython, 0) == 0; }
+}  // namespace
+
+std::vector<std::string> component_args(const PlannedComponent& c) {
+  if (is_python(c.component)) return {"--script", c.component.substr(kPython.size())};
+  return {};
+}
+
 fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, const std::vector<fs::path>& search) {
   if (c.component.empty()) return bin_dir / executable_name(c.role);
+  if (is_python(c.component)) {
+    const fs::path exe = bin_dir / "dobcsim-py-controller";
+    if (::access(exe.c_str(), X_OK) != 0) {
+      throw std::runtime_error("controller '" + c.name + "' is a Python law, and " + exe.string() + " was not built " +
+                               "(install pybind11-dev and python3-dev: scripts/install-deps.sh, then rebuild)");
+    }
+    return exe;
+  }
   const fs::path given(c.component);
   if (given.is_absolute()) {
     if (::access(given.c_str(), X_OK) != 0) throw std::runtime_error("component " + given.string() + " of " + c.name + " is not an executable file");
@@ -91,8 +109,10 @@ ProcessLauncher::~ProcessLauncher() { stop_all(std::chrono::milliseconds(2000));
 void ProcessLauncher::start(const PlannedComponent& c) {
   const auto known = executables_.find(c.name);
   const fs::path exe = known != executables_.end() ? known->second : executable_for(c, options_.bin_dir, options_.component_path);
-  std::vector<std::string> args = {exe.string(), "--scenario", options_.scenario_file.string(), "--domain",
-                                   std::to_string(options_.domain), "--run-id", options_.run_id};
+  std::vector<std::string> args = {exe.string()};
+  for (auto& a : component_args(c)) args.push_back(std::move(a));
+  args.insert(args.end(), {"--scenario", options_.scenario_file.string(), "--domain", std::to_string(options_.domain), "--run-id",
+                           options_.run_id});
   if (c.role == Role::Observer || c.role == Role::Controller) {
     args.insert(args.end(), {"--name", c.name});
   }

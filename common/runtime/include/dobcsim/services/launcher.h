@@ -53,6 +53,9 @@ std::string executable_name(runtime::Role role);
 std::filesystem::path executable_for(const PlannedComponent& component, const std::filesystem::path& bin_dir,
                                      const std::vector<std::filesystem::path>& search);
 
+/// The arguments an executable_for() needs before the usual ones: {"--script", FILE} for a Python law, else none.
+std::vector<std::string> component_args(const PlannedComponent& component);
+
 /// The directories of a PATH-like list ("a:b:c"; empty entries skipped).
 std::vector<std::filesystem::path> split_path_list(const std::string& list);
 
