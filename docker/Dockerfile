@@ -22,13 +22,13 @@ COPY scripts/dobcsim-plot scripts/dobcsim-plot
 COPY common common
 COPY services services
 COPY tests tests
-# Everything that is installed (the tests are added in the test stage, in the same build folder, so only they are
-# compiled there); RelWithDebInfo like scripts/build.sh, so the container's binaries compute the same bytes as a
-# native build; installed stripped. runtime-packages.txt: the Debian packages of the libraries they load.
+# Everything that is installed but the SDK (install component sdk: headers, static libraries, CMake package); the
+# tests are added in the test stage, in the same build folder, so only they are compiled there; RelWithDebInfo
+# like scripts/build.sh, so the container's binaries compute the same bytes as a native build; installed stripped. runtime-packages.txt: the Debian packages of the libraries they load.
 RUN cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/opt/dobcsim \
       -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
- && cmake --install /src/build --strip >/dev/null \
+ && cmake --install /src/build --strip --component Unspecified >/dev/null \
  && for f in /opt/dobcsim/bin/*; do ldd "$f" 2>/dev/null | awk '/=> \// { print $3 }'; done | sort -u >/tmp/libs \
  && : >/tmp/pkgs && while read -r lib; do \
       dpkg -S "$(readlink -f "$lib")" >>/tmp/pkgs 2>/dev/null || dpkg -S "$lib" >>/tmp/pkgs 2>/dev/null \
@@ -41,6 +41,8 @@ FROM build AS test
 ARG JOBS=""
 # Unit, in-process and multi-process tests (Fast DDS on the build container's own loopback); a failing test
 # fails the build.
+# examples/ are built against the SDK installed by the tests themselves (sdk.install).
+COPY examples examples
 RUN cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
  && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900
@@ -54,7 +56,7 @@ RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       libfastrtps2.9 libfastcdr1 libfoonathan-memory0.7.2 libtinyxml2-9 libssl3 libsqlite3-0 \
       libsundials-cvode6 libyaml-cpp0.7 libsdp0 liblapack3 libblas3 libgfortran5 \
-      python3 python3-matplotlib python3-munkres \
+      python3 python3-matplotlib python3-munkres python3-numpy \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && mkdir -p "$MPLCONFIGDIR" && python3 -c "import matplotlib.pyplot" && chmod -R a+rwX /var/cache/dobcsim
 COPY --from=build /opt/dobcsim /opt/dobcsim

@@ -6,7 +6,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh"
+# Only what the comparison runs (not the tests or benchmarks).
+"$root/scripts/build.sh" --target dobcsim-run --target dobcsim-plant --target dobcsim-disturbance \
+  --target dobcsim-observer --target dobcsim-controller
 out=${DOBCSIM_OUT:-$root/out/a4d}
 "$root/build/bin/dobcsim-run" "$root/scenarios/a4d/robust.yaml" "$root/scenarios/a4d/dobc.yaml" --out "$out" \
   --domain "${DOBCSIM_DOMAIN:-0}" "$@"

@@ -1,6 +1,14 @@
 #!/usr/bin/env bash
-# Configures and builds dobcsim in ./build (Release with debug info). Usage: scripts/build.sh [extra cmake args]
+# Configures and builds dobcsim in ./build (Release with debug info).
+# Usage: scripts/build.sh [--target T]... [extra cmake configure args]   (no --target: everything, tests included)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
-cmake --build "$root/build" -j "$(nproc)"
+targets=()
+while (($#)) && [[ $1 == --target ]]; do
+  targets+=(--target "$2")
+  shift 2
+done
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "$@" >/dev/null
+cmake --build "$root/build" -j "$(nproc)" "${targets[@]}"

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  g++ cmake ninja-build make pkg-config
+  g++ cmake ninja-build make pkg-config ccache
   libfastrtps-dev fastddsgen fastdds-tools     # Fast DDS 2.9.1 and its IDL generator
   libsundials-dev                              # CVODE
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev

@@ -92,18 +92,6 @@ Eigen::MatrixXd evaluate_block(const LmiBlock& b, const Eigen::VectorXd& y) {
   return 0.5 * (F + F.transpose());
 }
 
-double lmi_margin(const SdpProblem& p, const Eigen::VectorXd& y, std::string* worst_block) {
-  double worst = std::numeric_limits<double>::infinity();
-  for (const auto& b : p.blocks) {
-    const double m = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(evaluate_block(b, y), Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
-    if (m < worst) {
-      worst = m;
-      if (worst_block) *worst_block = b.name;
-    }
-  }
-  return worst;
-}
-
 SdpResult solve_sdp(const SdpProblem& p) {
   validate(p);
   const int k = static_cast<int>(p.variables);

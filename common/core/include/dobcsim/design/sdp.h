@@ -6,7 +6,7 @@
 // This is CSDP's dual form (Z = Σ y_i A_i − C ⪰ 0 with A_i = F_i, C = −F_0). CSDP is not thread-safe, prints to
 // stdout and can call exit(): calls are serialised by a mutex, stdout is silenced while it runs, and every
 // variable is checked to appear in some block before CSDP sees the problem (the exit(206) case). A returned
-// solution is only CSDP's claim: callers verify it with Eigen (see lmi_margin()).
+// solution is only CSDP's claim: callers verify it with Eigen (evaluate_block() gives each F_b(y)).
 #include <Eigen/Core>
 
 #include <string>
@@ -41,8 +41,5 @@ SdpResult solve_sdp(const SdpProblem& problem);
 
 /// F_b(y) for block b.
 Eigen::MatrixXd evaluate_block(const LmiBlock& block, const Eigen::VectorXd& y);
-/// min over blocks of λ_min(F_b(y)): > 0 means every LMI holds strictly at y (computed with Eigen, independently
-/// of the solver).
-double lmi_margin(const SdpProblem& problem, const Eigen::VectorXd& y, std::string* worst_block = nullptr);
 
 }  // namespace dobcsim::design
