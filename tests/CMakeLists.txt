@@ -27,15 +27,15 @@ dobcsim_add_gtest(runtime_tests
   SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
-add_executable(dobcsim-inject-nan dds/inject_nan.cpp)
-target_link_libraries(dobcsim-inject-nan PRIVATE dobcsim::idl CLI11::CLI11)
+add_executable(dobcsim-rogue dds/rogue.cpp)
+target_link_libraries(dobcsim-rogue PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
   LIBS dobcsim::runtime nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller
-                 dobcsim-inject-nan)
+                 dobcsim-rogue)
 
 # The topic types must be standard IDL 4 (no fastddsgen-only leniency such as case-sensitive names): another
 # vendor's compiler (Eclipse Cyclone DDS's idlc, Debian's cyclonedds-tools) must accept idl/dobcsim.idl.

@@ -32,6 +32,11 @@ class ServiceHarness {
     thread_.join();
   }
   void send(const Message& m) { driver_->publish(m); }
+  /// Another participant on the bus, not admitted by any run command.
+  Endpoint& stranger() {
+    if (!stranger_) stranger_ = bus_.connect(EndpointSpec{"stranger", {Topic::Control, Topic::Disturbance, Topic::PlantOutput}, {}});
+    return *stranger_;
+  }
   /// The next message of type T (skipping others), or nullopt after `timeout`.
   template <class T>
   std::optional<T> next(std::chrono::milliseconds timeout = 2000ms) {
@@ -66,6 +71,7 @@ class ServiceHarness {
   config::Scenario scenario_;
   InMemoryBus bus_;
   std::unique_ptr<Endpoint> driver_;
+  std::unique_ptr<Endpoint> stranger_;
   std::unique_ptr<Endpoint> endpoint_;
   std::unique_ptr<Component> service_;
   std::thread thread_;
@@ -78,6 +84,8 @@ RunCommand run_until(std::uint64_t seq, std::uint64_t until, std::vector<RunComm
   c.kind = RunCommandKind::RunUntil;
   c.until_step = until;
   c.controllers = std::move(members);
+  // The test's driver endpoint plays the plant, the generator and the controllers: admit it as all of them.
+  for (const Role role : {Role::Plant, Role::Disturbance, Role::Observer, Role::Controller}) c.members.push_back({"driver", role, "driver"});
   return c;
 }
 
@@ -110,7 +118,7 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
   EXPECT_EQ(out0->u_applied.size(), 0);
   h.send(gen_for_segments.batch(1, 1));
   h.send(command(0, "weak", 1.0));
-  h.send(command(0, "stranger", 2.0));  // not a member: ignored
+  h.send(command(0, "stranger", 2.0));  // not in the list of controllers: ignored
   EXPECT_FALSE(h.output_after(0, 100ms)) << "stepped without the owner's command";
   h.send(command(0, "strong", 3.0));
   const auto out1 = h.output_beyond(0);
@@ -126,6 +134,34 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
   const auto out2 = h.output_beyond(1);
   ASSERT_TRUE(out2);
   EXPECT_EQ(out2->stamp.step, 2u);
+}
+
+TEST_F(PlantProtocol, SamplesFromAParticipantThatWasNotAdmittedAreDroppedAndCounted) {
+  ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand},
+                   {Topic::PlantOutput, Topic::Status});
+  h.send(gen_for_segments.batch(0, 1));
+  h.send(run_until(1, 100, {{"c", 1}}));
+  ASSERT_TRUE(h.next<PlantOutput>());
+  h.send(gen_for_segments.batch(1, 1));
+  // A participant the runner never admitted claims to be controller "c", with a valid and a malformed command.
+  h.stranger().publish(command(0, "c", 1000.0));
+  ControlCommand two = command(0, "c", 1.0);
+  two.u = Eigen::VectorXd::Zero(2);
+  h.stranger().publish(two);
+  EXPECT_FALSE(h.output_after(0, 150ms)) << "the plant stepped on a stranger's command";
+  h.send(command(0, "c", 3.0));
+  const auto out1 = h.output_beyond(0);
+  ASSERT_TRUE(out1);
+  EXPECT_EQ(out1->u_applied[0], 3.0) << "the admitted controller's command, not the stranger's";
+  for (auto st = h.next<Status>(); st; st = h.next<Status>()) {
+    if (st->drops.empty()) continue;
+    ASSERT_EQ(st->drops.size(), 1u);
+    EXPECT_EQ(st->drops[0].topic, Topic::Control);
+    EXPECT_EQ(st->drops[0].unbound, 2u);
+    EXPECT_EQ(st->state, ComponentState::Running) << "a stranger's malformed sample is never fatal";
+    return;
+  }
+  FAIL() << "no status reported the dropped samples";
 }
 
 TEST_F(PlantProtocol, ReSendsItsLatestSampleWhileWaiting) {
@@ -190,6 +226,7 @@ TEST(DisturbanceProtocol, PublishesBatchesAheadOfThePlantAndNoFurther) {
 TEST(ObserverProtocol, StartsAtTheFirstSampleItSeesAndIgnoresStaleOnes) {
   const auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
   ServiceHarness h(s, Role::Observer, "dob", {Topic::PlantOutput, Topic::RunCommand}, {Topic::Estimate});
+  h.send(run_until(1, 1000, {}));
   PlantOutput p;
   p.stamp = {7, 0.007};
   p.x = s.plant.x0;

@@ -115,19 +115,42 @@ TEST_F(Distributed, AComponentThatStopsAnsweringIsNamed) {
   EXPECT_NE(r.output.find("stopped answering"), std::string::npos) << r.output;
 }
 
-TEST_F(Distributed, NonFiniteSamplesOnATopicAreRejectedAndReported) {
-  const auto s = scenario("dobc.yaml", 60.0);
-  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "nan").string(), "--domain", "116", "--run-id", "nan-test",
+TEST_F(Distributed, UninvitedParticipantsAreDroppedCountedAndChangeNothing) {
+  const auto s = scenario("dobc.yaml", 20.0);
+  const auto clean = run({s, "--out", (dir_ / "clean").string(), "--domain", "116", "--run-id", "clean", "--no-plots", "-q"},
+                         "clean.log");
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "attacked").string(), "--domain", "116", "--run-id", "attacked",
                          "--no-plots", "-q"},
-                        dir_ / "nan.log");
-  std::this_thread::sleep_for(1500ms);
-  const auto inj = testing::run({kBin + "/dobcsim-inject-nan", "--domain", "116", "--run-id", "nan-test", "--qos",
-                                 testing::source_dir() + "/config/dds/dobcsim_qos.xml"}, dir_ / "inject.log", 20s);
-  EXPECT_EQ(inj.exit_code, 0) << inj.output;
-  EXPECT_EQ(runner.wait(30s), 1);
-  const auto out = testing::read_file(dir_ / "nan.log");
-  EXPECT_NE(out.find("rejected a sample on dobcsim/estimate"), std::string::npos) << out;
-  EXPECT_NE(out.find("d_hat[1] = nan is not finite"), std::string::npos) << out;
+                        dir_ / "attacked.log");
+  std::this_thread::sleep_for(1000ms);
+  const std::string qos = testing::source_dir() + "/config/dds/dobcsim_qos.xml";
+  std::vector<std::unique_ptr<testing::Child>> rogues;
+  for (const char* kind : {"nan-estimate", "control", "short-control"}) {
+    rogues.push_back(std::make_unique<testing::Child>(
+        std::vector<std::string>{kBin + "/dobcsim-rogue", "--domain", "116", "--run-id", "attacked", "--qos", qos, "--kind", kind},
+        dir_ / (std::string("rogue-") + kind + ".log")));
+  }
+  // A second controller under the name of the run's own (a typo in a join command), started by hand.
+  testing::Child impostor({kBin + "/dobcsim-controller", "--scenario", (dir_ / "attacked/scenario.yaml").string(), "--name", "dobc",
+                           "--domain", "116", "--run-id", "attacked"},
+                          dir_ / "impostor.log");
+  EXPECT_EQ(impostor.wait(30s), 2) << testing::read_file(dir_ / "impostor.log");
+  EXPECT_NE(testing::read_file(dir_ / "impostor.log").find("refused by the runner: the run already has a controller named 'dobc'"),
+            std::string::npos)
+      << testing::read_file(dir_ / "impostor.log");
+  for (auto& r : rogues) EXPECT_EQ(r->wait(30s), 0);
+  ASSERT_EQ(runner.wait(60s), 0) << testing::read_file(dir_ / "attacked.log");
+  EXPECT_EQ(testing::read_file(dir_ / "attacked/recording.csv"), testing::read_file(dir_ / "clean/recording.csv"))
+      << "an uninvited participant changed the recording";
+  EXPECT_EQ(testing::read_file(dir_ / "attacked/metrics.json"), testing::read_file(dir_ / "clean/metrics.json"));
+  const auto j = nlohmann::json::parse(testing::read_file(dir_ / "attacked/run.json"));
+  EXPECT_GT(j["dropped"]["unbound"].value("dobcsim/control", 0), 0) << j.dump(1);
+  EXPECT_GT(j["dropped"]["malformed"].value("dobcsim/estimate", 0), 0) << j.dump(1);
+  ASSERT_EQ(j["refused"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["refused"][0]["name"], "dobc");
+  const auto c = nlohmann::json::parse(testing::read_file(dir_ / "clean/run.json"));
+  EXPECT_TRUE(c["dropped"]["unbound"].empty() && c["dropped"]["malformed"].empty()) << c.dump(1);
 }
 
 TEST_F(Distributed, BadInputsGiveAClearErrorAndStartNothing) {

@@ -111,6 +111,8 @@ RunCommand to_core(const msg::RunCommand& m) {
   c.until_step = m.until_step();
   for (const auto& member : m.controllers()) c.controllers.push_back({member.name(), member.strength()});
   c.reason = m.reason();
+  for (const auto& b : m.members()) c.members.push_back({b.name(), enum_from_wire(b.role(), Role::Runner, "role"), b.identity()});
+  for (const auto& b : m.refused()) c.refused.push_back({b.name(), enum_from_wire(b.role(), Role::Runner, "role"), b.identity()});
   return c;
 }
 void to_dds(const RunCommand& m, msg::RunCommand& out) {
@@ -125,6 +127,18 @@ void to_dds(const RunCommand& m, msg::RunCommand& out) {
     out.controllers().push_back(cm);
   }
   out.reason(m.reason);
+  auto bindings = [](const std::vector<RunCommand::Binding>& in, std::vector<msg::Binding>& to) {
+    to.clear();
+    for (const auto& b : in) {
+      msg::Binding mb;
+      mb.name(b.name);
+      mb.role(static_cast<msg::Role>(b.role));
+      mb.identity(b.identity);
+      to.push_back(mb);
+    }
+  };
+  bindings(m.members, out.members());
+  bindings(m.refused, out.refused());
 }
 
 Status to_core(const msg::ComponentStatus& m) {
@@ -144,6 +158,11 @@ Status to_core(const msg::ComponentStatus& m) {
   const auto& st = m.stats();
   s.stats = {st.samples(), st.latency_p50_ms(), st.latency_p99_ms(), st.latency_max_ms(), st.deadline_misses(),
              st.owner_switches(), st.last_takeover_ms()};
+  for (const auto& d : m.drops()) {
+    const auto topic = topic_from_name(d.topic());
+    if (!topic) throw std::invalid_argument("unknown topic '" + d.topic() + "' in the drop counts");
+    s.drops.push_back({*topic, d.unbound(), d.malformed()});
+  }
   return s;
 }
 void to_dds(const Status& m, msg::ComponentStatus& out) {
@@ -170,6 +189,14 @@ void to_dds(const Status& m, msg::ComponentStatus& out) {
   st.deadline_misses(m.stats.deadline_misses);
   st.owner_switches(m.stats.owner_switches);
   st.last_takeover_ms(m.stats.last_takeover_ms);
+  out.drops().clear();
+  for (const auto& d : m.drops) {
+    msg::TopicDrops td;
+    td.topic(std::string(topic_name(d.topic)));
+    td.unbound(d.unbound);
+    td.malformed(d.malformed);
+    out.drops().push_back(td);
+  }
 }
 
 RecordBatch to_core(const msg::RecordBatch& m) {

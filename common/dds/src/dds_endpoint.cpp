@@ -71,6 +71,9 @@ std::string handle_id(const fdds::InstanceHandle_t& h) {
   return s;
 }
 
+// A writer's GUID (prefix + entity id, 32 hex digits) → its participant's GUID prefix (24 hex digits).
+std::string participant_of(const std::string& writer) { return writer.substr(0, 24); }
+
 fdds::TypeSupport type_of(Topic t) {
   return with_topic(t, [](auto topic) { return fdds::TypeSupport(new typename TopicType<decltype(topic)::value>::PubSub()); });
 }
@@ -106,9 +109,9 @@ struct TypedReaderListener final : ReaderListener {
         if (!info.valid_data) continue;
         const auto who = handle_id(info.publication_handle);
         try {
-          inbox->push(runtime::Delivery{to_core(sample), who});
+          inbox->push(runtime::Delivery{to_core(sample), who, participant_of(who)});
         } catch (const std::exception& e) {
-          inbox->push(runtime::Rejected{topic, who, e.what()});
+          inbox->push(runtime::Rejected{topic, who, e.what(), participant_of(who)});
         }
       }
     } catch (...) {
@@ -213,6 +216,13 @@ class DdsEndpoint final : public runtime::Endpoint {
     const auto ms = timeout.count();
     it->second.writer->wait_for_acknowledgments(
         eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
+  }
+
+  std::string identity() const override {
+    fdds::InstanceHandle_t h;
+    const auto& prefix = participant_->guid().guidPrefix;
+    for (std::size_t i = 0; i < 12; ++i) h.value[i] = prefix.value[i];
+    return participant_of(handle_id(h));
   }
 
   void assert_liveliness(Topic topic) override {

@@ -2,11 +2,18 @@
 
 #include <unistd.h>
 
+#include "dobcsim/runtime/wiring.h"
+
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 
 namespace dobcsim::runtime {
 using Clock = std::chrono::steady_clock;
+
+namespace {
+constexpr std::size_t kMaxHeld = 100000;  // data events held before the first run command (a few in practice)
+}  // namespace
 
 Component::Component(std::string name, Role role, Endpoint& endpoint, ComponentOptions options)
     : name_(std::move(name)), role_(role), endpoint_(endpoint), options_(options) {}
@@ -62,7 +69,48 @@ void Component::publish_status() {
   s.message = state_message_;
   if (s.message.empty() && state_ != ComponentState::Done) s.message = waiting_for();
   s.stats = loop_stats();
+  s.drops = drops_;
   endpoint_.publish(s);
+}
+
+TopicDrops& Component::drops(Topic topic) {
+  for (auto& d : drops_) {
+    if (d.topic == topic) return d;
+  }
+  drops_.push_back({topic, 0, 0});
+  return drops_.back();
+}
+
+bool Component::admitted(const std::string& participant, Topic topic) const {
+  const auto it = members_.find(participant);
+  if (it == members_.end()) return false;
+  for (const Role role : it->second) {
+    const auto writes = endpoint_spec(role, "").writes;
+    if (std::find(writes.begin(), writes.end(), topic) != writes.end()) return true;
+  }
+  return false;
+}
+
+void Component::on_command(const RunCommand& cmd) {
+  const std::string me = endpoint_.identity();
+  for (const auto& r : cmd.refused) {
+    if (r.identity == me) {
+      finished_ = true;
+      exit_code_ = kExitAborted;
+      state_message_ = "refused by the runner: the run already has a " + std::string(role_name(r.role)) + " named '" + r.name +
+                       "' (another process); start this one under another name";
+      std::fprintf(stderr, "%s: %s\n", name_.c_str(), state_message_.c_str());
+      return;
+    }
+  }
+  members_.clear();
+  for (const auto& m : cmd.members) members_[m.identity].push_back(m.role);
+  if (!have_members_) {
+    have_members_ = true;
+    std::deque<Event> held;
+    held.swap(held_);
+    for (const auto& e : held) dispatch(e);  // now they can be checked
+  }
 }
 
 void Component::dispatch(const Event& event) {
@@ -70,6 +118,8 @@ void Component::dispatch(const Event& event) {
     if (const auto* cmd = std::get_if<RunCommand>(&d->message)) {
       if (cmd->seq <= last_command_seq_) return;  // a repeat of a command already acted on
       last_command_seq_ = cmd->seq;
+      on_command(*cmd);
+      if (finished_) return;
       switch (cmd->kind) {
         case RunCommandKind::RunUntil: on_run_until(cmd->until_step, *cmd); break;
         case RunCommandKind::Stop:
@@ -84,8 +134,25 @@ void Component::dispatch(const Event& event) {
       }
       return;
     }
+    const Topic topic = topic_of(d->message);
+    if (!have_members_) {
+      if (held_.size() < kMaxHeld) held_.push_back(event);
+      return;
+    }
+    if (!admitted(d->participant, topic)) {
+      ++drops(topic).unbound;
+      return;
+    }
     handle(*d);
   } else if (const auto* r = std::get_if<Rejected>(&event)) {
+    if (!have_members_) {
+      if (held_.size() < kMaxHeld) held_.push_back(event);
+      return;
+    }
+    if (!admitted(r->participant, r->topic)) {
+      ++drops(r->topic).malformed;  // not a member's output: counted, never fatal
+      return;
+    }
     throw std::runtime_error("rejected a sample on " + std::string(topic_name(r->topic)) + " from writer " + r->writer +
                              ": " + r->reason);
   } else if (const auto* w = std::get_if<WriterLiveliness>(&event)) {

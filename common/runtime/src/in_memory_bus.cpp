@@ -24,6 +24,7 @@ class InMemoryBus::Port final : public Endpoint {
   std::vector<EndpointMatch> matches() const override { return bus_.matches_of(*this); }
   void flush(Topic, std::chrono::milliseconds) override {}
   void assert_liveliness(Topic) override {}
+  std::string identity() const override { return spec_.name; }
   void receive(Event e) { inbox_.push(std::move(e)); }
 
  private:
@@ -43,7 +44,7 @@ void InMemoryBus::deliver(const Port& from, const Message& message) {
   for (Port* p : ports_) {
     if (p == &from || !contains(p->spec().reads, topic)) continue;
     if (drop_ && drop_(from.spec().name, p->spec().name, message)) continue;
-    p->receive(Delivery{message, from.spec().name});
+    p->receive(Delivery{message, from.spec().name, from.spec().name});
   }
 }
 

@@ -202,6 +202,12 @@ void ProcessLauncher::signal(const std::string& name, int sig) {
   if (it != children_.end() && !it->second->exited) ::kill(it->second->pid, sig);
 }
 
+int ProcessLauncher::pid_of(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  const auto it = children_.find(name);
+  return it == children_.end() ? -1 : static_cast<int>(it->second->pid);
+}
+
 std::string ProcessLauncher::describe(const std::string& name) const {
   std::lock_guard lock(mutex_);
   const auto it = children_.find(name);
@@ -249,6 +255,11 @@ void ThreadLauncher::signal(const std::string& name, int sig) {
   std::lock_guard lock(mutex_);
   const auto it = workers_.find(name);
   if (it != workers_.end()) it->second->stop();
+}
+
+int ThreadLauncher::pid_of(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  return workers_.count(name) ? 0 : -1;
 }
 
 std::string ThreadLauncher::describe(const std::string& name) const {

@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -37,6 +38,10 @@ struct Runner::Impl {
   std::map<std::string, PlannedComponent> running;  // launched (or joined) and expected alive
   std::vector<RunCommand::Member> members;          // whom the plant may obey
   std::map<std::string, Seen> seen;
+  std::map<std::string, RunCommand::Binding> bound;  // admitted member → the participant it was admitted as
+  std::vector<RunCommand::Binding> refused;          // participants that claimed a member's name
+  std::set<std::string> retired;                     // participants of members that have exited (late statuses)
+  std::vector<TopicDrops> own_drops;                 // what the runner itself dropped
   std::map<std::string, std::string> exited;  // name → how
   std::set<std::string> expected_exit;        // stopped or killed by the timeline
   std::set<std::string> joining;              // started (or appeared) and not yet a member
@@ -102,6 +107,9 @@ struct Runner::Impl {
     last_command.until_step = until;
     last_command.reason = reason;
     last_command.controllers = members;
+    last_command.members.clear();
+    for (const auto& [name, b] : bound) last_command.members.push_back(b);
+    last_command.refused = refused;
     endpoint.publish(last_command);
     last_command_sent = Clock::now();
   }
@@ -126,6 +134,10 @@ struct Runner::Impl {
   void on_child_exit(const LocalEvent& l) {
     exited[l.name] = l.text;
     running.erase(l.name);
+    if (const auto b = bound.find(l.name); b != bound.end()) {  // a later start of the same component binds anew
+      retired.insert(b->second.identity);
+      bound.erase(b);
+    }
     if (phase == Phase::Finishing && l.code == 0) return;
     if (expected_exit.count(l.name) != 0) return;  // the timeline stopped or killed it
     const auto it = seen.find(l.name);
@@ -139,7 +151,55 @@ struct Runner::Impl {
     fault(who(l.name) + " " + l.text + why + (is_controller(l.name) ? " and no other controller is alive" : ""));
   }
 
-  void on_status(const Status& st) {
+  TopicDrops& own(Topic topic) {
+    for (auto& d : own_drops) {
+      if (d.topic == topic) return d;
+    }
+    own_drops.push_back({topic, 0, 0});
+    return own_drops.back();
+  }
+
+  bool is_refused(const std::string& participant) const {
+    return std::any_of(refused.begin(), refused.end(), [&](const auto& r) { return r.identity == participant; });
+  }
+
+  // A member the runner may admit under `name`: one it runs (launched, or a manual controller), not yet exited.
+  bool admissible(const std::string& name) const {
+    if (running.count(name) != 0) return true;
+    for (const auto& c : s.controllers) {
+      if (c.name == name && c.launch == config::Launch::Manual && exited.count(name) == 0) return true;
+    }
+    return false;
+  }
+
+  // Admission: the first status of a member binds its name to the participant that sent it — for a component
+  // the runner launched as a process, only if the status comes from that process. Anyone else claiming a
+  // member's name (or a name the run does not have) is refused: the run command tells it to leave.
+  bool admit(const Status& st, const std::string& participant) {
+    if (is_refused(participant) || retired.count(participant) != 0) return false;
+    const auto it = bound.find(st.name);
+    if (it != bound.end() && it->second.identity == participant) return true;
+    std::string why;
+    if (it != bound.end()) {
+      why = "the run already has " + who(st.name);
+    } else if (!admissible(st.name)) {
+      why = "the run has no such member waiting to join";
+    } else if (const int pid = launcher.pid_of(st.name); pid > 0 && pid != st.pid) {
+      why = "it is not the process the runner started (pid " + std::to_string(pid) + ")";
+    } else {
+      bound[st.name] = {st.name, st.role, participant};
+      return true;
+    }
+    refused.push_back({st.name, st.role, participant});
+    notes.push_back("refused a " + std::string(role_name(st.role)) + " named '" + st.name + "' (pid " + std::to_string(st.pid) +
+                    "): " + why);
+    std::fprintf(stderr, "\n[%s] %s\n", s.name.c_str(), notes.back().c_str());
+    if (command_seq > 0) send(last_command.kind, last_command.until_step, last_command.reason);  // tell it now
+    return false;
+  }
+
+  void on_status(const Status& st, const std::string& participant) {
+    if (!admit(st, participant)) return;
     const bool first = seen.count(st.name) == 0;
     seen[st.name] = {st, Clock::now()};
     if (st.state == ComponentState::Failed) fault(who(st.name) + " failed: " + st.message);
@@ -147,10 +207,7 @@ struct Runner::Impl {
     if (first && st.role == Role::Controller && running.count(st.name) == 0 && exited.count(st.name) == 0) {
       bool manual = false;
       for (const auto& c : s.controllers) manual = manual || (c.name == st.name && c.launch == config::Launch::Manual);
-      if (!manual) {
-        if (st.name != "" && !is_controller(st.name)) fault("an unknown controller '" + st.name + "' joined the domain");
-        return;
-      }
+      if (!manual) return;
       running[st.name] = find_component(s, Role::Controller, st.name);
       joining.insert(st.name);
       std::fprintf(stderr, "\n[%s] controller '%s' appeared (pid %d): it joins at the next step boundary\n", s.name.c_str(),
@@ -166,7 +223,11 @@ struct Runner::Impl {
   void on_event(const Event& ev) {
     if (const auto* d = std::get_if<Delivery>(&ev)) {
       if (const auto* st = std::get_if<Status>(&d->message)) {
-        on_status(*st);
+        on_status(*st, d->participant);
+        return;
+      }
+      if (!bound_writer(d->participant, topic_of(d->message))) {
+        ++own(topic_of(d->message)).unbound;
         return;
       }
       try {
@@ -175,7 +236,12 @@ struct Runner::Impl {
         fault(std::string("recording failed: ") + e.what());
       }
     } else if (const auto* r = std::get_if<Rejected>(&ev)) {
-      fault("the runner rejected a sample on " + std::string(topic_name(r->topic)) + ": " + r->reason);
+      if (!bound_writer(r->participant, r->topic)) {
+        ++own(r->topic).malformed;  // not a member's output: counted, never fatal
+        return;
+      }
+      fault("the runner rejected a sample on " + std::string(topic_name(r->topic)) + " from " + who(member_of(r->participant)) +
+            ": " + r->reason);
     } else if (const auto* l = std::get_if<LocalEvent>(&ev)) {
       if (l->kind == LocalEvent::Kind::StopRequested) {
         fault("interrupted (" + l->text + ")");
@@ -183,6 +249,21 @@ struct Runner::Impl {
         on_child_exit(*l);
       }
     }
+  }
+
+  std::string member_of(const std::string& participant) const {
+    for (const auto& [name, b] : bound) {
+      if (b.identity == participant) return name;
+    }
+    return "?";
+  }
+  bool bound_writer(const std::string& participant, Topic topic) const {
+    for (const auto& [name, b] : bound) {
+      if (b.identity != participant) continue;
+      const auto writes = endpoint_spec(b.role, name).writes;
+      return std::find(writes.begin(), writes.end(), topic) != writes.end();
+    }
+    return false;
   }
 
   std::vector<EndpointSpec> specs() const {
@@ -440,6 +521,27 @@ struct Runner::Impl {
     j["steps"] = s.time.steps;
     j["wall_seconds"] = result.wall_seconds;
     j["steps_per_second"] = result.wall_seconds > 0 ? static_cast<double>(result.rows) / result.wall_seconds : 0.0;
+    // Samples dropped by every member (its last report) and the runner: per topic, from participants that are not
+    // admitted members, and malformed ones from non-members. Never inputs to a result.
+    std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> dropped;
+    auto add = [&](const std::vector<TopicDrops>& v) {
+      for (const auto& d : v) {
+        auto& slot = dropped[std::string(topic_name(d.topic))];
+        slot.first += d.unbound;
+        slot.second += d.malformed;
+      }
+    };
+    for (const auto& [name, st] : seen) add(st.status.drops);
+    add(own_drops);
+    nlohmann::ordered_json unbound = nlohmann::ordered_json::object(), malformed = nlohmann::ordered_json::object();
+    for (const auto& [topic, n] : dropped) {
+      if (n.first > 0) unbound[topic] = n.first;
+      if (n.second > 0) malformed[topic] = n.second;
+    }
+    nlohmann::ordered_json refusals = nlohmann::ordered_json::array();
+    for (const auto& r : refused) refusals.push_back({{"name", r.name}, {"role", std::string(role_name(r.role))}, {"participant", r.identity}});
+    j["dropped"] = {{"unbound", unbound}, {"malformed", malformed}};
+    j["refused"] = refusals;
     const auto& st = result.stats;
     j["plant_loop"] = {{"samples", st.samples},
                        {"latency_ms", {{"p50", st.latency_p50_ms}, {"p99", st.latency_p99_ms}, {"max", st.latency_max_ms}}},

@@ -10,12 +10,22 @@
 // component has published something, it re-sends its latest output (on_resend): this is how the lockstep
 // recovers from a sample lost during discovery. Receivers ignore samples for steps they have completed,
 // so a re-sent sample is harmless. The wall clock is used for these timeouts only, never for results.
+//
+// Who may talk to it: every run command lists the members the runner admitted, each bound to the participant
+// identity it was admitted as. A sample is handled only if its participant is a member whose role writes that
+// topic; others are dropped and counted per topic (Status::drops). A malformed sample (Rejected) from such a
+// member fails the component; from anyone else it is counted and dropped. Samples that arrive before the first
+// run command are held until it comes. A participant the runner lists as refused (it claimed a member's name)
+// that is this component itself stops at once with kExitAborted and says why.
 #include "dobcsim/runtime/endpoint.h"
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace dobcsim::runtime {
 
@@ -78,6 +88,10 @@ class Component {
   void publish_status();
   void dispatch(const Event& event);
   void flush_record();
+  void on_command(const RunCommand& command);
+  /// The member bound to `participant` may write `topic`.
+  bool admitted(const std::string& participant, Topic topic) const;
+  TopicDrops& drops(Topic topic);
 
   std::string name_;
   Role role_;
@@ -95,6 +109,10 @@ class Component {
   std::chrono::steady_clock::time_point record_since_;
   bool finished_ = false;
   int exit_code_ = kExitDone;
+  bool have_members_ = false;                        // a run command with the members has arrived
+  std::map<std::string, std::vector<Role>> members_;  // participant identity → the roles it was admitted as
+  std::deque<Event> held_;                           // data events that came before the members were known
+  std::vector<TopicDrops> drops_;
 };
 
 }  // namespace dobcsim::runtime

@@ -18,16 +18,19 @@
 
 namespace dobcsim::runtime {
 
-/// A sample that arrived, with the identity of the writer that sent it.
+/// A sample that arrived, with the writer that sent it and the participant (process) that writer belongs to:
+/// `participant` is what Endpoint::identity() is on the sender's side, the identity the runner binds a member to.
 struct Delivery {
   Message message;
   std::string writer;
+  std::string participant;
 };
 /// A sample that arrived but was refused (non-finite value, wrong shape); never reaches the component logic.
 struct Rejected {
   Topic topic = Topic::Status;
   std::string writer;
   std::string reason;
+  std::string participant;
 };
 /// A matched writer stopped asserting its liveliness (alive = false: for example it was killed) or
 /// started again (alive = true).
@@ -81,6 +84,9 @@ class Endpoint {
   virtual void flush(Topic topic, std::chrono::milliseconds timeout) = 0;
   /// Tells readers that this endpoint's writer on `topic` is alive (MANUAL_BY_TOPIC liveliness).
   virtual void assert_liveliness(Topic topic) = 0;
+  /// Who this endpoint is on the wire: the DDS participant's GUID prefix (24 hex digits), or the port's name on
+  /// the in-memory bus. Receivers see it as Delivery::participant.
+  virtual std::string identity() const = 0;
 
   const EndpointSpec& spec() const { return spec_; }
   Inbox& inbox() { return inbox_; }

@@ -108,6 +108,14 @@ struct RunCommand {
   };
   std::vector<Member> controllers;  ///< the controllers the plant may take commands from
   std::string reason;
+  /// A member of the run and the participant identity it was admitted as (Endpoint::identity()).
+  struct Binding {
+    std::string name;
+    Role role = Role::Plant;
+    std::string identity;
+  };
+  std::vector<Binding> members;  ///< every admitted member; samples from other participants are dropped
+  std::vector<Binding> refused;  ///< participants that claimed a member's name; each must leave (exit 2)
 };
 
 
@@ -131,6 +139,13 @@ struct LoopStats {
   double last_takeover_ms = 0.0;    ///< wall time from the old owner's last command to the new owner's first
 };
 
+/// Samples a component dropped on one topic (counted, never acted on).
+struct TopicDrops {
+  Topic topic = Topic::Status;
+  std::uint64_t unbound = 0;    ///< from a participant that is not an admitted member writing this topic
+  std::uint64_t malformed = 0;  ///< refused on receipt (shape, non-finite, enum) from a non-member
+};
+
 /// dobcsim/run/status — each component's state, published on change and as a heartbeat.
 struct Status {
   std::string name;
@@ -142,6 +157,7 @@ struct Status {
   std::vector<EndpointMatch> matches;
   std::string message;  ///< why it failed, or what it waits for
   LoopStats stats;      ///< the plant's; zero for the others
+  std::vector<TopicDrops> drops;  ///< what it dropped so far, per topic (only topics with drops)
 };
 
 /// dobcsim/record — what a component did, for the recorder, `count` consecutive steps at a time (one message

@@ -30,6 +30,9 @@ class Launcher {
   virtual void signal(const std::string& name, int sig) = 0;
   /// "pid 1234" or "thread"; empty if unknown.
   virtual std::string describe(const std::string& name) const = 0;
+  /// The process id of a component this launcher started as a process (for binding its identity); 0 if it did
+  /// not start it as a process (a thread, or started by someone else), −1 if it did not start it at all.
+  virtual int pid_of(const std::string& name) const = 0;
 };
 
 struct ProcessOptions {
@@ -68,6 +71,7 @@ class ProcessLauncher final : public Launcher {
   void stop_all(std::chrono::milliseconds grace) override;
   void signal(const std::string& name, int sig) override;
   std::string describe(const std::string& name) const override;
+  int pid_of(const std::string& name) const override;
 
  private:
   struct Child {
@@ -90,6 +94,7 @@ class ThreadLauncher final : public Launcher {
   void stop_all(std::chrono::milliseconds grace) override;
   void signal(const std::string& name, int sig) override;
   std::string describe(const std::string& name) const override;
+  int pid_of(const std::string& name) const override;
 
  private:
   struct Worker {
@@ -115,6 +120,7 @@ class ExternalLauncher final : public Launcher {
   void stop_all(std::chrono::milliseconds) override {}
   void signal(const std::string&, int) override {}
   std::string describe(const std::string&) const override { return "external"; }
+  int pid_of(const std::string&) const override { return 0; }
 };
 
 /// "exited with code 3", "was killed by signal 9 (KILL)" for a waitpid() status.
