@@ -19,6 +19,7 @@ endfunction()
 dobcsim_add_gtest(core_tests
   SOURCES core/nonlinear_term_test.cpp core/exosystem_test.cpp core/plant_stepper_test.cpp
           core/disturbance_observer_test.cpp core/riccati_test.cpp core/metrics_test.cpp core/design_test.cpp core/full_order_observer_test.cpp
+          core/atomic_file_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(config_tests
   SOURCES config/scenario_test.cpp
@@ -31,7 +32,7 @@ add_executable(dobcsim-inject-nan dds/inject_nan.cpp)
 target_link_libraries(dobcsim-inject-nan PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
-  SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp
+  SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/nothing_lost_test.cpp
   LIBS dobcsim::runtime nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller

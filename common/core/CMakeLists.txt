@@ -15,6 +15,7 @@ add_library(dobcsim_core
   src/readers.cpp
   src/scenario.cpp
   src/metrics.cpp
+  src/atomic_file.cpp
   src/reference.cpp
   src/sdp.cpp
   src/lmi.cpp

@@ -7,13 +7,14 @@
 #include "dobcsim/config/readers.h"
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/design/dobc_design.h"
+#include "dobcsim/record/atomic_file.h"
 
 #include <CLI/CLI.hpp>
 
 #include <Eigen/Eigenvalues>
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <iostream>
 
 using namespace dobcsim;
@@ -118,10 +119,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!out_file.empty()) {
-    std::ofstream out(out_file, std::ios::trunc);
+    std::ostringstream out;
     config::write_gains(s, out);
-    if (!out) {
-      std::fprintf(stderr, "dobcsim-design: cannot write %s\n", out_file.c_str());
+    try {
+      record::write_file_atomic(out_file, out.str());
+    } catch (const record::FileWriteError& e) {
+      std::fprintf(stderr, "dobcsim-design: %s\n", e.what());
       return 2;
     }
     std::printf("gains written to %s\n", out_file.c_str());

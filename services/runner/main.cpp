@@ -3,6 +3,7 @@
 #include "../common/signals.h"
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/dds/dds_endpoint.h"
+#include "dobcsim/record/atomic_file.h"
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/services/runner.h"
 
@@ -14,7 +15,7 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using namespace dobcsim;
@@ -155,16 +156,16 @@ int main(int argc, char** argv) {
     services::RunResult r;
     try {
       fs::create_directories(dir);
-      std::ofstream resolved(dir / "scenario.yaml", std::ios::trunc);
+      std::ostringstream resolved;
       config::write_scenario(s, resolved);
-      if (!resolved) throw std::runtime_error("cannot write " + (dir / "scenario.yaml").string());
-      resolved.close();
+      record::write_file_atomic(dir / "scenario.yaml", resolved.str());
       bool designed = false;
       for (const auto& c : s.controllers) designed = designed || c.designed.has_value();
       for (const auto& ob : s.observers) designed = designed || ob.designed.has_value();
       if (designed) {  // gains synthesised from LMIs at load: the numbers and their certificates
-        std::ofstream gains(dir / "gains.yaml", std::ios::trunc);
+        std::ostringstream gains;
         config::write_gains(s, gains);
+        record::write_file_atomic(dir / "gains.yaml", gains.str());
       }
       if (!o.quiet) {
         std::fprintf(stderr, "[%s] %s, domain %d, output %s\n", s.name.c_str(),
@@ -185,7 +186,10 @@ int main(int argc, char** argv) {
     }
     done.push_back(dir);
     if (o.plots && run_program({(o.bin_dir / "dobcsim-plot").string(), "run", dir.string()}) != 0) {
-      std::fprintf(stderr, "dobcsim-run: [%s] plotting failed (the recording and metrics are complete)\n", s.name.c_str());
+      std::string kept;  // only what the runner wrote, fsync'd and renamed (a successful run has all three)
+      for (const auto& f : r.files) kept += (kept.empty() ? "" : ", ") + f.filename().string();
+      std::fprintf(stderr, "dobcsim-run: [%s] plotting failed (%s)\n", s.name.c_str(),
+                   kept.empty() ? "no data file was verified written" : ("verified written: " + kept).c_str());
       exit_code = services::kRunPlotFailed;
     }
   }

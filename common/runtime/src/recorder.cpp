@@ -2,7 +2,6 @@
 
 #include "dobcsim/config/readers.h"
 
-#include <ostream>
 #include <stdexcept>
 
 namespace dobcsim::services {
@@ -47,7 +46,7 @@ std::string csv_header(const config::Scenario& s) {
   return h + "\n";
 }
 
-Recorder::Recorder(const config::Scenario& scenario, std::ostream* csv)
+Recorder::Recorder(const config::Scenario& scenario, record::PartialFile* csv)
     : steps_(scenario.time.steps),
       step_(scenario.time.step),
       n_(scenario.plant.model.states()),
@@ -59,10 +58,7 @@ Recorder::Recorder(const config::Scenario& scenario, std::ostream* csv)
     observers_.push_back(o.name);
     recording_.d_hat[o.name];
   }
-  if (csv_ != nullptr) {
-    *csv_ << csv_header(scenario);
-    csv_->flush();
-  }
+  if (csv_ != nullptr) csv_->append(csv_header(scenario));
 }
 
 void Recorder::on_message(const Message& message) {
@@ -121,8 +117,7 @@ bool Recorder::ready(const Row& row) const {
 }
 
 void Recorder::write_ready_rows() {
-  std::string line;
-  bool wrote = false;
+  std::string line, block;  // block: the rows ready now, appended in one write
   for (auto it = rows_.find(next_row_); it != rows_.end() && ready(it->second); it = rows_.find(next_row_)) {
     const Row& r = it->second;
     const double t = static_cast<double>(next_row_) * step_;  // t_k = k h, as every component computes it
@@ -151,12 +146,12 @@ void Recorder::write_ready_rows() {
       recording_.d_hat[o].push_back(e.d_hat);
     }
     line += '\n';
-    if (csv_ != nullptr) *csv_ << line;
+    block += line;
     rows_.erase(it);
     ++next_row_;
-    wrote = true;
   }
-  if (wrote && csv_ != nullptr) csv_->flush();
+  if (!block.empty() && csv_ != nullptr) csv_->append(block);
+  written_ = next_row_;
 }
 
 std::string Recorder::waiting_for() const {

@@ -1,6 +1,7 @@
 #include "dobcsim/services/runner.h"
 
 #include "dobcsim/config/readers.h"
+#include "dobcsim/record/atomic_file.h"
 #include "dobcsim/record/metrics.h"
 #include "dobcsim/services/recorder.h"
 
@@ -10,7 +11,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -41,7 +41,8 @@ struct Runner::Impl {
   std::set<std::string> expected_exit;        // stopped or killed by the timeline
   std::set<std::string> joining;              // started (or appeared) and not yet a member
   std::size_t next_event = 0;
-  std::ofstream csv;
+  record::PartialFile csv;  // recording.csv.partial until the end of the run
+  bool csv_lost = false;    // a row could not be written: the file is never renamed to recording.csv
   Recorder recorder;
   enum class Phase { Starting, Running, Holding, Joining, Finishing, Done } phase = Phase::Starting;
   std::uint64_t hold_step = 0;  // the plant may publish samples < hold_step
@@ -66,13 +67,23 @@ struct Runner::Impl {
 
   Impl(const config::Scenario& scenario, Endpoint& ep, Launcher& l, const RunnerOptions& o)
       : s(scenario), endpoint(ep), launcher(l), options(o),
-        csv(o.out_dir / "recording.csv", std::ios::binary | std::ios::trunc), recorder(scenario, &csv) {
-    if (!csv) throw std::runtime_error("cannot write " + (o.out_dir / "recording.csv").string());
+        csv(remove_earlier_outputs(o.out_dir) / "recording.csv"), recorder(scenario, &csv) {
     for (const auto& f : o.faults) pending_faults.push_back({f, false});
     for (const auto& c : initial_components(s)) running[c.name] = c;
     for (const auto& c : s.controllers) {
       if (c.launch == config::Launch::Start) members.push_back({c.name, c.strength});
     }
+  }
+
+  // metrics.json and run.json of an earlier run in the same folder must not pass for this run's (the
+  // recording's PartialFile removes the earlier recording.csv).
+  static const fs::path& remove_earlier_outputs(const fs::path& dir) {
+    for (const char* f : {"metrics.json", "run.json"}) {
+      std::error_code ec;
+      fs::remove(dir / f, ec);
+      if (ec) throw record::FileWriteError(dir / f, "remove the earlier", ec.value());
+    }
+    return dir;
   }
 
   std::string who(const std::string& name) const {
@@ -86,6 +97,11 @@ struct Runner::Impl {
 
   std::string step_note() const {
     const auto rows = recorder.rows_written();
+    if (csv_lost) {
+      return "; " + csv.current_path().filename().string() + " keeps " +
+             (rows == 0 ? std::string("no step") : "steps 0–" + std::to_string(rows - 1) + " of " + std::to_string(s.time.steps)) +
+             " (whole rows) and is not renamed to recording.csv";
+    }
     return rows == 0 ? "; no step was recorded"
                      : "; the recording keeps steps 0–" + std::to_string(rows - 1) + " of " + std::to_string(s.time.steps);
   }
@@ -94,6 +110,15 @@ struct Runner::Impl {
     if (failed) return;
     failed = true;
     verdict = why + step_note();
+  }
+
+  // A run's output could not be kept: the run fails even if it had already failed for another reason.
+  void output_fault(const std::string& why) {
+    if (failed) {
+      verdict += "; and " + why + step_note();
+      return;
+    }
+    fault(why);
   }
 
   void send(RunCommandKind kind, std::uint64_t until, const std::string& reason) {
@@ -171,6 +196,9 @@ struct Runner::Impl {
       }
       try {
         recorder.on_message(d->message);
+      } catch (const record::FileWriteError& e) {
+        csv_lost = true;
+        fault(std::string("could not keep the recording: ") + e.what());
       } catch (const std::exception& e) {
         fault(std::string("recording failed: ") + e.what());
       }
@@ -398,8 +426,28 @@ struct Runner::Impl {
       }
       launcher.stop_all(std::chrono::milliseconds(2000));
     }
-    csv.flush();
     RunResult result;
+    // Keep the data, each file checked: the recording (whole rows, also of a failed run) becomes recording.csv only
+    // if every row reached the disk; metrics.json only for a complete run; then run.json with the verdict.
+    if (!csv_lost) {
+      try {
+        csv.commit();
+        result.files.push_back(csv.final_path());
+      } catch (const record::FileWriteError& e) {
+        csv_lost = true;
+        output_fault(std::string("could not keep the recording: ") + e.what());
+      }
+    }
+    if (!failed) {
+      const auto m = record::compute_metrics(recorder.recording(), s.time.duration, s.metrics.window_start,
+                                             s.metrics.estimate_window);
+      try {
+        record::write_file_atomic(options.out_dir / "metrics.json", record::metrics_json(m, s.name));
+        result.files.push_back(options.out_dir / "metrics.json");
+      } catch (const record::FileWriteError& e) {
+        output_fault(std::string("could not write the metrics: ") + e.what());
+      }
+    }
     result.rows = recorder.rows_written();
     result.wall_seconds = seconds_since(started);
     if (const auto it = seen.find("plant"); it != seen.end()) result.stats = it->second.status.stats;
@@ -407,12 +455,13 @@ struct Runner::Impl {
     result.verdict = failed ? verdict
                             : "completed " + std::to_string(result.rows) + " steps in " +
                                   config::format_double(std::round(result.wall_seconds * 1000) / 1000) + " s";
-    if (!failed) {
-      const auto m = record::compute_metrics(recorder.recording(), s.time.duration, s.metrics.window_start,
-                                             s.metrics.estimate_window);
-      std::ofstream(options.out_dir / "metrics.json", std::ios::binary | std::ios::trunc) << record::metrics_json(m, s.name);
+    try {
+      write_run_json(result);
+      result.files.push_back(options.out_dir / "run.json");
+    } catch (const record::FileWriteError& e) {
+      result.verdict = (failed ? result.verdict + "; and " : std::string()) + "could not write the verdict: " + e.what();
+      result.exit_code = kRunFailed;
     }
-    write_run_json(result);
     return result;
   }
 
@@ -433,7 +482,7 @@ struct Runner::Impl {
                        {"deadline_misses", st.deadline_misses},
                        {"owner_switches", st.owner_switches},
                        {"last_takeover_ms", st.last_takeover_ms}};
-    std::ofstream(options.out_dir / "run.json", std::ios::trunc) << j.dump(2) << "\n";
+    record::write_file_atomic(options.out_dir / "run.json", j.dump(2) + "\n");
   }
 };
 

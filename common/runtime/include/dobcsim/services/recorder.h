@@ -1,18 +1,19 @@
 #pragma once
 // Recorder: joins the components' record batches (dobcsim/record) by step into one row per sample interval
-// k = 0..N−1 and writes each row to CSV as soon as it is complete, in order, flushing as it goes, so a crash
-// loses no complete step.
+// k = 0..N−1 and writes each row to CSV as soon as it is complete, in order, straight to the file (no user-space
+// buffer), so a crash loses no complete step; rows are appended whole (record::PartialFile), and a failed write
+// throws record::FileWriteError naming the file and the error.
 //
 // Row k: t_k, x_k, y_k, u_k (the input the plant held over [t_k, t_{k+1}), reported with sample k+1), the
 // owner's command before bumpless blending (ucmd), the controller it came from, d_k and w_k (as the plant saw them), and each observer's d̂_k, ŵ_k. Numbers are written
 // as the shortest text that reads back to the same double, so equal runs give equal bytes.
 // A step reported twice must be reported identically; a conflicting duplicate is an error.
 #include "dobcsim/config/scenario.h"
+#include "dobcsim/record/atomic_file.h"
 #include "dobcsim/record/metrics.h"
 #include "dobcsim/runtime/messages.h"
 
 #include <cstdint>
-#include <iosfwd>
 #include <map>
 #include <optional>
 #include <string>
@@ -23,13 +24,14 @@ namespace dobcsim::services {
 class Recorder {
  public:
   /// `csv` may be null (nothing written). The header is written at construction.
-  Recorder(const config::Scenario& scenario, std::ostream* csv);
+  Recorder(const config::Scenario& scenario, record::PartialFile* csv);
 
   /// Takes RecordBatch messages (others are ignored). Throws std::runtime_error on a conflicting duplicate or a
-  /// batch whose width does not fit the scenario.
+  /// batch whose width does not fit the scenario, record::FileWriteError if the CSV cannot be written.
   void on_message(const runtime::Message& message);
 
-  std::uint64_t rows_written() const { return next_row_; }
+  /// Rows joined so far (and, with a CSV, written to it: a failed write leaves the rows before it).
+  std::uint64_t rows_written() const { return written_; }
   bool complete() const { return next_row_ >= steps_; }
   /// What the next row still waits for, e.g. "the plant's sample 124, observer 'dob' at step 123".
   std::string waiting_for() const;
@@ -58,8 +60,9 @@ class Recorder {
   double step_;
   Eigen::Index n_, p_, m_, q_;
   std::vector<std::string> observers_;
-  std::ostream* csv_;
+  record::PartialFile* csv_;
   std::uint64_t next_row_ = 0;
+  std::uint64_t written_ = 0;
   std::map<std::uint64_t, Row> rows_;
   record::Recording recording_;
 };

@@ -17,7 +17,9 @@
 //   Inputs:  dobcsim/record (the recording), dobcsim/run/status (readiness, heartbeats, failures, loop figures),
 //            the launcher's ChildExited events
 //   Output:  dobcsim/run/command  RunUntil(k) with the controllers the plant may obey, then Stop or Abort
-//   Files:   <out>/recording.csv, <out>/metrics.json (on success), <out>/run.json (always)
+//   Files:   <out>/recording.csv (written as recording.csv.partial and renamed at the end; kept as .partial if a
+//            row could not be written), <out>/metrics.json (on success), <out>/run.json (always). Every write is
+//            checked (record/atomic_file.h): a file that cannot be kept fails the run, naming it and the error.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/runtime/endpoint.h"
 #include "dobcsim/services/launcher.h"
@@ -52,6 +54,7 @@ struct RunResult {
   std::uint64_t rows = 0;
   double wall_seconds = 0.0;
   runtime::LoopStats stats;  ///< the plant's last report
+  std::vector<std::filesystem::path> files;  ///< outputs written, fsync'd and renamed to their final names
 };
 
 class Runner {

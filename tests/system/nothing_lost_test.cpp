@@ -1,0 +1,103 @@
+// Issue 13, "nothing lost, nothing silent", at the dobcsim-run command line: a run that cannot keep its data fails
+// and says which file and why; bad options and scenario mistakes are errors (exit 2) naming the option or file,
+// the value and what was expected. In-process runs: no DDS domain needed.
+#include "../runtime/test_support.h"
+#include "subprocess.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace dobcsim {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kRun = std::string(DOBCSIM_BIN_DIR) + "/dobcsim-run";
+
+class NothingLost : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::fresh_dir("lost"); }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  /// A scenario in the test folder that includes a4d/<base> and shortens it to `duration` seconds.
+  std::string scenario(const std::string& file, const std::string& base, double duration, const std::string& extra = "") {
+    const auto path = dir_ / file;
+    std::ofstream(path) << "include: " << testing::a4d(base) << "\ntime: {duration: " << duration
+                        << "}\nmetrics: {window_start: " << duration / 2 << ", estimate_window: " << duration / 4 << "}\n"
+                        << extra;
+    return path.string();
+  }
+  testing::Completed run(std::vector<std::string> args, const std::string& log = "run.log") {
+    args.insert(args.begin(), kRun);
+    return testing::run(args, dir_ / log);
+  }
+  fs::path dir_;
+};
+
+/// A tmpfs mounted for the test's lifetime (unmounted even when the test fails).
+struct Tmpfs {
+  fs::path at;
+  std::string error;  ///< why it could not be mounted; empty when mounted
+  Tmpfs(fs::path dir, const std::string& options) : at(std::move(dir)) {
+    fs::create_directories(at);
+    if (::geteuid() != 0) {
+      error = "not root (mounting a tmpfs needs CAP_SYS_ADMIN)";
+    } else if (::mount("tmpfs", at.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      error = std::string("mount -t tmpfs -o ") + options + " failed: " + std::strerror(errno);
+    }
+  }
+  ~Tmpfs() {
+    if (error.empty()) ::umount2(at.c_str(), MNT_DETACH);
+  }
+  Tmpfs(const Tmpfs&) = delete;
+  Tmpfs& operator=(const Tmpfs&) = delete;
+};
+
+std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+TEST_F(NothingLost, AFullDiskFailsTheRunNamesTheFileAndLeavesNoCompleteLookingRecording) {
+  const Tmpfs tiny(dir_ / "tiny", "size=300k");
+  if (!tiny.error.empty()) GTEST_SKIP() << "skipped: " << tiny.error;
+  // 3000 rows of about 300 bytes: about 1 MB, far more than the 300 kB of the file system.
+  const auto s = scenario("full.yaml", "dobc.yaml", 3.0);
+  const auto out = tiny.at / "out";
+  const auto r = run({s, "--out", out.string(), "--in-process", "--no-plots", "-q"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("FAILED"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(std::strerror(ENOSPC)), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find((out / "recording.csv.partial").string()), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "recording.csv")) << "a cut recording carries the final name";
+  EXPECT_FALSE(fs::exists(out / "metrics.json")) << "metrics of a recording that was not kept";
+  if (fs::exists(out / "recording.csv.partial")) {
+    const auto csv = testing::read_file(out / "recording.csv.partial");
+    EXPECT_LT(lines(csv), 3001u);
+    if (!csv.empty()) {
+      EXPECT_EQ(csv.back(), '\n') << "a torn row was left";
+    }
+  }
+  if (fs::exists(out / "run.json")) {  // it may fit in the space a cut-off row gave back
+    EXPECT_EQ(nlohmann::json::parse(testing::read_file(out / "run.json"))["status"], "failed");
+  }
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST_F(NothingLost, APlottingFailureListsOnlyTheDataFilesVerifiedWritten) {
+  // In one process no service executable is needed; --bin-dir points dobcsim-plot at nothing.
+  const auto r = run({scenario("plot.yaml", "dobc.yaml", 0.5), "--out", (dir_ / "p").string(), "--in-process", "-q",
+                      "--bin-dir", (dir_ / "nowhere").string()});
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("plotting failed (verified written: recording.csv, metrics.json, run.json)"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(lines(testing::read_file(dir_ / "p/recording.csv")), 501u);
+  EXPECT_EQ(nlohmann::json::parse(testing::read_file(dir_ / "p/run.json"))["status"], "ok");
+}
+
+}  // namespace
+}  // namespace dobcsim
