@@ -6,6 +6,7 @@
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/services/runner.h"
+#include "dobcsim/services/service_factory.h"
 
 #include <CLI/CLI.hpp>
 
@@ -13,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -58,28 +60,58 @@ struct Options {
   fs::path bin_dir = self_dir();
   dds::DdsOptions dds;
   std::vector<std::string> faults;
+  std::vector<services::InjectedFault> injected;  // parsed from `faults`, checked against every scenario
 };
 
-// "kill:NAME@STEP" or "stop:NAME@STEP".
+// "kill:NAME@STEP" or "stop:NAME@STEP", STEP a whole number of recorded steps written in decimal digits (not
+// "1e3", not negative). Whether NAME and STEP fit a scenario is checked by fault_problem once it is loaded.
 services::InjectedFault parse_fault(const std::string& text) {
   const auto colon = text.find(':'), at = text.find('@');
   if (colon == std::string::npos || at == std::string::npos || at < colon) {
-    throw CLI::ValidationError("--fault", "expected kill:NAME@STEP or stop:NAME@STEP, got '" + text + "'");
+    throw CLI::ValidationError("expected kill:NAME@STEP or stop:NAME@STEP, got '" + text + "'");
   }
   const std::string action = text.substr(0, colon);
-  if (action != "kill" && action != "stop") throw CLI::ValidationError("--fault", "action must be kill or stop, got '" + action + "'");
+  if (action != "kill" && action != "stop") {
+    throw CLI::ValidationError("'" + text + "': action must be kill or stop, got '" + action + "'");
+  }
   services::InjectedFault f;
   f.name = text.substr(colon + 1, at - colon - 1);
+  if (f.name.empty()) throw CLI::ValidationError("'" + text + "': expected a component name before '@'");
   f.signal = action == "kill" ? SIGKILL : SIGSTOP;
-  f.at_step = std::stoull(text.substr(at + 1));
+  const std::string step = text.substr(at + 1);
+  const char* end = step.data() + step.size();
+  const auto [ptr, ec] = std::from_chars(step.data(), end, f.at_step);
+  if (step.empty() || step.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() || ptr != end) {
+    throw CLI::ValidationError("'" + text + "': step '" + step +
+                                              "' is not a whole number of steps (expected decimal digits, 0 up to the "
+                                              "scenario's number of steps)");
+  }
   return f;
+}
+
+// Why `f` (given as `text`) cannot apply to scenario `s`, or "".
+std::string fault_problem(const services::InjectedFault& f, const std::string& text, const config::Scenario& s,
+                          const std::string& file) {
+  std::string names;
+  bool known = false;
+  for (const auto& c : services::plan_components(s)) {
+    names += (names.empty() ? "" : ", ") + c.name;
+    known = known || c.name == f.name;
+  }
+  const std::string head = "--fault '" + text + "': ";
+  if (!known) return head + "scenario '" + s.name + "' (" + file + ") has no component '" + f.name + "'; expected one of " + names;
+  if (f.at_step > s.time.steps) {
+    return head + "step " + std::to_string(f.at_step) + " is past the end of scenario '" + s.name + "' (" + file +
+           "); expected 0.." + std::to_string(s.time.steps);
+  }
+  return {};
 }
 
 services::RunResult run_one(const config::Scenario& s, const fs::path& dir, const Options& o, cli::StopSignals& signals) {
   services::RunnerOptions ropt;
   ropt.out_dir = dir;
   ropt.progress = !o.quiet;
-  for (const auto& f : o.faults) ropt.faults.push_back(parse_fault(f));
+  ropt.faults = o.injected;
   if (o.external) {
     auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
     signals.on_signal([&ep](int sig) { ep->inbox().push(runtime::LocalEvent{runtime::LocalEvent::Kind::StopRequested, "runner", sig, "signal " + std::to_string(sig)}); });
@@ -129,13 +161,18 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-plots", o.plots, "Do not draw the PNG plots");
   app.add_flag("-q,--quiet", o.quiet, "No progress line");
   app.add_option("--fault", o.faults, "Inject a fault to test supervision: kill:NAME@STEP (SIGKILL) or stop:NAME@STEP "
-                                     "(SIGSTOP) once STEP steps are recorded")
+                                     "(SIGSTOP) once STEP steps are recorded; NAME a component of the scenario, STEP 0..N in decimal digits")
       ->each([](const std::string& f) { parse_fault(f); });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : services::kRunBadInput;
   }
+  auto bad_input = [](const std::string& message) {
+    std::fprintf(stderr, "dobcsim-run: %s\n", message.c_str());
+    return services::kRunBadInput;
+  };
+  for (const auto& f : o.faults) o.injected.push_back(parse_fault(f));  // each was checked by the parser
 
   // Load everything first: a bad scenario is reported before anything runs.
   std::vector<config::Scenario> scenarios;
@@ -147,12 +184,18 @@ int main(int argc, char** argv) {
   }
   const bool several = scenarios.size() > 1;
   const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
+  auto run_dir = [&](const config::Scenario& s) { return (several || o.out.empty()) ? base / s.name : base; };
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    for (std::size_t k = 0; k < o.injected.size(); ++k) {
+      if (const auto why = fault_problem(o.injected[k], o.faults[k], scenarios[i], o.scenarios[i]); !why.empty()) return bad_input(why);
+    }
+  }
   int exit_code = services::kRunOk;
   std::vector<fs::path> done;
   for (auto& s : scenarios) {
     if (o.start_timeout > 0) s.run.start_timeout = o.start_timeout;
     if (o.realtime) s.run.mode = config::RunMode::Realtime;
-    const fs::path dir = (several || o.out.empty()) ? base / s.name : base;
+    const fs::path dir = run_dir(s);
     services::RunResult r;
     try {
       fs::create_directories(dir);

@@ -99,5 +99,29 @@ TEST_F(NothingLost, APlottingFailureListsOnlyTheDataFilesVerifiedWritten) {
   EXPECT_EQ(nlohmann::json::parse(testing::read_file(dir_ / "p/run.json"))["status"], "ok");
 }
 
+struct BadFault {
+  const char* value;
+  const char* expected;  // what the message must say was expected
+};
+
+TEST_F(NothingLost, BadFaultValuesAreErrorsNamingTheOptionTheValueAndWhatWasExpected) {
+  const auto s = scenario("f.yaml", "dobc.yaml", 0.5);  // 500 steps
+  for (const auto& [value, expected] : {BadFault{"kill:dob@x", "not a whole number of steps"},
+                                        BadFault{"kill:dob@1e3", "not a whole number of steps"},
+                                        BadFault{"stop:dob@-5", "not a whole number of steps"},
+                                        BadFault{"kill:dob@", "not a whole number of steps"},
+                                        BadFault{"kill:nobody@10", "no component 'nobody'; expected one of plant, disturbance, dob, dobc"},
+                                        BadFault{"kill:dob@501", "past the end of scenario 'a4d-dobc'"},
+                                        BadFault{"kill:dob@501", "expected 0..500"}}) {
+    const auto out = dir_ / "out";
+    const auto r = run({s, "--out", out.string(), "--in-process", "--no-plots", "-q", "--fault", value});
+    EXPECT_EQ(r.exit_code, 2) << value << "\n" << r.output;
+    EXPECT_NE(r.output.find("--fault"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(std::string("'") + value + "'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << value << ": a run was started";
+  }
+}
+
 }  // namespace
 }  // namespace dobcsim
