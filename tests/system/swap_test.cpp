@@ -114,8 +114,9 @@ TEST_F(Swap, AControllerStartedByHandJoinsAtAStepBoundary) {
                                              "timeline: null\ncontrollers: {dobc: {launch: manual}}\n");
   const auto out = dir_ / "man";
   testing::Child runner({kBin + "/dobcsim-run", s, "--out", out.string(), "--domain", "134", "-q", "--no-plots"}, dir_ / "man.log");
-  // Wait until the run is under way (the resolved scenario is written before the components start).
-  for (int i = 0; i < 100 && !fs::exists(out / "recording.csv"); ++i) std::this_thread::sleep_for(100ms);
+  // Wait until the run is under way (the resolved scenario is written before the components start; the recording
+  // is recording.csv.partial until the run ends).
+  for (int i = 0; i < 100 && !fs::exists(out / "recording.csv.partial"); ++i) std::this_thread::sleep_for(100ms);
   std::this_thread::sleep_for(2s);
   testing::Child joiner({kBin + "/dobcsim-controller", "--scenario", (out / "scenario.yaml").string(), "--name", "dobc",
                          "--domain", "134"},
