@@ -172,6 +172,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dobcsim-run: %s\n", message.c_str());
     return services::kRunBadInput;
   };
+  if (app.count("--out") > 0 && o.out.empty()) return bad_input("--out '': expected a folder name");
   for (const auto& f : o.faults) o.injected.push_back(parse_fault(f));  // each was checked by the parser
 
   // Load everything first: a bad scenario is reported before anything runs.
@@ -185,9 +186,32 @@ int main(int argc, char** argv) {
   const bool several = scenarios.size() > 1;
   const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
   auto run_dir = [&](const config::Scenario& s) { return (several || o.out.empty()) ? base / s.name : base; };
+  auto same_folder = [](const fs::path& a, const fs::path& b) {
+    std::error_code ea, eb;
+    auto folder = [](const fs::path& p, std::error_code& ec) {  // absolute, symlinks resolved, no trailing '/'
+      auto c = fs::weakly_canonical(fs::absolute(p), ec).lexically_normal();
+      return c.has_filename() ? c : c.parent_path();
+    };
+    const auto ca = folder(a, ea), cb = folder(b, eb);
+    return !ea && !eb && ca == cb;
+  };
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     for (std::size_t k = 0; k < o.injected.size(); ++k) {
       if (const auto why = fault_problem(o.injected[k], o.faults[k], scenarios[i], o.scenarios[i]); !why.empty()) return bad_input(why);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (several && scenarios[j].name == scenarios[i].name) {
+        return bad_input(o.scenarios[j] + " and " + o.scenarios[i] + " both have name '" + scenarios[i].name +
+                         "', and each run writes to <out>/<name>: the second would overwrite the first; give them different names");
+      }
+    }
+    for (std::size_t j = 0; j < scenarios.size(); ++j) {
+      const fs::path input_dir = fs::path(o.scenarios[j]).parent_path();
+      if (same_folder(run_dir(scenarios[i]), input_dir.empty() ? fs::path(".") : input_dir)) {
+        return bad_input("--out '" + o.out.string() + "': the output folder " + run_dir(scenarios[i]).string() +
+                         " is the folder of the input scenario " + o.scenarios[j] +
+                         " (the run writes scenario.yaml and its results there); expected another folder");
+      }
     }
   }
   int exit_code = services::kRunOk;

@@ -164,6 +164,35 @@ controllers:
   EXPECT_NE(reserved.find("reserved"), std::string::npos) << reserved;
 }
 
+TEST_F(ScenarioFiles, ADerivedSectionMustHoldWhatTheLoaderComputes) {
+  // Written by hand into an input: refused, naming the key, the value and the computed one.
+  const auto steps = error_of(std::string("include: a4d.yaml\ntime: {step: 0.001, duration: 8}\nderived: {steps: 5}\n") + kDobcTail);
+  EXPECT_NE(steps.find("s.yaml:3:"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("derived.steps"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("value '5' is not what the loader computes ('8000')"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("remove it"), std::string::npos) << steps;
+  const auto unknown = error_of(std::string("include: a4d.yaml\nderived: {gain_margin: 3}\n") + kDobcTail);
+  EXPECT_NE(unknown.find("derived.gain_margin"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown key 'gain_margin'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("steps, eig_A0"), std::string::npos) << unknown;
+  // Agreeing entries are accepted, as in every resolved file.
+  EXPECT_NO_THROW(load_scenario(write("ok.yaml", std::string("include: a4d.yaml\nderived: {steps: 20000}\n") + kDobcTail)));
+  // A resolved file whose numbers were edited without its derived section no longer passes for resolved.
+  std::ostringstream resolved;
+  write_scenario(load_scenario(kA4d + "dobc.yaml"), resolved);
+  std::string edited = resolved.str();
+  const auto at = edited.find("duration: 20");
+  ASSERT_NE(at, std::string::npos) << edited;
+  edited.replace(at, 12, "duration: 10");
+  try {
+    parse_scenario(ConfigNode::parse(edited, "edited"), "edited");
+    ADD_FAILURE() << "an edited resolved file loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("derived.steps: value '20000' is not what the loader computes ('10000')"),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(Readers, NumbersAndPiForms) {
   double v = 0;
   ASSERT_TRUE(parse_number("10*pi", v));

@@ -123,5 +123,28 @@ TEST_F(NothingLost, BadFaultValuesAreErrorsNamingTheOptionTheValueAndWhatWasExpe
   }
 }
 
+TEST_F(NothingLost, OutputFolderMistakesAreErrorsAndNothingIsWritten) {
+  const auto a = scenario("a.yaml", "dobc.yaml", 0.5);
+  const auto before = testing::read_file(a);
+
+  const auto empty = run({a, "--out", "", "--in-process", "--no-plots", "-q"}, "empty.log");
+  EXPECT_EQ(empty.exit_code, 2) << empty.output;
+  EXPECT_NE(empty.output.find("--out '': expected a folder"), std::string::npos) << empty.output;
+
+  const auto here = run({a, "--out", dir_.string() + "/", "--in-process", "--no-plots", "-q"}, "here.log");
+  EXPECT_EQ(here.exit_code, 2) << here.output;
+  EXPECT_NE(here.output.find("is the folder of the input scenario " + a), std::string::npos) << here.output;
+  EXPECT_FALSE(fs::exists(dir_ / "scenario.yaml"));
+  EXPECT_FALSE(fs::exists(dir_ / "recording.csv.partial"));
+
+  // Both are named a4d-dobc: with several scenarios each run writes <out>/<name>.
+  const auto b = scenario("b.yaml", "dobc.yaml", 1.0);
+  const auto twice = run({a, b, "--out", (dir_ / "cmp").string(), "--in-process", "--no-plots", "-q"}, "twice.log");
+  EXPECT_EQ(twice.exit_code, 2) << twice.output;
+  EXPECT_NE(twice.output.find(a + " and " + b + " both have name 'a4d-dobc'"), std::string::npos) << twice.output;
+  EXPECT_FALSE(fs::exists(dir_ / "cmp"));
+  EXPECT_EQ(testing::read_file(a), before);
+}
+
 }  // namespace
 }  // namespace dobcsim

@@ -458,6 +458,75 @@ static void emit_certificate(YAML::Emitter& e, const DesignedGain& d) {
   e << YAML::EndMap;
 }
 
+// The `derived` section of a resolved scenario: what the loader computes from the rest (steps, eigenvalues,
+// gains, Riccati solutions) and the certificates of designs done when the file was resolved.
+static void emit_derived(YAML::Emitter& e, const Scenario& s) {
+  const auto& m = s.plant.model;
+  e << YAML::BeginMap;
+  kv(e, "steps", s.time.steps);
+  kv(e, "eig_A0", format_eigenvalues(eigenvalues(m.A0)));
+  for (const auto& c : s.controllers) {
+    e << YAML::Key << ("controller_" + c.name) << YAML::Value << YAML::BeginMap;
+    kvm(e, "K", c.K);
+    kv(e, "eig_A0_plus_B0K", format_eigenvalues(eigenvalues(m.A0 + m.B0 * c.K)));
+    if (c.robust_result) {
+      kvm(e, "P", c.robust_result->P);
+      kvd(e, "relative_residual", c.robust_result->relative_residual);
+      kvd(e, "min_eigenvalue_P", c.robust_result->min_eigenvalue_P);
+    }
+    if (c.designed) emit_certificate(e, *c.designed);
+    e << YAML::EndMap;
+  }
+  for (const auto& o : s.observers) {
+    e << YAML::Key << ("observer_" + o.name) << YAML::Value << YAML::BeginMap;
+    if (o.kind == ObserverKind::Disturbance) {
+      kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L * m.B0 * s.disturbance.V)));
+    } else {
+      const auto aug = design::augment(m, s.disturbance.W, s.disturbance.V);
+      kv(e, "eig_A_minus_LC", format_eigenvalues(eigenvalues(aug.A - o.L * aug.C)));
+    }
+    if (o.designed) emit_certificate(e, *o.designed);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+}
+
+// A `derived` section read back (from a resolved scenario) must hold only keys the loader writes, with the values it
+// computes for this scenario, so that an edited or hand-written one cannot pass for information about the run.
+// Only the `design` entries (the certificate of an LMI design done when the file was resolved: the file holds
+// the gains, which are not designed again) are not recomputed.
+static void check_derived_node(const ConfigNode& given, const ConfigNode& computed) {
+  const std::string why = "; 'derived' is written by dobcsim into resolved scenarios and checked when one is read: "
+                          "remove it (or this key) from an input scenario";
+  if (given.is_map() && computed.is_map()) {
+    for (const auto& [key, value] : given.entries()) {
+      const ConfigNode* want = computed.find(key);
+      if (want == nullptr) {
+        if (key == "design" && value.is_map()) continue;
+        std::string known;
+        for (const auto& [k, v] : computed.entries()) known += (known.empty() ? "" : ", ") + k;
+        value.fail("unknown key '" + key + "' (the loader writes: " + known + ")" + why);
+      }
+      if (key == "design") continue;
+      check_derived_node(value, *want);
+    }
+    return;
+  }
+  if (given.is_sequence() && computed.is_sequence() && given.items().size() == computed.items().size()) {
+    for (std::size_t i = 0; i < given.items().size(); ++i) check_derived_node(given.items()[i], computed.items()[i]);
+    return;
+  }
+  if (given.is_scalar() && computed.is_scalar() && given.text() == computed.text()) return;
+  given.fail("value " + given.brief() + " is not what the loader computes (" + computed.brief() + ")" + why);
+}
+
+static void check_derived(const ConfigNode& given, const Scenario& s) {
+  if (!given.is_map()) given.fail("expected a map, found " + given.brief());
+  YAML::Emitter e;
+  emit_derived(e, s);
+  check_derived_node(given, ConfigNode::parse(e.c_str(), "<derived computed by the loader>"));
+}
+
 std::string to_string(ControllerLaw law) {
   switch (law) {
     case ControllerLaw::Dobc: return "dobc";
@@ -524,6 +593,7 @@ Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
   bool any_at_start = false;
   for (const auto& c : s.controllers) any_at_start = any_at_start || c.launch == Launch::Start;
   if (!any_at_start) ctl.fail("at least one controller must have launch: start (the plant needs one from step 0)");
+  if (const auto* d = top.optional("derived")) check_derived(*d, s);
   top.finish();
   return s;
 }
@@ -652,38 +722,14 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   kvd(e, "resend_period", s.run.resend_period);
   e << YAML::EndMap;
 
-  // Informational: what load_scenario computed. Ignored when this file is read back.
-  e << YAML::Key << "derived" << YAML::Value << YAML::BeginMap;
-  kv(e, "steps", s.time.steps);
-  kv(e, "eig_A0", format_eigenvalues(eigenvalues(m.A0)));
-  for (const auto& c : s.controllers) {
-    e << YAML::Key << ("controller_" + c.name) << YAML::Value << YAML::BeginMap;
-    kvm(e, "K", c.K);
-    kv(e, "eig_A0_plus_B0K", format_eigenvalues(eigenvalues(m.A0 + m.B0 * c.K)));
-    if (c.robust_result) {
-      kvm(e, "P", c.robust_result->P);
-      kvd(e, "relative_residual", c.robust_result->relative_residual);
-      kvd(e, "min_eigenvalue_P", c.robust_result->min_eigenvalue_P);
-    }
-    if (c.designed) emit_certificate(e, *c.designed);
-    e << YAML::EndMap;
-  }
-  for (const auto& o : s.observers) {
-    e << YAML::Key << ("observer_" + o.name) << YAML::Value << YAML::BeginMap;
-    if (o.kind == ObserverKind::Disturbance) {
-      kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L * m.B0 * s.disturbance.V)));
-    } else {
-      const auto aug = design::augment(m, s.disturbance.W, s.disturbance.V);
-      kv(e, "eig_A_minus_LC", format_eigenvalues(eigenvalues(aug.A - o.L * aug.C)));
-    }
-    if (o.designed) emit_certificate(e, *o.designed);
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap;
+  // What load_scenario computed; checked when this file is read back (check_derived).
+  e << YAML::Key << "derived" << YAML::Value;
+  emit_derived(e, s);
   e << YAML::EndMap;
   if (!e.good()) throw std::runtime_error("writing the resolved scenario failed: " + e.GetLastError());
   out << "# Resolved scenario written by dobcsim: includes merged, defaults filled in, gains computed.\n"
-      << "# Loading this file reproduces the run exactly. The 'derived' section is informational.\n"
+      << "# Loading this file reproduces the run exactly. The 'derived' section is what the loader computes; it is\n"
+      << "# checked when the file is read (remove it before editing the rest).\n"
       << e.c_str() << "\n";
 }
 
