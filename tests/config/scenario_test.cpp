@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -190,6 +194,87 @@ TEST_F(ScenarioFiles, ADerivedSectionMustHoldWhatTheLoaderComputes) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("derived.steps: value '20000' is not what the loader computes ('10000')"),
               std::string::npos) << e.what();
+  }
+}
+
+// Each limit on what the loader reads is a ConfigError at the including line, naming the limit.
+TEST_F(ScenarioFiles, OnlyRegularFilesAreIncluded) {
+  fs::create_directories(dir_ / "folder");
+  const auto folder = error_of("include: folder\n");
+  EXPECT_NE(folder.find("s.yaml:1:"), std::string::npos) << folder;
+  EXPECT_NE(folder.find("is a folder; expected a regular file"), std::string::npos) << folder;
+  ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  const auto fifo = error_of("include: fifo\n");  // before: waited forever for a writer
+  EXPECT_NE(fifo.find("s.yaml:1:"), std::string::npos) << fifo;
+  EXPECT_NE(fifo.find("is a FIFO"), std::string::npos) << fifo;
+  const auto zero = error_of("include: /dev/zero\n");
+  EXPECT_NE(zero.find("is a character device"), std::string::npos) << zero;
+  fs::create_symlink(dir_ / "loop2", dir_ / "loop1");
+  fs::create_symlink(dir_ / "loop1", dir_ / "loop2");
+  const auto loop = error_of("name: t\ninclude: [a4d.yaml, loop1]\n");
+  EXPECT_NE(loop.find("s.yaml:2:"), std::string::npos) << loop;
+  EXPECT_NE(loop.find("loop1"), std::string::npos) << loop;
+  EXPECT_NE(loop.find(std::strerror(ELOOP)), std::string::npos) << loop;
+  try {
+    load_scenario(dir_.string());
+    ADD_FAILURE() << "a folder loaded as a scenario";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir_.string() + ": scenario file is a folder"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ScenarioFiles, FileSizesAreLimited) {
+  const std::string comment = "# " + std::string(98, 'x') + "\n";  // 100 bytes
+  std::string big;
+  for (std::size_t i = 0; i < kMaxFileBytes / 100 + 1; ++i) big += comment;
+  write("big.yaml", big);
+  const auto one = error_of("include: big.yaml\n");
+  EXPECT_NE(one.find("s.yaml:1:"), std::string::npos) << one;
+  EXPECT_NE(one.find("has " + std::to_string(big.size()) + " bytes"), std::string::npos) << one;
+  EXPECT_NE(one.find("at most 4194304 (4 MiB)"), std::string::npos) << one;
+  big.resize(kMaxFileBytes - 200);  // just under the limit for one file, but five of them are over the total
+  std::string list = "include: [";
+  for (int i = 0; i < 5; ++i) {
+    write("part" + std::to_string(i) + ".yaml", big);
+    list += std::string(i ? ", " : "") + "part" + std::to_string(i) + ".yaml";
+  }
+  const auto all = error_of(list + "]\n");
+  EXPECT_NE(all.find("part4.yaml"), std::string::npos) << all;
+  EXPECT_NE(all.find("past 16777216 bytes (16 MiB)"), std::string::npos) << all;
+}
+
+TEST_F(ScenarioFiles, MatrixSizesAreLimited) {
+  const auto identity = error_of(std::string("include: a4d.yaml\nplant: {A0: {identity: 10000}}\n") + kDobcTail);
+  EXPECT_NE(identity.find("s.yaml:2:"), std::string::npos) << identity;
+  EXPECT_NE(identity.find("plant.A0.identity"), std::string::npos) << identity;
+  EXPECT_NE(identity.find("[0, " + std::to_string(kMaxDimension) + "]"), std::string::npos) << identity;
+  std::string row = "[";
+  for (Eigen::Index i = 0; i <= kMaxDimension; ++i) row += (i ? ",0" : "0");
+  const auto wide = error_of("include: a4d.yaml\nplant: {x0: " + row + "]}\n" + kDobcTail);
+  EXPECT_NE(wide.find("plant.x0"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("has 1001 entries; a vector may have at most 1000"), std::string::npos) << wide;
+}
+
+TEST_F(ScenarioFiles, AnAliasBombStopsAtTheValueLimit) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";  // 9^10 values once every alias is a copy
+  for (int i = 1; i <= 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
+    for (int j = 1; j < 9; ++j) bomb += ", " + prev;
+    bomb += "]\n";
+  }
+  const auto msg = error_of(bomb);
+  EXPECT_NE(msg.find("s.yaml:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("more than " + std::to_string(kMaxNodes) + " values"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("YAML alias"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, DeepNestingNamesTheFileLineAndTheLimit) {
+  for (int depth : {100, 5000}) {  // ours, and past yaml-cpp's own guard ("bad file")
+    const auto msg = error_of("name: t\nx: " + std::string(static_cast<std::size_t>(depth), '[') +
+                              std::string(static_cast<std::size_t>(depth), ']') + "\n");
+    EXPECT_NE(msg.find("s.yaml:2:"), std::string::npos) << depth << ": " << msg;
+    EXPECT_NE(msg.find("nesting deeper than 64 levels"), std::string::npos) << depth << ": " << msg;
   }
 }
 

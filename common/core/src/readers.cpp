@@ -37,6 +37,10 @@ Eigen::MatrixXd rows_matrix(const ConfigNode& node) {
                " like the first row");
     }
   }
+  if (static_cast<Eigen::Index>(rows.size()) > kMaxDimension || cols > kMaxDimension) {
+    node.fail("is " + std::to_string(rows.size()) + "×" + std::to_string(cols) + "; a matrix may have at most " +
+              std::to_string(kMaxDimension) + " rows and columns");
+  }
   Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), cols);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     for (std::size_t c = 0; c < rows[r].items().size(); ++c) {
@@ -166,11 +170,11 @@ Eigen::MatrixXd as_matrix(const ConfigNode& node, Eigen::Index rows, Eigen::Inde
     }
     const auto& [key, value] = node.entries().front();
     if (key == "identity") {
-      const auto n = as_int(value, 0, 10000);
+      const auto n = as_int(value, 0, kMaxDimension);
       m = Eigen::MatrixXd::Identity(n, n);
     } else if (key == "zeros") {
       if (!value.is_sequence() || value.items().size() != 2) value.fail("expected [rows, cols], found " + value.brief());
-      m = Eigen::MatrixXd::Zero(as_int(value.items()[0], 0, 10000), as_int(value.items()[1], 0, 10000));
+      m = Eigen::MatrixXd::Zero(as_int(value.items()[0], 0, kMaxDimension), as_int(value.items()[1], 0, kMaxDimension));
     } else if (key == "diag") {
       m = as_vector(value).asDiagonal();
     } else if (key == "transpose") {
@@ -191,6 +195,10 @@ Eigen::MatrixXd as_matrix(const ConfigNode& node, Eigen::Index rows, Eigen::Inde
 Eigen::VectorXd as_vector(const ConfigNode& node, Eigen::Index size) {
   Eigen::VectorXd v;
   if (node.is_sequence()) {
+    if (static_cast<Eigen::Index>(node.items().size()) > kMaxDimension) {
+      node.fail("has " + std::to_string(node.items().size()) + " entries; a vector may have at most " +
+                std::to_string(kMaxDimension));
+    }
     v.resize(static_cast<Eigen::Index>(node.items().size()));
     for (std::size_t i = 0; i < node.items().size(); ++i) {
       const auto& item = node.items()[i];
@@ -198,7 +206,7 @@ Eigen::VectorXd as_vector(const ConfigNode& node, Eigen::Index size) {
       v[static_cast<Eigen::Index>(i)] = as_double(item);
     }
   } else if (node.is_map() && node.entries().size() == 1 && node.entries().front().first == "zeros") {
-    v = Eigen::VectorXd::Zero(as_int(node.entries().front().second, 0, 10000));
+    v = Eigen::VectorXd::Zero(as_int(node.entries().front().second, 0, kMaxDimension));
   } else {
     node.fail("expected a vector (a list of numbers [a, b, c]), found " + node.brief());
   }

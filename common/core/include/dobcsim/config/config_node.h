@@ -6,6 +6,12 @@
 // file. Included documents are merged first, in order; the including file's keys override them (maps are
 // merged key by key, recursively; sequences and scalars are replaced; `key: null` removes an included key).
 // Include cycles are an error.
+//
+// Limits (each a ConfigError naming the file, line and column and the limit exceeded): only regular files are read
+// (not folders, FIFOs or devices); a file has at most kMaxFileBytes, a scenario with its includes at most
+// kMaxTotalBytes and kMaxNodes values (counted after expanding YAML aliases, so an alias bomb stops there), and
+// nothing nests deeper than kMaxDepth.
+#include <cstddef>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -33,12 +39,17 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
+inline constexpr std::size_t kMaxFileBytes = 4u << 20;    ///< 4 MiB per file
+inline constexpr std::size_t kMaxTotalBytes = 16u << 20;  ///< 16 MiB for a scenario and all its includes
+inline constexpr std::size_t kMaxNodes = 1'000'000;       ///< values (scalars, lists, maps) in a scenario
+inline constexpr int kMaxDepth = 64;                      ///< levels of nested lists and maps
+
 class ConfigNode {
  public:
   enum class Kind { Null, Scalar, Sequence, Map };
 
-  /// Loads and merges a file and its includes. Throws ConfigError (malformed YAML, missing include, cycle,
-  /// duplicate key) or std::runtime_error if the file cannot be read.
+  /// Loads and merges a file and its includes. Throws ConfigError (malformed YAML, a missing, unreadable or
+  /// non-regular file or include, a cycle, a duplicate key, a limit exceeded).
   static ConfigNode load_file(const std::string& path);
   /// Parses text as if it were the file `name` (for tests and for resolved scenarios held in memory).
   static ConfigNode parse(const std::string& text, const std::string& name);

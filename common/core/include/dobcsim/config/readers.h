@@ -42,7 +42,10 @@ bool as_bool(const ConfigNode& node);
 std::string as_string(const ConfigNode& node);
 /// One of `choices`; the error lists them.
 std::string as_choice(const ConfigNode& node, std::initializer_list<std::string_view> choices);
-/// rows/cols < 0: any size.
+/// Most rows or columns of a matrix and entries of a vector. A 1000×1000 matrix is 8 MB and the loader's checks
+/// on it (eigenvalues, Riccati) take seconds; larger sizes would run the machine out of memory before an error.
+inline constexpr Eigen::Index kMaxDimension = 1000;
+/// rows/cols < 0: any size up to kMaxDimension.
 Eigen::MatrixXd as_matrix(const ConfigNode& node, Eigen::Index rows = -1, Eigen::Index cols = -1);
 Eigen::VectorXd as_vector(const ConfigNode& node, Eigen::Index size = -1);
 /// Throws at `node` if m is not rows×cols, explaining `why` (e.g. "rows of A0").
