@@ -278,6 +278,23 @@ TEST_F(ScenarioFiles, DeepNestingNamesTheFileLineAndTheLimit) {
   }
 }
 
+TEST_F(ScenarioFiles, StepCountAndRecordingSizeAreLimited) {
+  // 10^16 steps: refused at load instead of running until killed.
+  const auto steps = error_of(std::string("include: a4d.yaml\ntime: {step: 1e-9, duration: 1e7}\n") + kDobcTail);
+  EXPECT_NE(steps.find("s.yaml:2:"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("time.duration"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("is 1e+16 steps; a run may have at most 100000000"), std::string::npos) << steps;
+  // 5·10^7 steps are allowed, but their A4D recording (about 470 bytes a row) is not.
+  const auto size = error_of(std::string("include: a4d.yaml\ntime: {step: 1e-6, duration: 50}\nmetrics: {window_start: 1, estimate_window: 1}\n") +
+                             kDobcTail);
+  EXPECT_NE(size.find("time.duration"), std::string::npos) << size;
+  EXPECT_NE(size.find("the recording of 50000000 steps would take about"), std::string::npos) << size;
+  EXPECT_NE(size.find("at most 4 GiB"), std::string::npos) << size;
+  const auto s = load_scenario(kA4d + "dobc.yaml");
+  EXPECT_LE(estimated_recording_bytes(s), kMaxRecordingBytes);
+  EXPECT_GT(estimated_recording_bytes(s), s.time.steps * 100);  // at least 100 bytes a row: the estimate is not void
+}
+
 TEST(Readers, NumbersAndPiForms) {
   double v = 0;
   ASSERT_TRUE(parse_number("10*pi", v));

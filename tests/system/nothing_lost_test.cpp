@@ -96,6 +96,11 @@ TEST_F(NothingLost, APlottingFailureListsOnlyTheDataFilesVerifiedWritten) {
   EXPECT_NE(r.output.find("plotting failed (verified written: recording.csv, metrics.json, run.json)"), std::string::npos)
       << r.output;
   EXPECT_EQ(lines(testing::read_file(dir_ / "p/recording.csv")), 501u);
+  // The loader's size limit relies on an upper estimate of this file: it must not be below the real size.
+  const auto real = fs::file_size(dir_ / "p/recording.csv");
+  const auto estimate = config::estimated_recording_bytes(config::load_scenario((dir_ / "plot.yaml").string()));
+  EXPECT_LE(real, estimate);
+  EXPECT_GT(2 * real, estimate) << "so loose an estimate refuses runs that would fit";
   EXPECT_EQ(nlohmann::json::parse(testing::read_file(dir_ / "p/run.json"))["status"], "ok");
 }
 
@@ -144,6 +149,19 @@ TEST_F(NothingLost, OutputFolderMistakesAreErrorsAndNothingIsWritten) {
   EXPECT_NE(twice.output.find(a + " and " + b + " both have name 'a4d-dobc'"), std::string::npos) << twice.output;
   EXPECT_FALSE(fs::exists(dir_ / "cmp"));
   EXPECT_EQ(testing::read_file(a), before);
+}
+
+TEST_F(NothingLost, TooManyStepsAreRefusedBeforeAnythingRuns) {
+  // h = 1 ns for 10^7 s: 10^16 steps, which used to run until killed.
+  const auto s = dir_ / "long.yaml";
+  std::ofstream(s) << "include: " << testing::a4d("dobc.yaml") << "\ntime: {step: 1e-9, duration: 1e7}\n";
+  const auto r = testing::run({kRun, s.string(), "--out", (dir_ / "long").string(), "--in-process", "--no-plots", "-q"},
+                              dir_ / "long.log", std::chrono::seconds(60));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("long.yaml:2:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("time.duration"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at most 100000000"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "long"));
 }
 
 }  // namespace

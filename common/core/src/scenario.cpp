@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -49,6 +50,11 @@ TimeSettings parse_time(const ConfigNode& node) {
   if (std::abs(n * t.step - t.duration) > 1e-9 * t.duration || n < 1) {
     r.required("duration").fail("duration " + format_double(t.duration) + " s is not a whole number of steps of " +
                                 format_double(t.step) + " s");
+  }
+  if (n > static_cast<double>(kMaxSteps)) {
+    r.required("duration").fail("duration " + format_double(t.duration) + " s at step " + format_double(t.step) + " s is " +
+                                format_double(n) + " steps; a run may have at most " + std::to_string(kMaxSteps) +
+                                " (10^8) steps");
   }
   t.steps = static_cast<std::uint64_t>(n);
   r.finish();
@@ -595,7 +601,24 @@ Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
   if (!any_at_start) ctl.fail("at least one controller must have launch: start (the plant needs one from step 0)");
   if (const auto* d = top.optional("derived")) check_derived(*d, s);
   top.finish();
+  if (const auto bytes = estimated_recording_bytes(s); bytes > kMaxRecordingBytes) {
+    top.required("time").find("duration")->fail(
+        "the recording of " + std::to_string(s.time.steps) + " steps would take about " +
+        format_double(std::round(static_cast<double>(bytes) / 1e8) / 10) + " GB; at most " +
+        std::to_string(kMaxRecordingBytes >> 30) + " GiB (a shorter duration or a longer step)");
+  }
   return s;
+}
+
+std::uint64_t estimated_recording_bytes(const Scenario& s) {
+  constexpr std::uint64_t kNumberBytes = 25;
+  const auto& m = s.plant.model;
+  const auto q = static_cast<std::uint64_t>(s.disturbance.W.rows()), dims = static_cast<std::uint64_t>(s.disturbance.V.rows());
+  const std::uint64_t numbers = 2 + static_cast<std::uint64_t>(m.states() + m.outputs() + 2 * m.inputs()) + dims + q +
+                                s.observers.size() * (dims + q);
+  std::uint64_t name = 0;
+  for (const auto& c : s.controllers) name = std::max<std::uint64_t>(name, c.name.size() + 10);  // " (held)", a comma
+  return (s.time.steps + 1) * (numbers * kNumberBytes + name + 1);
 }
 
 Scenario load_scenario(const std::string& path) { return parse_scenario(ConfigNode::load_file(path), path); }

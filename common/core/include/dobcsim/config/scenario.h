@@ -30,6 +30,12 @@
 
 namespace dobcsim::config {
 
+/// Most sample intervals N = T/h of a run: the runner keeps the recording in memory for the metrics (a few
+/// hundred bytes per step) and writes a CSV row per step.
+inline constexpr std::uint64_t kMaxSteps = 100'000'000;
+/// Most bytes recording.csv may be estimated to take (estimated_recording_bytes).
+inline constexpr std::uint64_t kMaxRecordingBytes = std::uint64_t{4} << 30;  // 4 GiB
+
 struct TimeSettings {
   double step = 0.001;      ///< h [s]
   double duration = 20.0;   ///< T [s]
@@ -139,6 +145,11 @@ struct Scenario {
 /// Loads, merges includes, validates and resolves (computes the robust gains). Throws ConfigError.
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const ConfigNode& root, const std::string& source);
+
+/// An upper estimate of the size of the run's recording.csv: N + 1 lines (header and N rows) of one number per column
+/// of services::csv_header (step, t, x, y, u, ucmd, d, w, each observer's d̂ and ŵ) at 25 bytes (a sign, 17
+/// digits, a point, an exponent, a comma) and the longest controller name. Checked against kMaxRecordingBytes.
+std::uint64_t estimated_recording_bytes(const Scenario& scenario);
 /// The resolved scenario as YAML: loading it gives back the same Scenario, bit for bit.
 void write_scenario(const Scenario& scenario, std::ostream& out);
 /// A gains file a scenario can include: K of every dobc/state-feedback controller and L of every observer, with a
