@@ -25,7 +25,7 @@ dobcsim_add_gtest(config_tests
   SOURCES config/scenario_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(runtime_tests
-  SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp
+  SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
 add_executable(dobcsim-inject-nan dds/inject_nan.cpp)

@@ -219,8 +219,9 @@ struct NodeBuilder {
 
   ConfigNode load(const fs::path& path, const ConfigNode* included_from) {
     std::error_code ec;
-    const fs::path canonical = fs::weakly_canonical(path, ec);  // on error (a symlink loop) read_file says why
-    if (!ec && active.count(canonical) != 0) {
+    fs::path canonical = fs::weakly_canonical(path, ec);  // on error (a symlink loop) read_file says why
+    if (ec) canonical = fs::absolute(path).lexically_normal();
+    if (active.count(canonical) != 0) {
       included_from->fail("include cycle: '" + path.string() + "' includes itself");
     }
     const std::string text = read_file(path, included_from);
