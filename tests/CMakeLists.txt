@@ -19,12 +19,13 @@ endfunction()
 dobcsim_add_gtest(core_tests
   SOURCES core/nonlinear_term_test.cpp core/exosystem_test.cpp core/plant_stepper_test.cpp
           core/disturbance_observer_test.cpp core/riccati_test.cpp core/metrics_test.cpp core/design_test.cpp core/full_order_observer_test.cpp
+          core/atomic_file_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(config_tests
   SOURCES config/scenario_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(runtime_tests
-  SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp
+  SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
 add_executable(dobcsim-rogue dds/rogue.cpp)
@@ -32,6 +33,7 @@ target_link_libraries(dobcsim-rogue PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
+          system/nothing_lost_test.cpp
   LIBS dobcsim::runtime nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller

@@ -2,11 +2,13 @@
 // their comparison). Thin over services::Runner; see `dobcsim-run --help`.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/dds/dds_endpoint.h"
+#include "dobcsim/record/atomic_file.h"
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/runtime/run_id.h"
 #include "dobcsim/sdk/stop_signals.h"
 #include "dobcsim/services/launcher.h"
 #include "dobcsim/services/runner.h"
+#include "dobcsim/services/service_factory.h"
 
 #include <CLI/CLI.hpp>
 
@@ -14,10 +16,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using namespace dobcsim;
@@ -62,6 +65,7 @@ struct Options {
   std::string run_id;  ///< --run-id or $DOBCSIM_RUN_ID; empty: a new id per run
   std::vector<fs::path> component_path;  ///< --component-path, then $DOBCSIM_COMPONENT_PATH, bin_dir, $PATH
   std::vector<std::string> faults;
+  std::vector<services::InjectedFault> injected;  // parsed from `faults`, checked against every scenario
 };
 
 // The id of the run of `s`: the given id (with several scenarios, "<id>.<scenario name>"), else a new one.
@@ -70,18 +74,29 @@ std::string run_id_for(const config::Scenario& s, const Options& o, bool several
   return several ? o.run_id + "." + s.name : o.run_id;
 }
 
-// "kill:NAME@STEP" or "stop:NAME@STEP".
+// "kill:NAME@STEP" or "stop:NAME@STEP", STEP a whole number of recorded steps written in decimal digits (not
+// "1e3", not negative). Whether NAME and STEP fit a scenario is checked by fault_problem once it is loaded.
 services::InjectedFault parse_fault(const std::string& text) {
   const auto colon = text.find(':'), at = text.find('@');
   if (colon == std::string::npos || at == std::string::npos || at < colon) {
-    throw CLI::ValidationError("--fault", "expected kill:NAME@STEP or stop:NAME@STEP, got '" + text + "'");
+    throw CLI::ValidationError("expected kill:NAME@STEP or stop:NAME@STEP, got '" + text + "'");
   }
   const std::string action = text.substr(0, colon);
-  if (action != "kill" && action != "stop") throw CLI::ValidationError("--fault", "action must be kill or stop, got '" + action + "'");
+  if (action != "kill" && action != "stop") {
+    throw CLI::ValidationError("'" + text + "': action must be kill or stop, got '" + action + "'");
+  }
   services::InjectedFault f;
   f.name = text.substr(colon + 1, at - colon - 1);
+  if (f.name.empty()) throw CLI::ValidationError("'" + text + "': expected a component name before '@'");
   f.signal = action == "kill" ? SIGKILL : SIGSTOP;
-  f.at_step = std::stoull(text.substr(at + 1));
+  const std::string step = text.substr(at + 1);
+  const char* end = step.data() + step.size();
+  const auto [ptr, ec] = std::from_chars(step.data(), end, f.at_step);
+  if (step.empty() || step.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() || ptr != end) {
+    throw CLI::ValidationError("'" + text + "': step '" + step +
+                                              "' is not a whole number of steps (expected decimal digits, 0 up to the "
+                                              "scenario's number of steps)");
+  }
   return f;
 }
 
@@ -124,6 +139,24 @@ int check_components(const config::Scenario& s, const std::string& file, const O
   return 0;
 }
 
+// Why `f` (given as `text`) cannot apply to scenario `s`, or "".
+std::string fault_problem(const services::InjectedFault& f, const std::string& text, const config::Scenario& s,
+                          const std::string& file) {
+  std::string names;
+  bool known = false;
+  for (const auto& c : services::plan_components(s)) {
+    names += (names.empty() ? "" : ", ") + c.name;
+    known = known || c.name == f.name;
+  }
+  const std::string head = "--fault '" + text + "': ";
+  if (!known) return head + "scenario '" + s.name + "' (" + file + ") has no component '" + f.name + "'; expected one of " + names;
+  if (f.at_step > s.time.steps) {
+    return head + "step " + std::to_string(f.at_step) + " is past the end of scenario '" + s.name + "' (" + file +
+           "); expected 0.." + std::to_string(s.time.steps);
+  }
+  return {};
+}
+
 services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Options o, const std::string& run_id,
                             sdk::StopSignals& signals) {
   o.dds.run_id = run_id;
@@ -132,7 +165,7 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
   ropt.run_id = run_id;
   ropt.domain = o.dds.domain;
   ropt.progress = !o.quiet;
-  for (const auto& f : o.faults) ropt.faults.push_back(parse_fault(f));
+  ropt.faults = o.injected;
   if (o.external) {
     auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
     const auto armed = arm(signals, *ep);
@@ -188,13 +221,19 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-plots", o.plots, "Do not draw the PNG plots");
   app.add_flag("-q,--quiet", o.quiet, "No progress line");
   app.add_option("--fault", o.faults, "Inject a fault to test supervision: kill:NAME@STEP (SIGKILL) or stop:NAME@STEP "
-                                     "(SIGSTOP) once STEP steps are recorded")
+                                     "(SIGSTOP) once STEP steps are recorded; NAME a component of the scenario, STEP 0..N in decimal digits")
       ->each([](const std::string& f) { parse_fault(f); });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : services::kRunBadInput;
   }
+  auto bad_input = [](const std::string& message) {
+    std::fprintf(stderr, "dobcsim-run: %s\n", message.c_str());
+    return services::kRunBadInput;
+  };
+  if (app.count("--out") > 0 && o.out.empty()) return bad_input("--out '': expected a folder name");
+  for (const auto& f : o.faults) o.injected.push_back(parse_fault(f));  // each was checked by the parser
 
   o.run_id = runtime::run_id_or_env(o.run_id);
   if (!o.run_id.empty() && !runtime::is_valid_run_id(o.run_id)) {
@@ -225,25 +264,54 @@ int main(int argc, char** argv) {
   }
   const bool several = scenarios.size() > 1;
   const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
+  auto run_dir = [&](const config::Scenario& s) { return (several || o.out.empty()) ? base / s.name : base; };
+  auto same_folder = [](const fs::path& a, const fs::path& b) {
+    std::error_code ea, eb;
+    auto folder = [](const fs::path& p, std::error_code& ec) {  // absolute, symlinks resolved, no trailing '/'
+      auto c = fs::weakly_canonical(fs::absolute(p), ec).lexically_normal();
+      return c.has_filename() ? c : c.parent_path();
+    };
+    const auto ca = folder(a, ea), cb = folder(b, eb);
+    return !ea && !eb && ca == cb;
+  };
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    for (std::size_t k = 0; k < o.injected.size(); ++k) {
+      if (const auto why = fault_problem(o.injected[k], o.faults[k], scenarios[i], o.scenarios[i]); !why.empty()) return bad_input(why);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (several && scenarios[j].name == scenarios[i].name) {
+        return bad_input(o.scenarios[j] + " and " + o.scenarios[i] + " both have name '" + scenarios[i].name +
+                         "', and each run writes to <out>/<name>: the second would overwrite the first; give them different names");
+      }
+    }
+    for (std::size_t j = 0; j < scenarios.size(); ++j) {
+      const fs::path input_dir = fs::path(o.scenarios[j]).parent_path();
+      if (same_folder(run_dir(scenarios[i]), input_dir.empty() ? fs::path(".") : input_dir)) {
+        return bad_input("--out '" + o.out.string() + "': the output folder " + run_dir(scenarios[i]).string() +
+                         " is the folder of the input scenario " + o.scenarios[j] +
+                         " (the run writes scenario.yaml and its results there); expected another folder");
+      }
+    }
+  }
   int exit_code = services::kRunOk;
   std::vector<fs::path> done;
   for (auto& s : scenarios) {
     if (o.start_timeout > 0) s.run.start_timeout = o.start_timeout;
     if (o.realtime) s.run.mode = config::RunMode::Realtime;
-    const fs::path dir = (several || o.out.empty()) ? base / s.name : base;
+    const fs::path dir = run_dir(s);
     services::RunResult r;
     try {
       fs::create_directories(dir);
-      std::ofstream resolved(dir / "scenario.yaml", std::ios::trunc);
+      std::ostringstream resolved;
       config::write_scenario(s, resolved);
-      if (!resolved) throw std::runtime_error("cannot write " + (dir / "scenario.yaml").string());
-      resolved.close();
+      record::write_file_atomic(dir / "scenario.yaml", resolved.str());
       bool designed = false;
       for (const auto& c : s.controllers) designed = designed || c.designed.has_value();
       for (const auto& ob : s.observers) designed = designed || ob.designed.has_value();
       if (designed) {  // gains synthesised from LMIs at load: the numbers and their certificates
-        std::ofstream gains(dir / "gains.yaml", std::ios::trunc);
+        std::ostringstream gains;
         config::write_gains(s, gains);
+        record::write_file_atomic(dir / "gains.yaml", gains.str());
       }
       const std::string run_id = run_id_for(s, o, several);
       if (!o.quiet) {
@@ -265,7 +333,10 @@ int main(int argc, char** argv) {
     }
     done.push_back(dir);
     if (o.plots && run_program({(o.bin_dir / "dobcsim-plot").string(), "run", dir.string()}) != 0) {
-      std::fprintf(stderr, "dobcsim-run: [%s] plotting failed (the recording and metrics are complete)\n", s.name.c_str());
+      std::string kept;  // only what the runner wrote, fsync'd and renamed (a successful run has all three)
+      for (const auto& f : r.files) kept += (kept.empty() ? "" : ", ") + f.filename().string();
+      std::fprintf(stderr, "dobcsim-run: [%s] plotting failed (%s)\n", s.name.c_str(),
+                   kept.empty() ? "no data file was verified written" : ("verified written: " + kept).c_str());
       exit_code = services::kRunPlotFailed;
     }
   }

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -162,6 +166,133 @@ controllers:
   plant: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]], observer: dob}
 )");
   EXPECT_NE(reserved.find("reserved"), std::string::npos) << reserved;
+}
+
+TEST_F(ScenarioFiles, ADerivedSectionMustHoldWhatTheLoaderComputes) {
+  // Written by hand into an input: refused, naming the key, the value and the computed one.
+  const auto steps = error_of(std::string("include: a4d.yaml\ntime: {step: 0.001, duration: 8}\nderived: {steps: 5}\n") + kDobcTail);
+  EXPECT_NE(steps.find("s.yaml:3:"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("derived.steps"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("value '5' is not what the loader computes ('8000')"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("remove it"), std::string::npos) << steps;
+  const auto unknown = error_of(std::string("include: a4d.yaml\nderived: {gain_margin: 3}\n") + kDobcTail);
+  EXPECT_NE(unknown.find("derived.gain_margin"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown key 'gain_margin'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("steps, eig_A0"), std::string::npos) << unknown;
+  // Agreeing entries are accepted, as in every resolved file.
+  EXPECT_NO_THROW(load_scenario(write("ok.yaml", std::string("include: a4d.yaml\nderived: {steps: 20000}\n") + kDobcTail)));
+  // A resolved file whose numbers were edited without its derived section no longer passes for resolved.
+  std::ostringstream resolved;
+  write_scenario(load_scenario(kA4d + "dobc.yaml"), resolved);
+  std::string edited = resolved.str();
+  const auto at = edited.find("duration: 20");
+  ASSERT_NE(at, std::string::npos) << edited;
+  edited.replace(at, 12, "duration: 10");
+  try {
+    parse_scenario(ConfigNode::parse(edited, "edited"), "edited");
+    ADD_FAILURE() << "an edited resolved file loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("derived.steps: value '20000' is not what the loader computes ('10000')"),
+              std::string::npos) << e.what();
+  }
+}
+
+// Each limit on what the loader reads is a ConfigError at the including line, naming the limit.
+TEST_F(ScenarioFiles, OnlyRegularFilesAreIncluded) {
+  fs::create_directories(dir_ / "folder");
+  const auto folder = error_of("include: folder\n");
+  EXPECT_NE(folder.find("s.yaml:1:"), std::string::npos) << folder;
+  EXPECT_NE(folder.find("is a folder; expected a regular file"), std::string::npos) << folder;
+  ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  const auto fifo = error_of("include: fifo\n");  // before: waited forever for a writer
+  EXPECT_NE(fifo.find("s.yaml:1:"), std::string::npos) << fifo;
+  EXPECT_NE(fifo.find("is a FIFO"), std::string::npos) << fifo;
+  const auto zero = error_of("include: /dev/zero\n");
+  EXPECT_NE(zero.find("is a character device"), std::string::npos) << zero;
+  fs::create_symlink(dir_ / "loop2", dir_ / "loop1");
+  fs::create_symlink(dir_ / "loop1", dir_ / "loop2");
+  const auto loop = error_of("name: t\ninclude: [a4d.yaml, loop1]\n");
+  EXPECT_NE(loop.find("s.yaml:2:"), std::string::npos) << loop;
+  EXPECT_NE(loop.find("loop1"), std::string::npos) << loop;
+  EXPECT_NE(loop.find(std::strerror(ELOOP)), std::string::npos) << loop;
+  try {
+    load_scenario(dir_.string());
+    ADD_FAILURE() << "a folder loaded as a scenario";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir_.string() + ": scenario file is a folder"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ScenarioFiles, FileSizesAreLimited) {
+  const std::string comment = "# " + std::string(98, 'x') + "\n";  // 100 bytes
+  std::string big;
+  for (std::size_t i = 0; i < kMaxFileBytes / 100 + 1; ++i) big += comment;
+  write("big.yaml", big);
+  const auto one = error_of("include: big.yaml\n");
+  EXPECT_NE(one.find("s.yaml:1:"), std::string::npos) << one;
+  EXPECT_NE(one.find("has " + std::to_string(big.size()) + " bytes"), std::string::npos) << one;
+  EXPECT_NE(one.find("at most 4194304 (4 MiB)"), std::string::npos) << one;
+  big.resize(kMaxFileBytes - 200);  // just under the limit for one file, but five of them are over the total
+  std::string list = "include: [";
+  for (int i = 0; i < 5; ++i) {
+    write("part" + std::to_string(i) + ".yaml", big);
+    list += std::string(i ? ", " : "") + "part" + std::to_string(i) + ".yaml";
+  }
+  const auto all = error_of(list + "]\n");
+  EXPECT_NE(all.find("part4.yaml"), std::string::npos) << all;
+  EXPECT_NE(all.find("past 16777216 bytes (16 MiB)"), std::string::npos) << all;
+}
+
+TEST_F(ScenarioFiles, MatrixSizesAreLimited) {
+  const auto identity = error_of(std::string("include: a4d.yaml\nplant: {A0: {identity: 10000}}\n") + kDobcTail);
+  EXPECT_NE(identity.find("s.yaml:2:"), std::string::npos) << identity;
+  EXPECT_NE(identity.find("plant.A0.identity"), std::string::npos) << identity;
+  EXPECT_NE(identity.find("[0, " + std::to_string(kMaxDimension) + "]"), std::string::npos) << identity;
+  std::string row = "[";
+  for (Eigen::Index i = 0; i <= kMaxDimension; ++i) row += (i ? ",0" : "0");
+  const auto wide = error_of("include: a4d.yaml\nplant: {x0: " + row + "]}\n" + kDobcTail);
+  EXPECT_NE(wide.find("plant.x0"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("has 1001 entries; a vector may have at most 1000"), std::string::npos) << wide;
+}
+
+TEST_F(ScenarioFiles, AnAliasBombStopsAtTheValueLimit) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";  // 9^10 values once every alias is a copy
+  for (int i = 1; i <= 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
+    for (int j = 1; j < 9; ++j) bomb += ", " + prev;
+    bomb += "]\n";
+  }
+  const auto msg = error_of(bomb);
+  EXPECT_NE(msg.find("s.yaml:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("more than " + std::to_string(kMaxNodes) + " values"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("YAML alias"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, DeepNestingNamesTheFileLineAndTheLimit) {
+  for (int depth : {100, 5000}) {  // ours, and past yaml-cpp's own guard ("bad file")
+    const auto msg = error_of("name: t\nx: " + std::string(static_cast<std::size_t>(depth), '[') +
+                              std::string(static_cast<std::size_t>(depth), ']') + "\n");
+    EXPECT_NE(msg.find("s.yaml:2:"), std::string::npos) << depth << ": " << msg;
+    EXPECT_NE(msg.find("nesting deeper than 64 levels"), std::string::npos) << depth << ": " << msg;
+  }
+}
+
+TEST_F(ScenarioFiles, StepCountAndRecordingSizeAreLimited) {
+  // 10^16 steps: refused at load instead of running until killed.
+  const auto steps = error_of(std::string("include: a4d.yaml\ntime: {step: 1e-9, duration: 1e7}\n") + kDobcTail);
+  EXPECT_NE(steps.find("s.yaml:2:"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("time.duration"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("is 1e+16 steps; a run may have at most 100000000"), std::string::npos) << steps;
+  // 5·10^7 steps are allowed, but their A4D recording (about 470 bytes a row) is not.
+  const auto size = error_of(std::string("include: a4d.yaml\ntime: {step: 1e-6, duration: 50}\nmetrics: {window_start: 1, estimate_window: 1}\n") +
+                             kDobcTail);
+  EXPECT_NE(size.find("time.duration"), std::string::npos) << size;
+  EXPECT_NE(size.find("the recording of 50000000 steps would take about"), std::string::npos) << size;
+  EXPECT_NE(size.find("at most 4 GiB"), std::string::npos) << size;
+  const auto s = load_scenario(kA4d + "dobc.yaml");
+  EXPECT_LE(estimated_recording_bytes(s), kMaxRecordingBytes);
+  EXPECT_GT(estimated_recording_bytes(s), s.time.steps * 100);  // at least 100 bytes a row: the estimate is not void
 }
 
 TEST(Readers, NumbersAndPiForms) {
