@@ -9,6 +9,9 @@ while (($#)) && [[ $1 == --target ]]; do
   shift 2
 done
 launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$root"  # paths relative to the checkout: a fresh clone elsewhere reuses the cache
+fi
 cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "$@" >/dev/null
 cmake --build "$root/build" -j "$(nproc)" "${targets[@]}"

@@ -1,7 +1,6 @@
 // A control law written in Python (examples/python_law) in the distributed loop: it reproduces the built-in DOBC,
 // live-swaps with it, and its failures and bad params are reported like any component's.
-#include "../runtime/test_support.h"
-#include "../system/subprocess.h"
+#include "../system/process_test.h"
 
 #include <gtest/gtest.h>
 
@@ -35,28 +34,19 @@ std::vector<double> column(const fs::path& csv, const std::string& name) {
   return out;
 }
 
-class PythonLaw : public ::testing::Test {
+class PythonLaw : public testing::ProcessTest {
  protected:
+  PythonLaw() : ProcessTest("python") {}
   void SetUp() override {
     if (!fs::exists(kBin + "/dobcsim-py-controller")) GTEST_SKIP() << "dobcsim-py-controller not built (no pybind11)";
-    dir_ = testing::fresh_dir("python");
+    ProcessTest::SetUp();
   }
-  void TearDown() override {
-    if (dir_.empty()) return;
-    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  std::string scenario(const std::string& name, const std::string& body) {
-    const auto path = dir_ / (name + ".yaml");
-    std::ofstream(path) << body;
-    return path.string();
-  }
+  std::string scenario(const std::string& name, const std::string& body) { return write(name + ".yaml", body); }
   testing::Completed run(const std::string& s, const std::string& out, int domain) {
     return testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / out).string(), "--domain", std::to_string(domain),
                          "--no-plots", "-q"},
                         dir_ / (out + ".log"));
   }
-  fs::path dir_;
 };
 
 TEST_F(PythonLaw, ReproducesTheBuiltInDobc) {

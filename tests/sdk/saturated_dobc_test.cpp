@@ -1,8 +1,7 @@
 // A user's controller, built out of tree against the installed package (examples/saturated_dobc), in the
 // distributed loop: unsaturated it is the paper's DOBC bit for bit; saturated it respects its limit; it live-swaps
 // with the built-in DOBC at the documented step; its declared params give the scenario's file:line errors.
-#include "../runtime/test_support.h"
-#include "../system/subprocess.h"
+#include "../system/process_test.h"
 
 #include <gtest/gtest.h>
 
@@ -35,15 +34,12 @@ std::map<std::string, std::vector<std::string>> columns(const fs::path& csv) {
   return out;
 }
 
-class SdkExample : public ::testing::Test {
+class SdkExample : public testing::ProcessTest {
  protected:
+  SdkExample() : ProcessTest("sdk") {}
   void SetUp() override {
-    dir_ = testing::fresh_dir("sdk");
+    ProcessTest::SetUp();
     ASSERT_TRUE(fs::exists(kExample + "/saturated-dobc")) << "the example was not built (test sdk.example.saturated_dobc.build)";
-  }
-  void TearDown() override {
-    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
-    if (!HasFailure()) fs::remove_all(dir_);
   }
   /// A4D with the paper's DOBC replaced by the saturated one (given params), `duration` seconds.
   std::string saturated(const std::string& name, const std::string& params, double duration = 3.0) {
@@ -59,7 +55,6 @@ class SdkExample : public ::testing::Test {
                          "--component-path", kExample, "--no-plots", "-q"},
                         dir_ / (out + ".log"));
   }
-  fs::path dir_;
 };
 
 constexpr const char* kPaperK = "[[2.3165, 9.9455, 4.0004, 13.8525]]";

@@ -2,7 +2,7 @@
 // parallel; every process is stopped; nothing is left in /dev/shm.
 #include "../runtime/test_support.h"
 #include "dobcsim/record/reference.h"
-#include "subprocess.h"
+#include "process_test.h"
 
 #include <gtest/gtest.h>
 
@@ -15,30 +15,13 @@ using namespace std::chrono_literals;
 
 const std::string kBin = DOBCSIM_BIN_DIR;
 
-class Distributed : public ::testing::Test {
+class Distributed : public testing::ProcessTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::fresh_dir("dds");
-    shm_before_ = testing::fastdds_shm_files();
-  }
-  void TearDown() override {
-    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
-    EXPECT_EQ(testing::fastdds_shm_files(), shm_before_) << "shared-memory files left behind";
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  /// A scenario that includes a4d/<base> and overrides its duration.
-  std::string scenario(const std::string& base, double duration, const std::string& extra = "") {
-    const auto path = dir_ / ("s-" + base);
-    std::ofstream(path) << "include: " << testing::a4d(base) << "\ntime: {duration: " << duration
-                        << "}\nmetrics: {window_start: " << duration / 2 << ", estimate_window: " << duration / 4 << "}\n" << extra;
-    return path.string();
-  }
+  Distributed() : ProcessTest("dds") {}
   testing::Completed run(std::vector<std::string> args, const std::string& log = "run.log") {
     args.insert(args.begin(), kBin + "/dobcsim-run");
     return testing::run(args, dir_ / log);
   }
-  fs::path dir_;
-  std::vector<std::string> shm_before_;
 };
 
 TEST_F(Distributed, FourProcessesGiveTheSameBytesAsOneProcessAndAsARerun) {

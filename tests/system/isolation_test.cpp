@@ -1,7 +1,7 @@
 // Runs that share a DDS domain are isolated by their run ids (DDS partition "dobcsim/<run id>"): several runs
 // started together on one domain each give the bytes of the same run alone. Each test has its own domain ids.
 #include "../runtime/test_support.h"
-#include "subprocess.h"
+#include "process_test.h"
 
 #include <gtest/gtest.h>
 
@@ -17,28 +17,12 @@ using namespace std::chrono_literals;
 
 const std::string kBin = DOBCSIM_BIN_DIR;
 
-class Isolation : public ::testing::Test {
+class Isolation : public testing::ProcessTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::fresh_dir("isolation");
-    shm_before_ = testing::fastdds_shm_files();
-  }
-  void TearDown() override {
-    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
-    EXPECT_EQ(testing::fastdds_shm_files(), shm_before_) << "shared-memory files left behind";
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  std::string scenario(const std::string& base, double duration) {
-    const auto path = dir_ / ("s-" + base);
-    std::ofstream(path) << "include: " << testing::a4d(base) << "\ntime: {duration: " << duration
-                        << "}\nmetrics: {window_start: " << duration / 2 << ", estimate_window: " << duration / 4 << "}\n";
-    return path.string();
-  }
+  Isolation() : ProcessTest("isolation") {}
   std::vector<std::string> runner_args(const std::string& s, const fs::path& out, int domain) const {
     return {kBin + "/dobcsim-run", s, "--out", out.string(), "--domain", std::to_string(domain), "--no-plots", "-q"};
   }
-  fs::path dir_;
-  std::vector<std::string> shm_before_;
 };
 
 TEST_F(Isolation, FourRunsStartedTogetherOnOneDomainEachGiveTheBytesOfTheRunAlone) {

@@ -1,6 +1,6 @@
 // Live swap, standby failover, timelines, manual joins and the real-time mode, over Fast DDS on loopback.
 #include "../runtime/test_support.h"
-#include "subprocess.h"
+#include "process_test.h"
 
 #include <gtest/gtest.h>
 
@@ -13,13 +13,9 @@ using namespace std::chrono_literals;
 
 const std::string kBin = DOBCSIM_BIN_DIR;
 
-class Swap : public ::testing::Test {
+class Swap : public testing::ProcessTest {
  protected:
-  void SetUp() override { dir_ = testing::fresh_dir("swap"); }
-  void TearDown() override {
-    EXPECT_TRUE(testing::processes_mentioning(dir_.string()).empty()) << "orphan processes";
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
+  Swap() : ProcessTest("swap", false) {}
   std::string scenario(const std::string& name, const std::string& text) {
     const auto p = dir_ / name;
     std::ofstream(p) << text;
@@ -34,7 +30,6 @@ class Swap : public ::testing::Test {
     const auto s = testing::read_file(p);
     return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
   }
-  fs::path dir_;
 };
 
 // The A4D timeline demo, shortened: robust from 0, DOBC joins at 2 s, DOBC killed at 4 s, robust takes over.
