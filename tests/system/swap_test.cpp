@@ -147,3 +147,23 @@ TEST_F(Swap, AShortRealTimeRunCompletesAndReportsItsLatency) {
 
 }  // namespace
 }  // namespace dobcsim
+
+namespace dobcsim {
+namespace {
+
+// In real time the plant must report its hold at a timeline step also when the last command came in time (no
+// wake-up is due then): the scripted start happens at its step, as in lockstep.
+TEST_F(Swap, ATimelineHoldsAndSwapsInRealTimeToo) {
+  const auto s = scenario("rt-swap.yaml", "include: " + testing::a4d("timeline.yaml") +
+                                              "\ntime: {duration: 3}\nmetrics: {window_start: 1, estimate_window: 1}\n"
+                                              "timeline: [{at: 1.0, start: dobc}]\n");
+  const auto r = run({s, "--out", (dir_ / "rt-swap").string(), "--domain", "135", "--realtime", "-q", "--no-plots"}, "rt-swap.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = json(dir_ / "rt-swap/metrics.json");
+  ASSERT_GE(m["switches"].size(), 1u) << m.dump(1);
+  EXPECT_EQ(m["switches"][0]["to"], "dobc");
+  EXPECT_EQ(m["switches"][0]["step"], 1000);
+}
+
+}  // namespace
+}  // namespace dobcsim

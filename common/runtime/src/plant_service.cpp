@@ -55,6 +55,7 @@ void PlantService::handle(const Delivery& delivery) {
     if (published_ && k_ < time_.steps) {
       if (const auto* cmd = owner_command()) integrate(cmd, cmd->controller);
     }
+    pause_if_held();
     return;
   }
   advance();
@@ -67,6 +68,7 @@ void PlantService::on_run_until(std::uint64_t until_step, const RunCommand& comm
     // (Re)anchor the wall clock so that the next sample goes out now: pacing resumes after a hold.
     t0_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(step_ * static_cast<double>(published_ ? k_ + 1 : k_));
     started_ = true;
+    pause_if_held();
     return;
   }
   advance();
@@ -222,6 +224,14 @@ void PlantService::advance() {
   }
 }
 
+bool PlantService::pause_if_held() {
+  // Real time: sample k may not go out yet (k ≥ until): the plant holds, paused, until the runner releases it.
+  // (Without this, a hold reached by a command that came in time would never be reported: no wake-up is due.)
+  if (published_ || k_ > time_.steps || k_ < until_) return false;
+  set_state(ComponentState::Paused, "held before step " + std::to_string(k_));
+  return true;
+}
+
 PlantService::Clock::time_point PlantService::wakeup_time() const {
   if (!realtime_ || !started_ || k_ > time_.steps) return Clock::time_point::max();
   if (!published_) return k_ < until_ ? deadline(k_) : Clock::time_point::max();  // sample k goes out at T_k
@@ -233,10 +243,7 @@ void PlantService::on_wakeup() {
     integrate(nullptr, {});  // the owner's command did not come in time
   }
   if (!published_ && k_ <= time_.steps) {
-    if (k_ >= until_) {
-      set_state(ComponentState::Paused, "held before step " + std::to_string(k_));
-      return;
-    }
+    if (pause_if_held()) return;
     if (!publish_output()) {
       // The generator is behind (it should be far ahead): publish as soon as the segment comes, re-anchoring.
       t0_ += std::chrono::milliseconds(1);

@@ -48,7 +48,9 @@ class PlantService final : public runtime::Component {
   Clock::time_point wakeup_time() const override;
   void on_wakeup() override;
 
-  void advance();                  // lockstep
+  void advance();
+  /// Real time: reports the hold (state paused) if sample k may not be published yet; true if held.
+  bool pause_if_held();                  // lockstep
   bool publish_output();           // output k_, if its segment is there; false otherwise
   /// Integrates [t_k, t_{k+1}] with the command `cmd` from `who` (nullptr: hold the previous input) and moves on.
   void integrate(const runtime::ControlCommand* cmd, const std::string& who);
