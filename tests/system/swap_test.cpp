@@ -152,7 +152,8 @@ namespace dobcsim {
 namespace {
 
 // In real time the plant must report its hold at a timeline step also when the last command came in time (no
-// wake-up is due then): the scripted start happens at its step, as in lockstep.
+// wake-up is due then): the run holds and the scripted start happens at its step (before the fix: no hold, and the
+// run failed after the stall timeout).
 TEST_F(Swap, ATimelineHoldsAndSwapsInRealTimeToo) {
   const auto s = scenario("rt-swap.yaml", "include: " + testing::a4d("timeline.yaml") +
                                               "\ntime: {duration: 3}\nmetrics: {window_start: 1, estimate_window: 1}\n"
@@ -160,9 +161,13 @@ TEST_F(Swap, ATimelineHoldsAndSwapsInRealTimeToo) {
   const auto r = run({s, "--out", (dir_ / "rt-swap").string(), "--domain", "135", "--realtime", "-q", "--no-plots"}, "rt-swap.log");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto m = json(dir_ / "rt-swap/metrics.json");
+  // The hold and the start are at the timeline's step; in real time the first commands of the newcomer may miss
+  // their deadlines (the input is held), so the applied owner changes at that step or a few later.
+  EXPECT_NE(r.output.find("(step 1000): start dobc"), std::string::npos) << r.output;
   ASSERT_GE(m["switches"].size(), 1u) << m.dump(1);
   EXPECT_EQ(m["switches"][0]["to"], "dobc");
-  EXPECT_EQ(m["switches"][0]["step"], 1000);
+  EXPECT_GE(m["switches"][0]["step"], 1000);
+  EXPECT_LT(m["switches"][0]["step"], 1500);
 }
 
 }  // namespace

@@ -109,7 +109,7 @@ RunCommand to_core(const msg::RunCommand& m) {
   c.seq = m.seq();
   c.kind = enum_from_wire(m.kind(), RunCommandKind::Abort, "run command kind");
   c.until_step = m.until_step();
-  for (const auto& member : m.controllers()) c.controllers.push_back({member.name(), member.strength()});
+  for (const auto& member : m.controllers()) c.controllers.push_back({member.name(), member.strength(), member.supervised()});
   c.reason = m.reason();
   for (const auto& b : m.members()) c.members.push_back({b.name(), enum_from_wire(b.role(), Role::Runner, "role"), b.identity()});
   for (const auto& b : m.refused()) c.refused.push_back({b.name(), enum_from_wire(b.role(), Role::Runner, "role"), b.identity()});
@@ -124,6 +124,7 @@ void to_dds(const RunCommand& m, msg::RunCommand& out) {
     msg::ControllerMember cm;
     cm.name(member.name);
     cm.strength(member.strength);
+    cm.supervised(member.supervised);
     out.controllers().push_back(cm);
   }
   out.reason(m.reason);

@@ -78,6 +78,17 @@ void PlantService::on_writer_liveliness(const WriterLiveliness& change) {
   if (change.topic != Topic::Control) return;
   const auto it = writer_owner_.find(change.writer);
   if (it == writer_owner_.end()) return;
+  // Lockstep: a controller the runner supervises is dropped only when the runner, having seen it end, takes it
+  // off the list; a lease lost under CPU starvation must not change the owner (and so the recording).
+  if (!realtime_ && !change.alive) {
+    for (const auto& m : members_) {
+      if (m.name == it->second && m.supervised) {
+        std::fprintf(stderr, "plant: controller '%s' lost liveliness at step %llu (supervised: waiting for the runner)\n",
+                     it->second.c_str(), static_cast<unsigned long long>(k_));
+        return;
+      }
+    }
+  }
   if (change.alive) {
     lost_.erase(it->second);
   } else {

@@ -76,7 +76,7 @@ struct Runner::Impl {
     for (const auto& f : o.faults) pending_faults.push_back({f, false});
     for (const auto& c : initial_components(s)) running[c.name] = c;
     for (const auto& c : s.controllers) {
-      if (c.launch == config::Launch::Start) members.push_back({c.name, c.strength});
+      if (c.launch == config::Launch::Start) members.push_back({c.name, c.strength, supervised(c.name)});
     }
   }
 
@@ -89,6 +89,14 @@ struct Runner::Impl {
       if (ec) throw record::FileWriteError(dir / f, "remove the earlier", ec.value());
     }
     return dir;
+  }
+
+  // A controller the runner itself starts (not by hand, not elsewhere): it sees its exit and confirms the death.
+  bool supervised(const std::string& name) const {
+    for (const auto& c : s.controllers) {
+      if (c.name == name) return c.launch != config::Launch::Manual && launcher.describe(name) != "external";
+    }
+    return false;
   }
 
   std::string who(const std::string& name) const {
@@ -171,6 +179,9 @@ struct Runner::Impl {
     if (is_controller(l.name) && live_members() > 0 && why.empty()) {
       notes.push_back(who(l.name) + " " + l.text + " during the run; the plant failed over to the next live controller");
       std::fprintf(stderr, "\n[%s] %s\n", s.name.c_str(), notes.back().c_str());
+      // Its death is confirmed: drop it from the plant's list (the plant does not fail over on a lease alone).
+      std::erase_if(members, [&](const auto& m) { return m.name == l.name; });
+      if (command_seq > 0) send(last_command.kind, last_command.until_step, "controller " + l.name + " ended");
       return;
     }
     fault(who(l.name) + " " + l.text + why + (is_controller(l.name) ? " and no other controller is alive" : ""));
@@ -440,7 +451,7 @@ struct Runner::Impl {
       if (missing.empty() && exits_done) {
         for (const auto& name : joining) {
           for (const auto& c : s.controllers) {
-            if (c.name == name) members.push_back({c.name, c.strength});
+            if (c.name == name) members.push_back({c.name, c.strength, supervised(c.name)});
           }
         }
         joining.clear();

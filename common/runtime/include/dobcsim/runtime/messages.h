@@ -105,6 +105,10 @@ struct RunCommand {
   struct Member {
     std::string name;
     std::int32_t strength = 0;
+    /// Started by the runner, which sees its exit and then drops it from this list: in lockstep the plant does not
+    /// fail over on a lost liveliness lease alone (a starved process is not a dead one). Others (started by hand
+    /// or elsewhere) fail over on the lease.
+    bool supervised = false;
   };
   std::vector<Member> controllers;  ///< the controllers the plant may take commands from
   std::string reason;
