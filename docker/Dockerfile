@@ -8,6 +8,8 @@
 
 FROM debian:bookworm AS build
 ARG JOBS=""
+# No Slurm daemons in an image: the sweep's Slurm test (sweep.slurm) runs natively (scripts/test.sh) and is skipped here.
+ENV DOBCSIM_SKIP_SLURM=1
 # The same packages as a native build, from the same script (its apt layer stays cached until it changes).
 COPY scripts/install-deps.sh /src/scripts/install-deps.sh
 RUN /src/scripts/install-deps.sh \

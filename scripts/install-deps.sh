@@ -15,6 +15,10 @@ packages=(
   pybind11-dev python3-dev python3-numpy        # Python control laws (dobcsim-py-controller)
   cyclonedds-tools                             # idlc: checks that idl/dobcsim.idl is standard IDL 4
 )
+# A single-node Slurm cluster for the sweep test (scripts/slurm-cluster.sh); not in images that skip that test.
+if [[ ${DOBCSIM_SKIP_SLURM:-0} != 1 ]]; then
+  packages+=(slurm-wlm munge)
+fi
 if [[ ${1:-} == --containers ]]; then
   packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose)
 fi

@@ -17,6 +17,11 @@ install(TARGETS dobcsim-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plotting script sits beside the executables in the build tree too, so the runner finds it the same way.
 configure_file(${PROJECT_SOURCE_DIR}/scripts/dobcsim-plot ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/dobcsim-plot COPYONLY)
 
+add_executable(dobcsim-sweep sweep/main.cpp)
+target_link_libraries(dobcsim-sweep PRIVATE dobcsim::sweep CLI11::CLI11)
+dobcsim_set_warnings(dobcsim-sweep)
+install(TARGETS dobcsim-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 add_executable(dobcsim-reference reference/main.cpp)
 target_link_libraries(dobcsim-reference PRIVATE dobcsim::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 dobcsim_set_warnings(dobcsim-reference)

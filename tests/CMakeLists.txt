@@ -28,6 +28,20 @@ dobcsim_add_gtest(runtime_tests
   SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
+dobcsim_add_gtest(sweep_tests
+  SOURCES sweep/spec_test.cpp
+  LIBS dobcsim::sweep LABELS unit)
+dobcsim_add_gtest(sweep_run_tests
+  SOURCES sweep/sweep_run_test.cpp
+  LIBS dobcsim::runtime LABELS system TIMEOUT 600)
+add_dependencies(sweep_run_tests dobcsim-sweep dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer
+                 dobcsim-controller)
+
+# A sweep on a single-node Slurm cluster started by the test (scripts/slurm-cluster.sh; root, slurm-wlm, munge).
+add_test(NAME sweep.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/slurm_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm-test)
+set_tests_properties(sweep.slurm PROPERTIES LABELS system TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 add_executable(dobcsim-rogue dds/rogue.cpp)
 target_link_libraries(dobcsim-rogue PRIVATE dobcsim::idl CLI11::CLI11)
 

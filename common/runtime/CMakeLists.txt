@@ -14,6 +14,7 @@ add_library(dobcsim_runtime
   src/controllers.cpp
   src/service_factory.cpp
   src/recorder.cpp
+  src/spawn.cpp
   src/launcher.cpp
   src/runner.cpp
 )

@@ -8,13 +8,21 @@
 
 namespace dobcsim::model {
 namespace {
-constexpr std::array<std::pair<TermKind, std::string_view>, 5> kKindNames{{
+constexpr std::array<std::pair<TermKind, std::string_view>, 6> kKindNames{{
     {TermKind::SinTimeState, "sin_time_state"},
     {TermKind::State, "state"},
     {TermKind::SinState, "sin_state"},
     {TermKind::TanhState, "tanh_state"},
     {TermKind::Saturation, "saturation"},
+    {TermKind::RandomTimeState, "random_time_state"},
 }};
+
+std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
 
 double term_value(const NonlinearTerm& term, double t, double xj) {
   switch (term.kind) {
@@ -23,10 +31,18 @@ double term_value(const NonlinearTerm& term, double t, double xj) {
     case TermKind::SinState: return term.amplitude * std::sin(xj);
     case TermKind::TanhState: return term.amplitude * std::tanh(xj);
     case TermKind::Saturation: return term.amplitude * std::clamp(xj, -term.limit, term.limit);
+    case TermKind::RandomTimeState:
+      return term.amplitude * random_level(term.seed, static_cast<std::int64_t>(std::floor(t / term.period))) * xj;
   }
   return 0.0;
 }
 }  // namespace
+
+double random_level(std::uint64_t seed, std::int64_t m) {
+  const std::uint64_t bits = splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(m));
+  // The top 53 bits as a double in [0, 1), mapped to [−1, 1).
+  return 2.0 * static_cast<double>(bits >> 11) * 0x1.0p-53 - 1.0;
+}
 
 std::string_view to_string(TermKind kind) {
   for (const auto& [k, name] : kKindNames) {
@@ -66,6 +82,9 @@ NonlinearFunction::NonlinearFunction(int q, std::vector<NonlinearTerm> terms) : 
     }
     if (term.kind == TermKind::Saturation && !(term.limit > 0.0)) {
       throw std::invalid_argument("saturation limit must be > 0");
+    }
+    if (term.kind == TermKind::RandomTimeState && !(term.period > 0.0 && std::isfinite(term.period))) {
+      throw std::invalid_argument("random_time_state period must be > 0 and finite");
     }
   }
 }

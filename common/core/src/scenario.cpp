@@ -63,7 +63,7 @@ TimeSettings parse_time(const ConfigNode& node) {
 }
 
 model::NonlinearTerm parse_term(const ConfigNode& node, int q, int n) {
-  MapReader r(node, {"kind", "component", "state", "amplitude", "omega", "phase", "limit"});
+  MapReader r(node, {"kind", "component", "state", "amplitude", "omega", "phase", "limit", "period", "seed"});
   model::NonlinearTerm term;
   const auto& kind_node = r.required("kind");
   const auto kind = model::term_kind_from_string(as_string(kind_node));
@@ -89,6 +89,19 @@ model::NonlinearTerm parse_term(const ConfigNode& node, int q, int n) {
     term.limit = as_double_in(*l, 0.0, 1e300, true);
   } else if (term.kind == model::TermKind::Saturation) {
     r.required("limit");
+  }
+  const bool random = term.kind == model::TermKind::RandomTimeState;
+  if (const auto* d = r.optional("period")) {
+    if (!random) d->fail("only random_time_state terms take period");
+    term.period = as_double_in(*d, 0.0, 1e300, true);
+  } else if (random) {
+    r.required("period");
+  }
+  if (const auto* sd = r.optional("seed")) {
+    if (!random) sd->fail("only random_time_state terms take seed");
+    term.seed = static_cast<std::uint64_t>(as_int(*sd, 0, std::numeric_limits<std::int64_t>::max()));
+  } else if (random) {
+    r.required("seed");
   }
   r.finish();
   return term;
@@ -502,6 +515,10 @@ void emit_terms(YAML::Emitter& e, const model::NonlinearFunction& f) {
       e << YAML::Key << "phase" << YAML::Value << format_double(t.phase);
     }
     if (t.kind == model::TermKind::Saturation) e << YAML::Key << "limit" << YAML::Value << format_double(t.limit);
+    if (t.kind == model::TermKind::RandomTimeState) {
+      e << YAML::Key << "period" << YAML::Value << format_double(t.period);
+      e << YAML::Key << "seed" << YAML::Value << t.seed;
+    }
     e << YAML::EndMap;
   }
   e << YAML::EndSeq;

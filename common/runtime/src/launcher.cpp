@@ -1,8 +1,8 @@
 #include "dobcsim/services/launcher.h"
 
-#include <fcntl.h>
+#include "dobcsim/runtime/spawn.h"
+
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -74,16 +74,6 @@ fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, cons
                            "path (looked in: " + looked + "); build or install it, or pass --component-path DIR");
 }
 
-std::string describe_wait_status(int status) {
-  if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    const char* abbrev = sigabbrev_np(sig);
-    return "was killed by signal " + std::to_string(sig) + (abbrev ? std::string(" (SIG") + abbrev + ")" : std::string());
-  }
-  return "ended with status " + std::to_string(status);
-}
-
 ProcessLauncher::ProcessLauncher(ProcessOptions options, const std::vector<PlannedComponent>& components,
                                  runtime::Inbox& events)
     : options_(std::move(options)), events_(events) {
@@ -117,31 +107,8 @@ void ProcessLauncher::start(const PlannedComponent& c) {
     args.insert(args.end(), {"--name", c.name});
   }
   if (!options_.qos_file.empty()) args.insert(args.end(), {"--qos", options_.qos_file.string()});
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
   const fs::path log = options_.log_dir / (c.name + ".log");
-
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    // Child: die with the runner, write to the log, then become the service.
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (::getppid() != parent) ::_exit(127);
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-    }
-    const int null = ::open("/dev/null", O_RDONLY);
-    if (null >= 0) ::dup2(null, STDIN_FILENO);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
+  const pid_t pid = runtime::spawn(args, log);
   auto child = std::make_unique<Child>();
   child->pid = pid;
   Child* raw = child.get();
@@ -160,7 +127,7 @@ void ProcessLauncher::start(const PlannedComponent& c) {
       raw->exited = true;
     }
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    events_.push(LocalEvent{LocalEvent::Kind::ChildExited, name, code, describe_wait_status(status)});
+    events_.push(LocalEvent{LocalEvent::Kind::ChildExited, name, code, runtime::describe_wait_status(status)});
   });
 }
 

@@ -24,6 +24,10 @@ using Clock = std::chrono::steady_clock;
 namespace {
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// A run "progresses" only if at least this many steps are recorded within stall_timeout (one record batch): a
+// lockstep that crawls (a few steps a second, e.g. a transport thread saturated) is a stall, not progress.
+constexpr std::uint64_t kMinProgressRows = 50;
+
 struct Seen {
   Status status;
   Clock::time_point at;
@@ -404,9 +408,15 @@ struct Runner::Impl {
       return;
     }
     if (phase == Phase::Finishing || phase == Phase::Done) return;
-    if (recorder.rows_written() != rows_at_last_progress) {
-      rows_at_last_progress = recorder.rows_written();
-      last_progress = now;
+    {
+      // Progress = kMinProgressRows more rows (or every row left before the next hold / the end).
+      const auto rows = recorder.rows_written();
+      const std::uint64_t target = std::min<std::uint64_t>(hold_step, s.time.steps);
+      const std::uint64_t left = target > rows_at_last_progress ? target - rows_at_last_progress : 1;
+      if (rows >= rows_at_last_progress + std::min(kMinProgressRows, left)) {
+        rows_at_last_progress = rows;
+        last_progress = now;
+      }
     }
     if (now - last_print > std::chrono::milliseconds(500)) {
       print_progress(false);
@@ -476,7 +486,8 @@ struct Runner::Impl {
         states += "; " + name + " at step " + std::to_string(st.status.step) + " (" + std::string(state_name(st.status.state)) +
                   (st.status.message.empty() ? "" : ", waiting for " + st.status.message) + ")";
       }
-      fault("no progress for " + config::format_double(s.run.stall_timeout) + " s; the recorder waits for " +
+      fault("no progress for " + config::format_double(s.run.stall_timeout) + " s (fewer than " + std::to_string(kMinProgressRows) +
+            " steps recorded, at step " + std::to_string(recorder.rows_written()) + "); the recorder waits for " +
             recorder.waiting_for() + states);
       return;
     }

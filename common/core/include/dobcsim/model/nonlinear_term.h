@@ -7,11 +7,16 @@
 //   sin_state      : f_i += a · sin(x_j)
 //   tanh_state     : f_i += a · tanh(x_j)
 //   saturation     : f_i += a · clamp(x_j, −ℓ, ℓ)        (ℓ > 0)
+//   random_time_state : f_i += a · F(t) · x_j, F piecewise constant: F(t) = F_m on [mΔ, (m+1)Δ), the F_m
+//                    independent and uniform on [−1, 1], drawn from (seed, m) alone (a counter-based generator:
+//                    the same seed gives the same F on every process and run). The paper's |F(t)| ≤ 1 uncertainty
+//                    as a seeded realisation; Δ > 0 [s] (a multiple of h keeps the switches on step boundaries).
 // Every kind satisfies f(0, t) = 0 and |Δf_i| ≤ |a| |Δx_j| per term, as Assumption 1 needs; whether a
 // given weight U bounds ‖f(x1,t) − f(x2,t)‖ ≤ ‖U (x1 − x2)‖ is checked by lipschitz_violation().
 // Units: t [s], ω [rad/s], φ [rad]; a carries the units of f_i / x_j.
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,7 +24,7 @@
 
 namespace dobcsim::model {
 
-enum class TermKind { SinTimeState, State, SinState, TanhState, Saturation };
+enum class TermKind { SinTimeState, State, SinState, TanhState, Saturation, RandomTimeState };
 
 std::string_view to_string(TermKind kind);
 /// Parses a kind name as written in scenario files; std::nullopt if unknown.
@@ -35,7 +40,12 @@ struct NonlinearTerm {
   double omega = 0.0;      ///< ω [rad/s] (sin_time_state only)
   double phase = 0.0;      ///< φ [rad]   (sin_time_state only)
   double limit = 1.0;      ///< ℓ         (saturation only)
+  double period = 0.1;     ///< Δ [s]     (random_time_state only)
+  std::uint64_t seed = 1;  ///< seed of F  (random_time_state only)
 };
+
+/// F_m of a random_time_state term: uniform on [−1, 1], a pure function of (seed, m) (splitmix64 of both).
+double random_level(std::uint64_t seed, std::int64_t m);
 
 /// f(x, t) = Σ terms; dimension q fixed at construction. An empty term list is f ≡ 0.
 class NonlinearFunction {

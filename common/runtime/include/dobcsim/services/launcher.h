@@ -2,6 +2,7 @@
 // Starting and stopping the components of a run: as OS processes (ProcessLauncher, the distributed run over
 // Fast DDS) or as threads on an in-memory bus (ThreadLauncher, the in-process run of the same service code).
 // Either way, a component's end is reported to the runner's inbox as LocalEvent{ChildExited, name, code, text}.
+#include "dobcsim/runtime/spawn.h"
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/services/service_factory.h"
@@ -123,7 +124,6 @@ class ExternalLauncher final : public Launcher {
   int pid_of(const std::string&) const override { return 0; }
 };
 
-/// "exited with code 3", "was killed by signal 9 (KILL)" for a waitpid() status.
-std::string describe_wait_status(int status);
+using runtime::describe_wait_status;  ///< dobcsim/runtime/spawn.h
 
 }  // namespace dobcsim::services

@@ -1,0 +1,20 @@
+#pragma once
+// Starting a child process the way every dobcsim supervisor does (the runner's components, the sweep's runs):
+// it dies with its parent (PR_SET_PDEATHSIG = SIGTERM, so it can stop its own children), has no blocked signals,
+// reads /dev/null and writes stdout and stderr to `log` (created or truncated).
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace dobcsim::runtime {
+
+/// fork + execv(args[0], args). Returns the child's pid; throws std::runtime_error if fork fails. A child that
+/// cannot exec exits with 127.
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log);
+
+/// "exited with code 3", "was killed by signal 9 (SIGKILL)".
+std::string describe_wait_status(int status);
+
+}  // namespace dobcsim::runtime

@@ -1,0 +1,145 @@
+// dobcsim-sweep as a user runs it: local runs, resume, slices and gather, distributed mode, interruption, failures.
+#include "../system/process_test.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <thread>
+
+namespace dobcsim {
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+const std::string kBin = DOBCSIM_BIN_DIR;
+
+class Sweep : public testing::ProcessTest {
+ protected:
+  Sweep() : ProcessTest("sweep") {}
+  // 2 s runs of the uncertain A4D under both controllers (scenarios/sweeps), `body` appended to the sweep file.
+  std::string sweep_file(const std::string& name, const std::string& body) {
+    for (const char* law : {"robust", "dobc"}) {
+      write(std::string("short-") + law + ".yaml", "include: " + testing::source_dir() + "/scenarios/sweeps/" + law +
+                                                        ".yaml\ntime: {duration: 2}\nmetrics: {window_start: 1, estimate_window: 0.5}\n");
+    }
+    return write(name, "scenarios: [short-robust.yaml, short-dobc.yaml]\n" + body);
+  }
+  testing::Completed sweep(std::vector<std::string> args, const std::string& log) {
+    args.insert(args.begin(), kBin + "/dobcsim-sweep");
+    return testing::run(args, dir_ / log);
+  }
+  static std::string draws(int count) {
+    return "seed: 9\nsample:\n  count: " + std::to_string(count) +
+           "\n  keys:\n    plant.f01[1].seed: {integers: [1, 1000000]}\n    disturbance.w0[2]: {uniform: [-1, 1]}\n";
+  }
+};
+
+TEST_F(Sweep, LocalRunsAreTheRunsOfTheirCaseFilesAndAResumeRedoesOnlyWhatIsNew) {
+  const auto file = sweep_file("s.yaml", draws(3));
+  const auto out = dir_ / "out";
+  const auto r = sweep({file, "--out", out.string(), "--jobs", "2", "--no-plots"}, "first.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto csv = testing::read_file(out / "results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7) << csv;
+  EXPECT_EQ(csv.find(",failed,"), std::string::npos) << csv;
+  EXPECT_FALSE(fs::exists(out / "runs/a4d-dobc/0-1/recording.csv")) << "recordings are not kept by default";
+  // A case is exactly the run of its scenario file.
+  const auto direct = testing::run({kBin + "/dobcsim-run", (out / "cases/a4d-dobc/0-1.yaml").string(), "--out",
+                                    (dir_ / "direct").string(), "--in-process", "--no-plots", "-q"},
+                                   dir_ / "direct.log");
+  ASSERT_EQ(direct.exit_code, 0) << direct.output;
+  EXPECT_EQ(testing::read_file(dir_ / "direct/metrics.json"), testing::read_file(out / "runs/a4d-dobc/0-1/metrics.json"));
+  // The seed of F(t) reached the plant: another draw, another response.
+  EXPECT_NE(testing::read_file(out / "runs/a4d-robust/0-0/metrics.json"), testing::read_file(out / "runs/a4d-robust/0-1/metrics.json"));
+
+  const auto again = sweep({file, "--out", out.string(), "--jobs", "2", "--no-plots"}, "again.log");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("0/0 runs · 0 failed · 6 resumed"), std::string::npos) << again.output;
+  EXPECT_EQ(testing::read_file(out / "results.csv"), csv);
+
+  const auto more = sweep({sweep_file("s.yaml", draws(4)), "--out", out.string(), "--jobs", "2", "--no-plots"}, "more.log");
+  ASSERT_EQ(more.exit_code, 0) << more.output;
+  EXPECT_NE(more.output.find("2/2 runs · 0 failed · 6 resumed"), std::string::npos) << more.output;
+  const auto csv4 = testing::read_file(out / "results.csv");
+  EXPECT_EQ(std::count(csv4.begin(), csv4.end(), '\n'), 9);
+  EXPECT_NE(csv4.find(csv.substr(csv.find('\n') + 1, 40)), std::string::npos) << "the first draws changed";
+}
+
+TEST_F(Sweep, SlicesGatheredAndDistributedRunsGiveTheBytesOfOneLocalInProcessSweep) {
+  const auto file = sweep_file("s.yaml", draws(2));
+  ASSERT_EQ(sweep({file, "--out", (dir_ / "one").string(), "--jobs", "2", "--no-plots", "-q"}, "one.log").exit_code, 0);
+  for (const char* slice : {"0/3", "1/3", "2/3"}) {
+    const auto r = sweep({file, "--out", (dir_ / "sliced").string(), "--jobs", "1", "--no-gather", "--slice", slice, "-q"},
+                         std::string("slice-") + slice[0] + ".log");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "sliced/results.csv"));
+  }
+  const auto g = sweep({file, "--out", (dir_ / "sliced").string(), "--gather", "--no-plots"}, "gather.log");
+  ASSERT_EQ(g.exit_code, 0) << g.output;
+  EXPECT_EQ(testing::read_file(dir_ / "sliced/results.csv"), testing::read_file(dir_ / "one/results.csv"));
+  EXPECT_EQ(testing::read_file(dir_ / "sliced/summary.csv"), testing::read_file(dir_ / "one/summary.csv"));
+
+  const auto dist = sweep_file("d.yaml", "mode: distributed\n" + draws(2));
+  const auto d = sweep({dist, "--out", (dir_ / "dist").string(), "--jobs", "2", "--domain", "170", "--no-plots", "-q"}, "dist.log");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_EQ(testing::read_file(dir_ / "dist/results.csv"), testing::read_file(dir_ / "one/results.csv"))
+      << "a distributed lockstep run must give the bytes of the in-process run";
+
+  const auto bad = sweep({file, "--out", (dir_ / "x").string(), "--slice", "3/3"}, "bad-slice.log");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("expected I/N with 0 ≤ I < N"), std::string::npos) << bad.output;
+}
+
+TEST_F(Sweep, AnInterruptedSweepKeepsWhatWasDoneAndTheNextOneResumes) {
+  const auto file = sweep_file("s.yaml", draws(6));
+  const auto out = dir_ / "out";
+  {
+    testing::Child child({kBin + "/dobcsim-sweep", file, "--out", out.string(), "--jobs", "1", "--no-plots"}, dir_ / "first.log");
+    const auto deadline = std::chrono::steady_clock::now() + 120s;
+    while (!fs::exists(out / "runs/a4d-robust/0-1/done") && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
+    ASSERT_TRUE(fs::exists(out / "runs/a4d-robust/0-1/done"));
+    ::kill(child.pid(), SIGINT);
+    EXPECT_EQ(child.wait(30s), 130) << testing::read_file(dir_ / "first.log");
+  }
+  const auto log = testing::read_file(dir_ / "first.log");
+  EXPECT_NE(log.find("interrupted (signal 2)"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out / "results.csv"));
+  const auto r = sweep({file, "--out", out.string(), "--jobs", "2", "--no-plots"}, "second.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto at = r.output.find(" resumed");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_GE(std::stoi(r.output.substr(r.output.rfind(' ', at - 1) + 1)), 2) << r.output;
+  const auto csv = testing::read_file(out / "results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 13);
+  EXPECT_EQ(csv.find(",missing,"), std::string::npos) << csv;
+}
+
+TEST_F(Sweep, ACaseThatCannotRunIsListedWithItsErrorAndTheOthersComplete) {
+  // h = 0.3 s does not divide T = 2 s: those cases are refused by dobcsim-run, naming the key.
+  const auto file = sweep_file("s.yaml", "grid:\n  time.step: [0.001, 0.3]\n");
+  const auto out = dir_ / "out";
+  const auto r = sweep({file, "--out", out.string(), "--jobs", "2"}, "run.log");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("INCOMPLETE: 2 ok, 2 failed, 0 missing"), std::string::npos) << r.output;
+  const auto md = testing::read_file(out / "summary.md");
+  EXPECT_NE(md.find("a4d-robust/1-0: failed"), std::string::npos) << md;
+  EXPECT_NE(md.find("time"), std::string::npos) << md;
+  const auto csv = testing::read_file(out / "results.csv");
+  EXPECT_NE(csv.find("a4d-dobc/1-0,a4d-dobc,1,0,failed,0.3,"), std::string::npos) << csv;
+  // The plots of what did complete are drawn, and the worst case of each scenario is run again with its plots.
+  EXPECT_TRUE(fs::exists(out / "distributions.png")) << testing::read_file(out / "plots.log");
+  EXPECT_TRUE(fs::exists(out / "worst/a4d-dobc/states.png"));
+  EXPECT_TRUE(fs::exists(out / "worst/a4d-robust/recording.csv"));
+
+  const auto bad = sweep({write("bad.yaml", "scenarios: [short-dobc.yaml]\ngrid:\n  plant.B0: [1]\n"), "--out", (dir_ / "b").string()},
+                         "bad.log");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("bad.yaml:3:"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir_ / "b")) << "nothing is started or written for a bad sweep file";
+  const auto help = sweep({"--help"}, "help.log");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("--executor"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dobcsim
