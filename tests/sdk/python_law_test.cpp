@@ -98,5 +98,20 @@ TEST_F(PythonLaw, AnExceptionInPythonFailsTheRunNamingTheController) {
   EXPECT_NE(p.output.find("'u_max' = -3 is out of range"), std::string::npos) << p.output;
 }
 
+// A loop that still moves but crawls (here a law that takes 0.1 s a step; in the field, a saturated transport
+// thread) is a stall the runner reports, naming who waits for what — not a run that never ends.
+TEST_F(PythonLaw, ALockstepThatCrawlsIsReportedAsAStall) {
+  std::ofstream(dir_ / "slow.py") << "import time\nclass Law:\n    def __init__(self, params, context):\n        pass\n"
+                                     "    def update(self, k, t, x, d_hat):\n        if k >= 100:\n            time.sleep(0.1)\n"
+                                     "        return -d_hat\n";
+  const auto s = scenario("slow", "include: " + testing::a4d("dobc.yaml") +
+                                      "\ntime: {duration: 2}\nmetrics: {window_start: 1, estimate_window: 0.5}\n"
+                                      "run: {stall_timeout: 2}\ncontrollers:\n  dobc: null\n  slow: {component: python:slow.py, observer: dob}\n");
+  const auto r = run(s, "slow", 163);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("no progress for 2 s (fewer than 50 steps recorded"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("waiting for the command of 'slow'"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace dobcsim

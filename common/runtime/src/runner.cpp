@@ -25,7 +25,8 @@ namespace {
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // A run "progresses" only if at least this many steps are recorded within stall_timeout (one record batch): a
-// lockstep that crawls (a few steps a second, e.g. a transport thread saturated) is a stall, not progress.
+// lockstep that crawls (a few steps a second, e.g. a transport thread saturated) is a stall, not progress. In real
+// time the plant makes stall_timeout / h steps in that time: half of that, if it is fewer.
 constexpr std::uint64_t kMinProgressRows = 50;
 
 struct Seen {
@@ -340,6 +341,12 @@ struct Runner::Impl {
     return out;
   }
 
+  std::uint64_t min_progress_rows() const {
+    if (s.run.mode != config::RunMode::Realtime) return kMinProgressRows;
+    const double paced = 0.5 * s.run.stall_timeout / s.time.step;
+    return std::max<std::uint64_t>(1, std::min<std::uint64_t>(kMinProgressRows, static_cast<std::uint64_t>(paced)));
+  }
+
   std::uint64_t next_hold() const { return next_event < s.timeline.size() ? s.timeline[next_event].step : s.time.steps + 1; }
 
   void print_progress(bool final) {
@@ -413,7 +420,7 @@ struct Runner::Impl {
       const auto rows = recorder.rows_written();
       const std::uint64_t target = std::min<std::uint64_t>(hold_step, s.time.steps);
       const std::uint64_t left = target > rows_at_last_progress ? target - rows_at_last_progress : 1;
-      if (rows >= rows_at_last_progress + std::min(kMinProgressRows, left)) {
+      if (rows >= rows_at_last_progress + std::min(min_progress_rows(), left)) {
         rows_at_last_progress = rows;
         last_progress = now;
       }
@@ -486,7 +493,7 @@ struct Runner::Impl {
         states += "; " + name + " at step " + std::to_string(st.status.step) + " (" + std::string(state_name(st.status.state)) +
                   (st.status.message.empty() ? "" : ", waiting for " + st.status.message) + ")";
       }
-      fault("no progress for " + config::format_double(s.run.stall_timeout) + " s (fewer than " + std::to_string(kMinProgressRows) +
+      fault("no progress for " + config::format_double(s.run.stall_timeout) + " s (fewer than " + std::to_string(min_progress_rows()) +
             " steps recorded, at step " + std::to_string(recorder.rows_written()) + "); the recorder waits for " +
             recorder.waiting_for() + states);
       return;
