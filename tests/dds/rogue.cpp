@@ -3,7 +3,8 @@
 //   --kind nan-estimate   dobcsim/estimate samples of observer "dob" whose d_hat is NaN
 //   --kind control        dobcsim/control commands u = --u of controller --controller (default "dobc")
 //   --kind short-control  the same with two entries (a malformed command for a one-input plant)
-// Receivers must drop and count all of it, and the run must go on untouched.
+// Receivers must drop and count all of it, and the run must go on untouched. At the end it prints the most readers
+// its writer matched at once ("matched readers: N").
 #include "dobcsim/msg/dobcsimPubSubTypes.h"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -14,7 +15,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <thread>
 
@@ -50,7 +53,12 @@ int main(int argc, char** argv) {
   fdds::DataWriterQos wqos;
   pub->get_datawriter_qos_from_profile(estimate ? "dobcsim/data" : "dobcsim/control", wqos);
   auto* writer = pub->create_datawriter(topic, wqos);
+  int most_readers = 0;  // the most readers of the run this writer matched at once (printed: tests check it)
   for (int i = 0; i < 100; ++i) {  // 5 s of attempts; readers match within about a second
+    fdds::PublicationMatchedStatus matched;
+    if (writer->get_publication_matched_status(matched) == ReturnCode_t::RETCODE_OK) {
+      most_readers = std::max(most_readers, matched.current_count);
+    }
     if (estimate) {
       dobcsim::msg::Estimate e;
       e.observer("dob");
@@ -74,6 +82,7 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  std::printf("matched readers: %d\n", most_readers);
   participant->delete_contained_entities();
   factory->delete_participant(participant);
   return 0;

@@ -123,6 +123,10 @@ TEST_F(Distributed, UninvitedParticipantsAreDroppedCountedAndChangeNothing) {
             std::string::npos)
       << testing::read_file(dir_ / "impostor.log");
   for (auto& r : rogues) EXPECT_EQ(r->wait(30s), 0);
+  // The impostor was never admitted, so it never opened a data endpoint: the stranger's estimates reached the run's
+  // one estimate reader (controller 'dobc'), not a second one.
+  EXPECT_NE(testing::read_file(dir_ / "rogue-nan-estimate.log").find("matched readers: 1\n"), std::string::npos)
+      << testing::read_file(dir_ / "rogue-nan-estimate.log");
   ASSERT_EQ(runner.wait(60s), 0) << testing::read_file(dir_ / "attacked.log");
   EXPECT_EQ(testing::read_file(dir_ / "attacked/recording.csv"), testing::read_file(dir_ / "clean/recording.csv"))
       << "an uninvited participant changed the recording";

@@ -10,6 +10,7 @@ using namespace runtime;
 static_assert(static_cast<int>(msg::STATE_FAILED) == static_cast<int>(ComponentState::Failed));
 static_assert(static_cast<int>(msg::ROLE_RUNNER) == static_cast<int>(Role::Runner));
 static_assert(static_cast<int>(msg::ABORT) == static_cast<int>(RunCommandKind::Abort));
+static_assert(static_cast<int>(msg::ADMIT) == static_cast<int>(RunCommandKind::Admit));
 
 namespace {
 Eigen::VectorXd vec(const std::vector<double>& v) {
@@ -107,7 +108,7 @@ void to_dds(const ControlCommand& m, msg::ControlCommand& out) {
 RunCommand to_core(const msg::RunCommand& m) {
   RunCommand c;
   c.seq = m.seq();
-  c.kind = enum_from_wire(m.kind(), RunCommandKind::Abort, "run command kind");
+  c.kind = enum_from_wire(m.kind(), RunCommandKind::Admit, "run command kind");
   c.until_step = m.until_step();
   for (const auto& member : m.controllers()) c.controllers.push_back({member.name(), member.strength(), member.supervised()});
   c.reason = m.reason();

@@ -71,6 +71,9 @@ std::string handle_id(const fdds::InstanceHandle_t& h) {
   return s;
 }
 
+// The run's control topics: a component has these before it is admitted (DdsOptions::defer_data).
+bool is_control(Topic t) { return t == Topic::Status || t == Topic::RunCommand; }
+
 // A writer's GUID (prefix + entity id, 32 hex digits) → its participant's GUID prefix (24 hex digits).
 std::string participant_of(const std::string& writer) { return writer.substr(0, 24); }
 
@@ -173,8 +176,21 @@ class DdsEndpoint final : public runtime::Endpoint {
     publisher_ = participant_->create_publisher(pub_qos);
     subscriber_ = participant_->create_subscriber(sub_qos);
     if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS publisher/subscriber");
-    for (Topic t : spec_.writes) create_writer(t);
-    for (Topic t : spec_.reads) create_reader(t);
+    for (Topic t : spec_.writes) {
+      if (!options.defer_data || is_control(t)) create_writer(t);
+    }
+    for (Topic t : spec_.reads) {
+      if (!options.defer_data || is_control(t)) create_reader(t);
+    }
+  }
+
+  void open_data() override {
+    for (Topic t : spec_.writes) {
+      if (writers_.count(t) == 0) create_writer(t);
+    }
+    for (Topic t : spec_.reads) {
+      if (readers_.count(t) == 0) create_reader(t);
+    }
   }
 
   ~DdsEndpoint() override {
@@ -205,8 +221,15 @@ class DdsEndpoint final : public runtime::Endpoint {
 
   std::vector<runtime::EndpointMatch> matches() const override {
     std::vector<runtime::EndpointMatch> out;
-    for (Topic t : spec_.writes) out.push_back({t, true, writers_.at(t).listener->matched.load()});
-    for (Topic t : spec_.reads) out.push_back({t, false, readers_.at(t).listener->matched.load()});
+    // An endpoint not created yet (deferred until admission) has matched nobody.
+    for (Topic t : spec_.writes) {
+      const auto it = writers_.find(t);
+      out.push_back({t, true, it == writers_.end() ? 0 : it->second.listener->matched.load()});
+    }
+    for (Topic t : spec_.reads) {
+      const auto it = readers_.find(t);
+      out.push_back({t, false, it == readers_.end() ? 0 : it->second.listener->matched.load()});
+    }
     return out;
   }
 

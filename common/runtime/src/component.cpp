@@ -105,7 +105,13 @@ void Component::on_command(const RunCommand& cmd) {
   }
   members_.clear();
   for (const auto& m : cmd.members) members_[m.identity].push_back(m.role);
-  if (!have_members_) {
+  if (!data_open_ && members_.count(me) != 0) {
+    endpoint_.open_data();  // admitted: now (and only now) this participant matches the data topics
+    data_open_ = true;
+  }
+  // Samples are held until the run starts (not at an Admit: the members are still being admitted, and a peer's
+  // sample must not be dropped as a stranger's only because its admission is still on its way).
+  if (!have_members_ && cmd.kind != RunCommandKind::Admit) {
     have_members_ = true;
     std::deque<Event> held;
     held.swap(held_);
@@ -126,6 +132,7 @@ void Component::dispatch(const Event& event) {
           finished_ = true;
           exit_code_ = kExitDone;
           break;
+        case RunCommandKind::Admit: break;  // the members only (on_command)
         case RunCommandKind::Abort:
           finished_ = true;
           exit_code_ = kExitAborted;

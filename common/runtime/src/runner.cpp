@@ -229,14 +229,25 @@ struct Runner::Impl {
       why = "it is not the process the runner started (pid " + std::to_string(pid) + ")";
     } else {
       bound[st.name] = {st.name, st.role, participant};
+      announce_members("admission of " + st.name);  // it opens its data endpoints when it reads that it is a member
       return true;
     }
     refused.push_back({st.name, st.role, participant});
     notes.push_back("refused a " + std::string(role_name(st.role)) + " named '" + st.name + "' (pid " + std::to_string(st.pid) +
                     "): " + why);
     std::fprintf(stderr, "\n[%s] %s\n", s.name.c_str(), notes.back().c_str());
-    if (command_seq > 0) send(last_command.kind, last_command.until_step, last_command.reason);  // tell it now
+    announce_members("refusal");  // tell it now
     return false;
+  }
+
+  // The members changed: before the start an Admit command, after it the current command again (a new seq; every
+  // command carries the whole state).
+  void announce_members(const std::string& why) {
+    if (phase == Phase::Starting) {
+      send(RunCommandKind::Admit, 0, why);
+    } else if (command_seq > 0) {
+      send(last_command.kind, last_command.until_step, last_command.reason);
+    }
   }
 
   void on_status(const Status& st, const std::string& participant) {
@@ -402,6 +413,10 @@ struct Runner::Impl {
   void tick() {
     const auto now = Clock::now();
     if (phase == Phase::Starting) {
+      if (command_seq > 0 && now - last_command_sent > std::chrono::milliseconds(250)) {  // an admission may be lost
+        endpoint.publish(last_command);
+        last_command_sent = now;
+      }
       const auto missing = not_ready();
       if (missing.empty()) {
         hold_step = next_hold();

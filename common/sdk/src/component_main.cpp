@@ -62,6 +62,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
     }
     dds.run_id = runtime::run_id_or_env(dds.run_id);
     runtime::require_valid_run_id(dds.run_id);
+    dds.defer_data = true;  // no data topic is matched until the runner admits this process (docs/protocol.md)
     auto endpoint = dds::make_dds_endpoint(planned.endpoint(), dds);
     auto service = services::make_service(scenario, planned, *endpoint, services::component_options(scenario), catalog);
     const auto armed = signals.on_signal([&service](int) { service->request_stop(); });

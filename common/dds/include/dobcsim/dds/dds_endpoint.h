@@ -22,6 +22,9 @@ struct DdsOptions {
   std::string run_id;
   std::filesystem::path qos_file;        ///< empty: the installed or source-tree config/dds/dobcsim_qos.xml
   std::string participant_profile = "dobcsim.loopback";  ///< or "dobcsim.network" (containers)
+  /// Create only the run's control endpoints (status, run command) now, the data ones at Endpoint::open_data()
+  /// (components: when the runner admits them).
+  bool defer_data = false;
 };
 
 /// The DDS partition of a run: "dobcsim/<run_id>".

@@ -16,7 +16,9 @@
 // topic; others are dropped and counted per topic (Status::drops). A malformed sample (Rejected) from such a
 // member fails the component; from anyone else it is counted and dropped. Samples that arrive before the first
 // run command are held until it comes. A participant the runner lists as refused (it claimed a member's name)
-// that is this component itself stops at once with kExitAborted and says why.
+// that is this component itself stops at once with kExitAborted and says why. A component's data endpoints are
+// opened (Endpoint::open_data) when a command first lists it as a member: a participant that is never admitted
+// never matches a data topic, so it cannot disturb the run's readers and writers at the DDS level either.
 #include "dobcsim/runtime/endpoint.h"
 
 #include <atomic>
@@ -110,6 +112,7 @@ class Component {
   bool finished_ = false;
   int exit_code_ = kExitDone;
   bool have_members_ = false;                        // a run command with the members has arrived
+  bool data_open_ = false;                           // this component was admitted: its data endpoints exist
   std::map<std::string, std::vector<Role>> members_;  // participant identity → the roles it was admitted as
   std::deque<Event> held_;                           // data events that came before the members were known
   std::vector<TopicDrops> drops_;

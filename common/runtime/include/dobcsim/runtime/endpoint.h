@@ -87,6 +87,10 @@ class Endpoint {
   /// Who this endpoint is on the wire: the DDS participant's GUID prefix (24 hex digits), or the port's name on
   /// the in-memory bus. Receivers see it as Delivery::participant.
   virtual std::string identity() const = 0;
+  /// Creates the data readers and writers of an endpoint made with them deferred (a component's DDS endpoint has
+  /// only dobcsim/run/status and dobcsim/run/command until the runner admits it: a participant that is never
+  /// admitted never matches a data topic). Idempotent; a no-op for endpoints that have them all.
+  virtual void open_data() {}
 
   const EndpointSpec& spec() const { return spec_; }
   Inbox& inbox() { return inbox_; }

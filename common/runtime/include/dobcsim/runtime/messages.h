@@ -95,7 +95,8 @@ struct ControlCommand {
   Eigen::VectorXd u;  ///< u_k
 };
 
-enum class RunCommandKind : std::uint8_t { RunUntil, Stop, Abort };
+/// Admit: sent before the start whenever the members change (their data endpoints open once they are admitted).
+enum class RunCommandKind : std::uint8_t { RunUntil, Stop, Abort, Admit };
 
 /// dobcsim/run/command — published by the runner. RunUntil(S): the plant may publish samples k < S.
 struct RunCommand {
