@@ -176,7 +176,7 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
     runtime::InMemoryBus bus;
     auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
     const auto armed = arm(signals, *ep);
-    services::ThreadLauncher launcher(s, bus, ep->inbox());
+    services::InlineLauncher launcher(s, bus, ep->inbox());
     return services::Runner(s, *ep, launcher, ropt).run();
   }
   auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);

@@ -46,7 +46,7 @@ inline services::RunResult run_in_process(const config::Scenario& s, const std::
   runtime::InMemoryBus bus;
   if (drop) bus.set_drop_filter(std::move(drop));
   auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
-  services::ThreadLauncher launcher(s, bus, ep->inbox());
+  services::InlineLauncher launcher(s, bus, ep->inbox());
   services::RunnerOptions options;
   options.out_dir = out;
   options.progress = false;

@@ -173,56 +173,97 @@ void Component::dispatch(const Event& event) {
   }
 }
 
-int Component::run() {
-  const auto resend_first = std::chrono::duration_cast<Clock::duration>(options_.resend_period);
-  const auto resend_max = std::max<Clock::duration>(resend_first, std::chrono::seconds(1));
-  auto resend_after = resend_first;
+void Component::fail(const std::string& why) {
+  exit_code_ = kExitFailed;
+  state_ = ComponentState::Failed;
+  state_message_ = why;
+  finished_ = true;
+  failed_ = true;
+}
+
+void Component::begin() {
+  resend_first_ = std::chrono::duration_cast<Clock::duration>(options_.resend_period);
+  resend_max_ = std::max<Clock::duration>(resend_first_, std::chrono::seconds(1));
+  resend_after_ = resend_first_;
+  const auto& writes = endpoint_.spec().writes;
+  asserts_ = std::find(writes.begin(), writes.end(), Topic::Control) != writes.end();
+  const auto now = Clock::now();
+  next_status_ = now + options_.status_period;
+  record_since_ = now;
+  next_liveliness_ = now;
+  last_input_ = now;
   try {
     set_state(ComponentState::Ready);
-    const auto& writes = endpoint_.spec().writes;
-    const bool asserts = std::find(writes.begin(), writes.end(), Topic::Control) != writes.end();
-    auto next_status = Clock::now() + options_.status_period;
-    record_since_ = Clock::now();
-    auto next_liveliness = Clock::now();
-    auto last_input = Clock::now();
-    while (!finished_) {
-      const auto resend_at = last_input + resend_after;
-      auto deadline = has_output_ ? std::min(next_status, resend_at) : next_status;
-      if (asserts) deadline = std::min(deadline, next_liveliness);
-      if (!record_.text.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
-      deadline = std::min(deadline, wakeup_time());
-      if (auto event = endpoint_.inbox().pop_until(deadline)) {
-        dispatch(*event);
-        const auto* d = std::get_if<Delivery>(&*event);
-        if (d != nullptr && !std::holds_alternative<RunCommand>(d->message)) {
-          last_input = Clock::now();
-          resend_after = resend_first;
-        }
-      }
-      const auto now = Clock::now();
-      if (now >= wakeup_time()) on_wakeup();
-      if (has_output_ && now >= last_input + resend_after) {
-        on_resend();
-        last_input = now;
-        resend_after = std::min(resend_after * 2, resend_max);
-      }
-      if (!record_.text.empty() && now - record_since_ >= options_.record_latency) flush_record();
-      if (asserts && now >= next_liveliness) {
-        endpoint_.assert_liveliness(Topic::Control);
-        next_liveliness = now + options_.liveliness_period;
-      }
-      if (now >= next_status) {
-        publish_status();
-        next_status = now + options_.status_period;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+Component::Clock::time_point Component::next_deadline() const {
+  auto deadline = has_output_ ? std::min(next_status_, last_input_ + resend_after_) : next_status_;
+  if (asserts_) deadline = std::min(deadline, next_liveliness_);
+  if (!record_.text.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
+  return std::min(deadline, wakeup_time());
+}
+
+void Component::step(const Event* event) {
+  try {
+    if (event != nullptr) {
+      dispatch(*event);
+      const auto* d = std::get_if<Delivery>(event);
+      if (d != nullptr && !std::holds_alternative<RunCommand>(d->message)) {
+        last_input_ = Clock::now();
+        resend_after_ = resend_first_;
       }
     }
-    flush_record();
-    if (exit_code_ == kExitDone) state_ = ComponentState::Done;
-    publish_status();
+    if (finished_) return;
+    const auto now = Clock::now();
+    if (now >= wakeup_time()) on_wakeup();
+    if (has_output_ && now >= last_input_ + resend_after_) {
+      on_resend();
+      last_input_ = now;
+      resend_after_ = std::min(resend_after_ * 2, resend_max_);
+    }
+    if (!record_.text.empty() && now - record_since_ >= options_.record_latency) flush_record();
+    if (asserts_ && now >= next_liveliness_) {
+      endpoint_.assert_liveliness(Topic::Control);
+      next_liveliness_ = now + options_.liveliness_period;
+    }
+    if (now >= next_status_) {
+      publish_status();
+      next_status_ = now + options_.status_period;
+    }
   } catch (const std::exception& e) {
-    exit_code_ = kExitFailed;
-    state_ = ComponentState::Failed;
-    state_message_ = e.what();
+    fail(e.what());
+  }
+}
+
+bool Component::poll() {
+  bool worked = false;
+  while (!finished_) {
+    const auto event = endpoint_.inbox().pop_until(Clock::time_point::min());
+    if (!event) break;
+    step(&*event);
+    worked = true;
+  }
+  if (!finished_ && Clock::now() >= next_deadline()) {
+    step(nullptr);
+    worked = true;
+  }
+  return worked;
+}
+
+int Component::end() {
+  if (!failed_) {
+    try {
+      flush_record();
+      if (exit_code_ == kExitDone) state_ = ComponentState::Done;
+      publish_status();
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+  }
+  if (failed_) {
     try {
       flush_record();
     } catch (...) {
@@ -237,6 +278,15 @@ int Component::run() {
   } catch (...) {
   }
   return exit_code_;
+}
+
+int Component::run() {
+  begin();
+  while (!finished_) {
+    const auto event = endpoint_.inbox().pop_until(next_deadline());
+    step(event ? &*event : nullptr);
+  }
+  return end();
 }
 
 }  // namespace dobcsim::runtime

@@ -181,57 +181,77 @@ std::string ProcessLauncher::describe(const std::string& name) const {
   return it == children_.end() ? std::string() : "pid " + std::to_string(it->second->pid);
 }
 
-ThreadLauncher::ThreadLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events)
+InlineLauncher::InlineLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events)
     : scenario_(scenario), bus_(bus), events_(events) {}
 
-ThreadLauncher::~ThreadLauncher() { stop_all(std::chrono::milliseconds(2000)); }
+InlineLauncher::~InlineLauncher() { stop_all(std::chrono::milliseconds(2000)); }
 
-void ThreadLauncher::start(const PlannedComponent& c) {
-  auto w = std::make_unique<Worker>();
-  w->endpoint = bus_.connect(c.endpoint());
-  w->component = make_service(scenario_, c, *w->endpoint, component_options(scenario_));
-  Worker* raw = w.get();
-  w->thread = std::thread([this, raw, name = c.name] {
-    const int code = raw->component->run();
-    {
-      std::lock_guard wl(raw->mutex);
-      raw->finished = true;
-      raw->endpoint.reset();  // leave the bus: readers see the writer go, as with a process that ends
+void InlineLauncher::start(const PlannedComponent& c) {
+  Entry e;
+  e.name = c.name;
+  e.endpoint = bus_.connect(c.endpoint());
+  e.component = make_service(scenario_, c, *e.endpoint, component_options(scenario_));
+  e.component->begin();
+  entries_.push_back(std::move(e));
+}
+
+void InlineLauncher::finish(Entry& e) {
+  const int code = e.component->end();
+  e.component.reset();
+  e.endpoint.reset();  // leave the bus: readers see the writer go, as with a process that ends
+  events_.push(LocalEvent{LocalEvent::Kind::ChildExited, e.name, code, "exited with code " + std::to_string(code)});
+}
+
+bool InlineLauncher::pump() {
+  bool any = false;
+  // Rounds until nothing is left to do, at most 64: the runner gets its turn (records, supervision) regularly.
+  for (int round = 0; round < 64; ++round) {
+    bool worked = false;
+    for (auto& e : entries_) {
+      if (!e.component) continue;
+      worked = e.component->poll() || worked;
+      if (e.component->finished()) finish(e);
     }
-    events_.push(LocalEvent{LocalEvent::Kind::ChildExited, name, code, "exited with code " + std::to_string(code)});
-  });
-  std::lock_guard lock(mutex_);
-  workers_[c.name] = std::move(w);
+    std::erase_if(entries_, [](const Entry& e) { return !e.component; });
+    any = any || worked;
+    if (!worked) break;
+  }
+  return any;
 }
 
-void ThreadLauncher::Worker::stop() {
-  std::lock_guard lock(mutex);
-  if (!finished) component->request_stop();
+std::chrono::steady_clock::time_point InlineLauncher::next_deadline() const {
+  auto t = std::chrono::steady_clock::time_point::max();
+  for (const auto& e : entries_) t = std::min(t, e.component->next_deadline());
+  return t;
 }
 
-void ThreadLauncher::stop_all(std::chrono::milliseconds) {
-  std::lock_guard lock(mutex_);
-  for (auto& [name, w] : workers_) w->stop();
-  for (auto& [name, w] : workers_) {
-    if (w->thread.joinable()) w->thread.join();
+void InlineLauncher::stop_all(std::chrono::milliseconds grace) {
+  for (auto& e : entries_) e.component->request_stop();
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (!entries_.empty() && std::chrono::steady_clock::now() < deadline) pump();
+  for (auto& e : entries_) finish(e);  // request_stop is handled at the next poll; these did not get one
+  entries_.clear();
+}
+
+void InlineLauncher::signal(const std::string& name, int sig) {
+  if (sig != SIGKILL && sig != SIGTERM) return;
+  for (auto& e : entries_) {
+    if (e.name == name) e.component->request_stop();
   }
 }
 
-void ThreadLauncher::signal(const std::string& name, int sig) {
-  if (sig != SIGKILL && sig != SIGTERM) return;
-  std::lock_guard lock(mutex_);
-  const auto it = workers_.find(name);
-  if (it != workers_.end()) it->second->stop();
+int InlineLauncher::pid_of(const std::string& name) const {
+  for (const auto& e : entries_) {
+    if (e.name == name) return 0;
+  }
+  return -1;
 }
 
-int ThreadLauncher::pid_of(const std::string& name) const {
-  std::lock_guard lock(mutex_);
-  return workers_.count(name) ? 0 : -1;
-}
-
-std::string ThreadLauncher::describe(const std::string& name) const {
-  std::lock_guard lock(mutex_);
-  return workers_.count(name) ? "thread" : std::string();
+std::string InlineLauncher::describe(const std::string& name) const {
+  for (const auto& e : entries_) {
+    if (e.name == name) return "in-process";
+  }
+  return {};
 }
 
 }  // namespace dobcsim::services

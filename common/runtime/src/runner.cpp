@@ -538,7 +538,10 @@ struct Runner::Impl {
     for (const auto& [name, c] : running) launcher.start(c);
     started = Clock::now();
     while (!failed && phase != Phase::Done) {
-      if (auto ev = endpoint.inbox().pop_until(Clock::now() + std::chrono::milliseconds(50))) {
+      // In-process components run here (InlineLauncher); while they have work the runner only takes what is queued.
+      const bool busy = launcher.pump();
+      const auto until = busy ? Clock::now() : std::min(Clock::now() + std::chrono::milliseconds(50), launcher.next_deadline());
+      if (auto ev = endpoint.inbox().pop_until(until)) {
         on_event(*ev);
         for (int i = 0; i < 256 && !failed; ++i) {  // drain what is queued before the supervision checks
           auto more = endpoint.inbox().pop_until(Clock::now());

@@ -54,8 +54,9 @@ struct DisturbanceSettings {
   Eigen::MatrixXd W;
   Eigen::MatrixXd V;
   Eigen::VectorXd w0;  ///< w(0)
-  int lookahead = 2000;  ///< samples the generator may publish ahead of the plant (it learns the plant's progress
-                         ///< from its 5 Hz heartbeat, so this must cover well over 0.2 s of steps)
+  int lookahead = 25000;  ///< samples the generator may publish ahead of the plant (it learns the plant's progress
+                          ///< from its 5 Hz heartbeat, so this must cover well over 0.2 s of steps: in-process
+                          ///< runs make 50,000 steps/s; 25,000 doubles of d for one input are 200 kB)
   int batch = 50;        ///< samples per dobcsim/disturbance message
 };
 

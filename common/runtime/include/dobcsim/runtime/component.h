@@ -49,8 +49,19 @@ class Component {
   Component(const Component&) = delete;
   Component& operator=(const Component&) = delete;
 
-  /// Runs the event loop until Stop, Abort, a failure or request_stop(); returns an ExitCode.
+  using Clock = std::chrono::steady_clock;
+  /// Runs the event loop until Stop, Abort, a failure or request_stop(); returns an ExitCode. It is
+  /// begin(), then step() on each event or deadline, then end(); a scheduler that runs several components on one
+  /// thread (services::InlineLauncher) calls the same pieces through poll().
   int run();
+  void begin();
+  /// Handles every event queued now and the timers that are due; never blocks. True if it did anything.
+  bool poll();
+  /// When the component next has something to do if no event arrives (a re-send, a heartbeat, real-time pacing).
+  Clock::time_point next_deadline() const;
+  bool finished() const { return finished_; }
+  /// The last status and the record flushed; returns the ExitCode.
+  int end();
   /// Thread-safe and async-signal-safe-adjacent (it only pushes an event): ends run() with kExitAborted.
   void request_stop();
 
@@ -89,6 +100,8 @@ class Component {
  private:
   void publish_status();
   void dispatch(const Event& event);
+  void step(const Event* event);  ///< one turn of the loop: the event (if any), then the timers
+  void fail(const std::string& why);
   void flush_record();
   void on_command(const RunCommand& command);
   /// The member bound to `participant` may write `topic`.
@@ -110,7 +123,12 @@ class Component {
   Eigen::Index record_width_ = 0;
   std::chrono::steady_clock::time_point record_since_;
   bool finished_ = false;
+  bool failed_ = false;
   int exit_code_ = kExitDone;
+  // Loop timers (wall clock; never used for results).
+  Clock::duration resend_first_{}, resend_max_{}, resend_after_{};
+  bool asserts_ = false;  // writes dobcsim/control: asserts its liveliness
+  Clock::time_point next_status_, next_liveliness_, last_input_;
   bool have_members_ = false;                        // a run command with the members has arrived
   bool data_open_ = false;                           // this component was admitted: its data endpoints exist
   std::map<std::string, std::vector<Role>> members_;  // participant identity → the roles it was admitted as

@@ -1,6 +1,6 @@
 #pragma once
 // Starting and stopping the components of a run: as OS processes (ProcessLauncher, the distributed run over
-// Fast DDS) or as threads on an in-memory bus (ThreadLauncher, the in-process run of the same service code).
+// Fast DDS) or in the runner's own thread on an in-memory bus (InlineLauncher, the in-process run of the same service code).
 // Either way, a component's end is reported to the runner's inbox as LocalEvent{ChildExited, name, code, text}.
 #include "dobcsim/runtime/spawn.h"
 #include "dobcsim/config/scenario.h"
@@ -29,11 +29,15 @@ class Launcher {
   /// Sends a signal to one component: SIGKILL ends it at once, SIGTERM asks it to stop, SIGSTOP freezes it
   /// (processes only; a thread treats SIGKILL and SIGTERM as a stop request). Unknown names are ignored.
   virtual void signal(const std::string& name, int sig) = 0;
-  /// "pid 1234" or "thread"; empty if unknown.
+  /// "pid 1234" or "in-process"; empty if unknown.
   virtual std::string describe(const std::string& name) const = 0;
   /// The process id of a component this launcher started as a process (for binding its identity); 0 if it did
   /// not start it as a process (a thread, or started by someone else), −1 if it did not start it at all.
   virtual int pid_of(const std::string& name) const = 0;
+  /// Components that run in the runner's own thread (InlineLauncher) do their queued work here; true if any did.
+  virtual bool pump() { return false; }
+  /// When such a component next has something to do without an event (else: never).
+  virtual std::chrono::steady_clock::time_point next_deadline() const { return std::chrono::steady_clock::time_point::max(); }
 };
 
 struct ProcessOptions {
@@ -87,30 +91,33 @@ class ProcessLauncher final : public Launcher {
   std::map<std::string, std::unique_ptr<Child>> children_;
 };
 
-class ThreadLauncher final : public Launcher {
+/// In-process mode: every component in this thread, on the in-memory bus. pump() gives each component its turn
+/// (Component::poll: what is queued for it and its due timers) until none has anything to do or a bound is reached;
+/// the runner calls it in its loop. No thread hand-offs: a lockstep step is a few function calls, and the
+/// components run the same service code, in the same order of events per component, as in their own processes.
+class InlineLauncher final : public Launcher {
  public:
-  ThreadLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events);
-  ~ThreadLauncher() override;
+  InlineLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events);
+  ~InlineLauncher() override;
   void start(const PlannedComponent& component) override;
   void stop_all(std::chrono::milliseconds grace) override;
   void signal(const std::string& name, int sig) override;
   std::string describe(const std::string& name) const override;
   int pid_of(const std::string& name) const override;
+  bool pump() override;
+  std::chrono::steady_clock::time_point next_deadline() const override;
 
  private:
-  struct Worker {
+  struct Entry {
+    std::string name;
     std::unique_ptr<runtime::Endpoint> endpoint;
     std::unique_ptr<runtime::Component> component;
-    std::thread thread;
-    std::mutex mutex;       // guards finished and the endpoint's lifetime against request_stop()
-    bool finished = false;
-    void stop();
   };
+  void finish(Entry& e);
   const config::Scenario& scenario_;
   runtime::InMemoryBus& bus_;
   runtime::Inbox& events_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::unique_ptr<Worker>> workers_;
+  std::vector<Entry> entries_;  // in start order
 };
 
 /// Components started by someone else (docker compose, another terminal): start() only waits for them to show up,
