@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # A sweep on a real (single-node) Slurm cluster gives the bytes of the same sweep on the local executor, also for
 # the runs that fail, which both list. Usage: slurm_test.sh BIN_DIR SOURCE_DIR WORK_DIR
-# Skipped (exit 77) only when DOBCSIM_SKIP_SLURM=1 (the container image, whose tests run without daemons).
+# Skipped (exit 77) when DOBCSIM_SKIP_SLURM=1 (the container image, whose tests run without daemons) or not root.
 set -euo pipefail
 bin=$1 src=$2 work=$3
 if [[ ${DOBCSIM_SKIP_SLURM:-0} == 1 ]]; then
   echo "sweep.slurm: skipped (DOBCSIM_SKIP_SLURM=1)"
+  exit 77
+fi
+if [[ $(id -u) -ne 0 ]]; then
+  echo "sweep.slurm: skipped: starting munged, slurmctld and slurmd needs root"
   exit 77
 fi
 rm -rf "$work"

@@ -241,7 +241,7 @@ void Component::step(const Event* event) {
 bool Component::poll() {
   bool worked = false;
   while (!finished_) {
-    const auto event = endpoint_.inbox().pop_until(Clock::time_point::min());
+    const auto event = endpoint_.inbox().try_pop();
     if (!event) break;
     step(&*event);
     worked = true;

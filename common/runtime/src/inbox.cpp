@@ -18,4 +18,12 @@ std::optional<Event> Inbox::pop_until(std::chrono::steady_clock::time_point dead
   return e;
 }
 
+std::optional<Event> Inbox::try_pop() {
+  std::lock_guard lock(mutex_);
+  if (events_.empty()) return std::nullopt;
+  Event e = std::move(events_.front());
+  events_.pop_front();
+  return e;
+}
+
 }  // namespace dobcsim::runtime

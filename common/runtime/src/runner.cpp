@@ -540,11 +540,11 @@ struct Runner::Impl {
     while (!failed && phase != Phase::Done) {
       // In-process components run here (InlineLauncher); while they have work the runner only takes what is queued.
       const bool busy = launcher.pump();
-      const auto until = busy ? Clock::now() : std::min(Clock::now() + std::chrono::milliseconds(50), launcher.next_deadline());
-      if (auto ev = endpoint.inbox().pop_until(until)) {
+      const auto until = std::min(Clock::now() + std::chrono::milliseconds(50), launcher.next_deadline());
+      if (auto ev = busy ? endpoint.inbox().try_pop() : endpoint.inbox().pop_until(until)) {
         on_event(*ev);
         for (int i = 0; i < 256 && !failed; ++i) {  // drain what is queued before the supervision checks
-          auto more = endpoint.inbox().pop_until(Clock::now());
+          auto more = endpoint.inbox().try_pop();
           if (!more) break;
           on_event(*more);
         }

@@ -54,6 +54,8 @@ class Inbox {
   void push(Event event);
   /// The oldest event, waiting until `deadline` at most; std::nullopt on timeout.
   std::optional<Event> pop_until(std::chrono::steady_clock::time_point deadline);
+  /// The oldest event if there is one, else std::nullopt at once (no wait, no system call).
+  std::optional<Event> try_pop();
 
  private:
   std::mutex mutex_;
