@@ -50,7 +50,7 @@ dobcsim_add_gtest(system_tests
           system/nothing_lost_test.cpp
   LIBS dobcsim::runtime nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
-add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller
+add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller dobcsim-design
                  dobcsim-rogue)
 
 # The topic types must be standard IDL 4 (no fastddsgen-only leniency such as case-sensitive names): another

@@ -11,6 +11,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+
 #include <Eigen/Eigenvalues>
 
 #include <cstdio>
@@ -51,9 +53,24 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario_file, "Scenario file")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--out", out_file, "Write the gains and certificates to this YAML file (includable by scenarios)");
   app.add_flag("--redesign", redesign, "Design every K and L anew instead of verifying given ones");
-  app.add_option("--alpha-k", alpha_k, "Decay rate for designing K (default: the scenario's, else 1)")->check(CLI::NonNegativeNumber);
-  app.add_option("--alpha-l", alpha_l, "Decay rate for designing L (default: the scenario's, else 1)")->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  // α [1/s]: the closed loop's eigenvalues are to the left of −α. A finite number ≥ 0 (NaN and ∞ are refused; CLI's
+  // own range check lets NaN through and prints DBL_MAX in full).
+  const CLI::Validator decay_rate(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!config::parse_number(text, v) || !std::isfinite(v) || v < 0.0 || v > 1e6) {
+          return "'" + text + "' is not a decay rate: expected a finite number α with 0 ≤ α ≤ 1e6 [1/s]";
+        }
+        return {};
+      },
+      "0 ≤ α ≤ 1e6 [1/s]");
+  app.add_option("--alpha-k", alpha_k, "Decay rate α [1/s] for designing K (default: the scenario's, else 1)")->check(decay_rate);
+  app.add_option("--alpha-l", alpha_l, "Decay rate α [1/s] for designing L (default: the scenario's, else 1)")->check(decay_rate);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // bad arguments: exit 2, as for a bad scenario
+  }
 
   config::Scenario s;
   try {

@@ -23,7 +23,11 @@ int main(int argc, char** argv) {
   app.add_option("-m,--metrics", metrics_file, "A run's metrics.json to compare with")->check(CLI::ExistingFile);
   app.add_option("--tolerance", tolerance, "Largest accepted relative difference of a peak or RMS figure")->check(CLI::PositiveNumber);
   app.add_option("--rtol", rtol, "CVODE relative tolerance of the reference")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // bad arguments: exit 2, as for a bad scenario
+  }
   try {
     const auto s = config::load_scenario(scenario_file);
     if (controller.empty()) controller = s.controllers.front().name;

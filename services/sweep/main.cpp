@@ -55,7 +55,11 @@ int main(int argc, char** argv) {
   app.add_option("--cpus-per-task", slurm.cpus_per_task, "CPUs of each array task; its runs at a time (default 1)")->check(CLI::Range(1, 1024));
   app.add_flag("--wait", slurm.wait, "Wait until the Slurm gather job has finished; exit with its code");
   app.add_option("--sbatch", slurm.sbatch, "The sbatch command (default: sbatch on PATH)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kBadInput;  // bad arguments: exit 2, as for a bad scenario
+  }
 
   sweep::SweepSpec spec;
   std::vector<sweep::Case> cases;

@@ -164,5 +164,22 @@ TEST_F(NothingLost, TooManyStepsAreRefusedBeforeAnythingRuns) {
   EXPECT_FALSE(fs::exists(dir_ / "long"));
 }
 
+// dobcsim-design: a decay rate that is not a finite number ≥ 0 is a usage error (exit 2) saying what was expected,
+// not a solver's exit code with a 309-digit bound, and NaN is not silently ignored.
+TEST_F(NothingLost, BadDecayRatesOfTheDesignToolAreErrorsSayingWhatWasExpected) {
+  const std::string design = std::string(DOBCSIM_BIN_DIR) + "/dobcsim-design";
+  for (const char* opt : {"--alpha-k", "--alpha-l"}) {
+    for (const char* value : {"-1", "inf", "nan", "1e400", "x"}) {
+      const auto r = testing::run({design, testing::a4d("dobc.yaml"), opt, value}, dir_ / "design.log");
+      EXPECT_EQ(r.exit_code, 2) << opt << " " << value << "\n" << r.output;
+      EXPECT_NE(r.output.find(std::string("'") + value + "' is not a decay rate: expected a finite number α with 0 ≤ α ≤ 1e6"),
+                std::string::npos)
+          << r.output;
+      EXPECT_EQ(r.output.find("179769313486231570814527423731704356798070567525844996598917476803157260780028538760589558632766878171540458953514382464234321326889464182768467546703537516986049910576551282076245490090389328944075868508455133942304583236903222948165808559332123348274797826204144723168738177180919299881250404026184124858368"),
+                std::string::npos);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dobcsim
