@@ -10,20 +10,28 @@ void Inbox::push(Event event) {
   ready_.notify_one();
 }
 
+std::optional<Event> Inbox::take_locked() {
+  if (head_ == events_.size()) return std::nullopt;
+  Event e = std::move(events_[head_++]);
+  if (head_ == events_.size()) {
+    events_.clear();
+    head_ = 0;
+  } else if (head_ >= 1024 && 2 * head_ >= events_.size()) {  // a long backlog: drop the taken front
+    events_.erase(events_.begin(), events_.begin() + static_cast<std::ptrdiff_t>(head_));
+    head_ = 0;
+  }
+  return e;
+}
+
 std::optional<Event> Inbox::pop_until(std::chrono::steady_clock::time_point deadline) {
   std::unique_lock lock(mutex_);
-  if (!ready_.wait_until(lock, deadline, [this] { return !events_.empty(); })) return std::nullopt;
-  Event e = std::move(events_.front());
-  events_.pop_front();
-  return e;
+  if (!ready_.wait_until(lock, deadline, [this] { return head_ < events_.size(); })) return std::nullopt;
+  return take_locked();
 }
 
 std::optional<Event> Inbox::try_pop() {
   std::lock_guard lock(mutex_);
-  if (events_.empty()) return std::nullopt;
-  Event e = std::move(events_.front());
-  events_.pop_front();
-  return e;
+  return take_locked();
 }
 
 }  // namespace dobcsim::runtime

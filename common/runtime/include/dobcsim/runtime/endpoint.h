@@ -58,9 +58,14 @@ class Inbox {
   std::optional<Event> try_pop();
 
  private:
+  std::optional<Event> take_locked();
   std::mutex mutex_;
   std::condition_variable ready_;
-  std::deque<Event> events_;
+  // A queue in a vector: events_[head_..] are pending. Emptied (capacity kept) whenever it drains, so a lockstep,
+  // which drains every inbox at every step, allocates nothing here (a deque of events this size allocates a block
+  // per event).
+  std::vector<Event> events_;
+  std::size_t head_ = 0;
 };
 
 /// Which topics an endpoint writes and reads.
