@@ -19,13 +19,13 @@ endfunction()
 dobcsim_add_gtest(core_tests
   SOURCES core/nonlinear_term_test.cpp core/exosystem_test.cpp core/plant_stepper_test.cpp
           core/disturbance_observer_test.cpp core/riccati_test.cpp core/metrics_test.cpp core/design_test.cpp core/full_order_observer_test.cpp
-          core/atomic_file_test.cpp
+          core/atomic_file_test.cpp core/link_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(config_tests
   SOURCES config/scenario_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(runtime_tests
-  SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp
+  SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp runtime/network_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
 dobcsim_add_gtest(sweep_tests

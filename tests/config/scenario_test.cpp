@@ -79,6 +79,44 @@ TEST_F(ScenarioFiles, ResolvedScenarioRoundTripsBitForBit) {
   }
 }
 
+TEST_F(ScenarioFiles, ANetworkSectionRoundTripsAndItsErrorsSayWhatWasExpected) {
+  const std::string net = std::string("include: a4d.yaml\n") + kDobcTail +
+                          "network:\n  seed: 4\n  links:\n"
+                          "    controller->plant: {delay: {normal: {mean: 0.01, std: 0.002}}, loss: 0.05}\n"
+                          "    plant->observer: {delay: {empirical: [0, 0.001, 0.004]}, on_missing: predict,\n"
+                          "                      loss: {gilbert_elliott: {p: 0.01, r: 0.5}}}\n";
+  const auto s = load_scenario(write("net.yaml", net));
+  ASSERT_EQ(s.network.links.size(), 2u);
+  EXPECT_EQ(s.network.links[0].first, net::LinkKind::PlantToObserver);  // stored in the registry's order
+  const auto* act = s.network.find(net::LinkKind::ControllerToPlant);
+  ASSERT_NE(act, nullptr);
+  EXPECT_DOUBLE_EQ(act->delay.max, 0.018);  // default truncation: mean + 4 std
+  EXPECT_DOUBLE_EQ(s.network.find(net::LinkKind::PlantToObserver)->loss.stationary_rate(), 0.01 / 0.51);
+  std::ostringstream once, twice;
+  write_scenario(s, once);
+  write_scenario(parse_scenario(ConfigNode::parse(once.str(), "resolved"), "resolved"), twice);
+  EXPECT_EQ(once.str(), twice.str());
+
+  auto err = [&](const std::string& links) {
+    return error_of(std::string("include: a4d.yaml\n") + kDobcTail + "network:\n  links:\n" + links);
+  };
+  auto msg = err("    observer->plant: {delay: 0.01}\n");
+  EXPECT_NE(msg.find("s.yaml:8:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown link 'observer->plant'"), std::string::npos) << msg;
+  msg = err("    controller->plant: {delay: -0.01}\n");
+  EXPECT_NE(msg.find("network.links.controller->plant.delay"), std::string::npos) << msg;
+  msg = err("    controller->plant: {on_missing: predict}\n");
+  EXPECT_NE(msg.find("only on plant->observer"), std::string::npos) << msg;
+  msg = err("    controller->plant: {loss: 1.5}\n");
+  EXPECT_NE(msg.find("1.5"), std::string::npos) << msg;
+  msg = err("    controller->plant: {delay: {normal: {mean: 0.01, std: 0.01, min: 0.0099, max: 0.01}}}\n");
+  EXPECT_NE(msg.find("at least std/10 wide"), std::string::npos) << msg;
+  msg = err("    controller->plant: {delay: {gamma: [1, 2]}}\n");
+  EXPECT_NE(msg.find("unknown delay distribution 'gamma'"), std::string::npos) << msg;
+  msg = error_of(std::string("include: a4d.yaml\n") + kDobcTail + "run: {mode: realtime}\nnetwork: {links: {controller->plant: {delay: 0.01}}}\n");
+  EXPECT_NE(msg.find("run.mode: lockstep"), std::string::npos) << msg;
+}
+
 TEST_F(ScenarioFiles, MalformedYamlNamesFileAndLine) {
   const auto msg = error_of("include: a4d.yaml\nname: t\ncontrollers:\n  dobc: {law: dobc, K: [[1, 2]\n");
   EXPECT_NE(msg.find("s.yaml:"), std::string::npos) << msg;

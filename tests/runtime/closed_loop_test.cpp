@@ -16,24 +16,7 @@
 namespace dobcsim {
 namespace {
 using testing::a4d;
-
-std::vector<std::vector<double>> read_csv(const std::filesystem::path& p, std::vector<std::string>* header = nullptr) {
-  std::istringstream in(testing::slurp(p));
-  std::string line;
-  std::getline(in, line);
-  if (header) {
-    std::istringstream h(line);
-    for (std::string c; std::getline(h, c, ',');) header->push_back(c);
-  }
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::istringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) row.push_back(c.empty() || std::isalpha(c[0]) ? std::nan("") : std::stod(c));
-    rows.push_back(row);
-  }
-  return rows;
-}
+using testing::read_csv;
 
 // The services must compute exactly what a straight-line loop over the same core objects computes.
 TEST(ClosedLoop, InProcessDobcEqualsAStraightLineLoopBitForBit) {
@@ -44,11 +27,7 @@ TEST(ClosedLoop, InProcessDobcEqualsAStraightLineLoopBitForBit) {
   std::vector<std::string> header;
   const auto rows = read_csv(out / "recording.csv", &header);
   ASSERT_EQ(rows.size(), s.time.steps);
-  auto col = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    EXPECT_NE(it, header.end()) << name;
-    return static_cast<std::size_t>(it - header.begin());
-  };
+  auto col = [&](const std::string& name) { return testing::column(header, name); };
   const auto cx1 = col("x1"), cx4 = col("x4"), cu = col("u1"), cucmd = col("ucmd1"), cdhat = col("dob.dhat1");
 
   const auto& m = s.plant.model;

@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace dobcsim::testing {
 
@@ -28,6 +31,33 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// A CSV of numbers (text cells and empty ones read as NaN), without its header line, which goes to `header`.
+inline std::vector<std::vector<double>> read_csv(const std::filesystem::path& p, std::vector<std::string>* header = nullptr) {
+  std::istringstream in(slurp(p));
+  std::string line;
+  std::getline(in, line);
+  if (header) {
+    std::istringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) header->push_back(c);
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) row.push_back(c.empty() || std::isalpha(c[0]) ? std::nan("") : std::stod(c));
+    if (!line.empty() && line.back() == ',') row.push_back(std::nan(""));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// The index of column `name` in `header` (a test failure if there is none).
+inline std::size_t column(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name;
+  return static_cast<std::size_t>(it - header.begin());
 }
 
 /// A fresh, empty temporary folder named after the running test.

@@ -70,4 +70,11 @@ Eigen::VectorXd FullOrderObserver::next_z(double t_k, const Eigen::Ref<const Eig
   return Phi_ * z_k + Gamma_ * xi;  // ẑ_{k+1} = Φ ẑ_k + Γ ξ_k
 }
 
+Eigen::VectorXd FullOrderObserver::predict_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k,
+                                             const Eigen::Ref<const Eigen::VectorXd>& u_k) const {
+  Eigen::VectorXd y_hat = C_ * z_k;
+  if (plant_.F02.cols() > 0) y_hat += plant_.F02 * plant_.f02(t_k, z_k.head(n_));
+  return next_z(t_k, z_k, u_k, y_hat);
+}
+
 }  // namespace dobcsim::estimation

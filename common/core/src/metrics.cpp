@@ -122,6 +122,15 @@ std::string metrics_json(const Metrics& m, const std::string& scenario_name) {
                   {"peak_abs_x_after", f.peak_x_after}, {"peak_abs_u_before", f.peak_u_before},
                   {"peak_abs_u_after", f.peak_u_after}});
   }
+  if (!m.links.empty()) {
+    auto& net = j["network"] = nlohmann::ordered_json::object();
+    for (const auto& l : m.links) {
+      const double rate = l.sent > 0 ? static_cast<double>(l.lost) / static_cast<double>(l.sent) : 0.0;
+      net[l.link] = {{"kind", l.kind}, {"sent", l.sent}, {"delivered", l.delivered}, {"lost", l.lost}, {"late", l.late},
+                     {"loss_rate", rate},
+                     {"delay_s", {{"mean", l.delay_mean}, {"p50", l.delay_p50}, {"p99", l.delay_p99}, {"max", l.delay_max}}}};
+    }
+  }
   return j.dump(2) + "\n";
 }
 

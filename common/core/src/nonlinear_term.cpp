@@ -1,5 +1,7 @@
 #include "dobcsim/model/nonlinear_term.h"
 
+#include "dobcsim/util/counter_random.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,13 +19,6 @@ constexpr std::array<std::pair<TermKind, std::string_view>, 6> kKindNames{{
     {TermKind::RandomTimeState, "random_time_state"},
 }};
 
-std::uint64_t splitmix64(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 double term_value(const NonlinearTerm& term, double t, double xj) {
   switch (term.kind) {
     case TermKind::SinTimeState: return term.amplitude * std::sin(term.omega * t + term.phase) * xj;
@@ -39,7 +34,7 @@ double term_value(const NonlinearTerm& term, double t, double xj) {
 }  // namespace
 
 double random_level(std::uint64_t seed, std::int64_t m) {
-  const std::uint64_t bits = splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(m));
+  const std::uint64_t bits = util::draw_bits(seed, {static_cast<std::uint64_t>(m)});
   // The top 53 bits as a double in [0, 1), mapped to [−1, 1).
   return 2.0 * static_cast<double>(bits >> 11) * 0x1.0p-53 - 1.0;
 }

@@ -1,5 +1,7 @@
 #include "dobcsim/sim/plant_stepper.h"
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include <stdexcept>
 
 namespace dobcsim::sim {
@@ -9,8 +11,20 @@ PlantStepper::PlantStepper(model::PlantModel model, IntegratorOptions options)
   model_.validate();
 }
 
+ExosystemSegment delayed(const ExosystemSegment& segment, double tau) {
+  if (tau == 0.0) return segment;
+  return {segment.W, segment.V, (segment.W * -tau).exp() * segment.w};
+}
+
 Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
                                    const Eigen::Ref<const Eigen::VectorXd>& u, const ExosystemSegment& segment) {
+  static const std::vector<InputSwitch> none;
+  return step(t0, t1, x0, u, none, segment);
+}
+
+Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
+                                   const Eigen::Ref<const Eigen::VectorXd>& u, const std::vector<InputSwitch>& switches,
+                                   const ExosystemSegment& segment) {
   const auto n = model_.states();
   const auto m = model_.inputs();
   const auto q = segment.W.rows();
@@ -36,7 +50,17 @@ Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const 
   Eigen::VectorXd z0(n + q);
   z0 << x0, segment.w;
   integrator_->reset(t0, z0);
-  return integrator_->advance_to(t1).head(n);
+  for (const auto& sw : switches) {
+    if (!(sw.t > integrator_->time() && sw.t < t1) || sw.u.size() != m) {
+      throw std::invalid_argument("plant step: an input switch must lie inside the interval, after the previous one, and fit u");
+    }
+    z0 = integrator_->advance_to(sw.t);
+    u_ = sw.u;
+    integrator_->reset(sw.t, z0);
+  }
+  const Eigen::VectorXd z1 = integrator_->advance_to(t1);
+  w_end_ = z1.tail(q);
+  return z1.head(n);
 }
 
 }  // namespace dobcsim::sim

@@ -1,6 +1,7 @@
 #include "dobcsim/config/scenario.h"
 
 #include "dobcsim/config/readers.h"
+#include "network_config.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -651,7 +652,7 @@ const ControllerSettings& Scenario::controller(const std::string& n) const {
 
 Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
   MapReader top(root, {"name", "description", "time", "plant", "disturbance", "observers", "controllers", "timeline",
-                       "metrics", "run", "derived", "certificate"});
+                       "metrics", "run", "network", "derived", "certificate"});
   Scenario s;
   s.source = source;
   const auto& name_node = top.required("name");
@@ -688,6 +689,7 @@ Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
     if (const auto* v = r.optional("resend_period")) s.run.resend_period = as_double_in(*v, 1e-4, 10.0);
     r.finish();
   }
+  if (const auto* net = top.optional("network")) s.network = parse_network(*net, s.time.duration, s.run.mode == RunMode::Realtime);
   if (const auto* tl = top.optional("timeline")) s.timeline = parse_timeline(*tl, s);
   bool any_at_start = false;
   for (const auto& c : s.controllers) any_at_start = any_at_start || c.launch == Launch::Start;
@@ -847,6 +849,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   kvd(e, "stall_timeout", s.run.stall_timeout);
   kvd(e, "resend_period", s.run.resend_period);
   e << YAML::EndMap;
+  if (!s.network.empty()) emit_network(e, s.network);
 
   // What load_scenario computed; checked when this file is read back (check_derived).
   e << YAML::Key << "derived" << YAML::Value;

@@ -26,6 +26,10 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
       m_(scenario.plant.model.inputs()) {
   if (!law_) throw std::invalid_argument("controller '" + name + "' has no control law");
   set_strength(strength_);
+  const auto kind = needs_estimate_ ? net::LinkKind::ObserverToController : net::LinkKind::PlantToController;
+  if (auto model = net::link_model(scenario.network, kind, needs_estimate_ ? observer_ : "plant", name)) {
+    link_.emplace(std::move(*model), scenario.time.step, net::LinkQueue::Receiver::SampleInstants);
+  }
 }
 
 void ControllerService::handle(const Delivery& delivery) {
@@ -44,7 +48,7 @@ void ControllerService::handle(const Delivery& delivery) {
   if (!next_) next_ = pending_.begin()->first;  // the first sample received starts this controller
   pending_.erase(pending_.begin(), pending_.lower_bound(*next_));
   for (auto it = pending_.find(*next_); it != pending_.end() && *next_ < time_.steps; it = pending_.find(*next_)) {
-    answer(it->second.first, it->second.second.first, it->second.second.second);
+    receive(it->second.first, std::move(it->second.second));
     pending_.erase(it);
     ++*next_;
   }
@@ -63,6 +67,32 @@ void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x,
   check_finite_field(last_.u, "u");
   publish(last_);
   record(stamp, last_.u);  // [u_k]
+  set_step(stamp.step);
+  set_state(ComponentState::Running);
+}
+
+void ControllerService::receive(const StepStamp& stamp, ControllerService::Sample sample) {
+  if (!link_) {
+    answer(stamp, sample.first, sample.second);
+    return;
+  }
+  if (link_->send(stamp.step)) in_flight_.emplace(stamp.step, std::move(sample));
+  if (const auto j = link_->take(stamp.step)) {
+    const auto it = in_flight_.find(*j);
+    held_ = std::move(it->second);
+    in_flight_.erase(in_flight_.begin(), std::next(it));
+  }
+  if (held_) {
+    answer(stamp, held_->first, held_->second);
+    return;
+  }
+  // Nothing has arrived yet: u_k = 0.
+  last_.stamp = stamp;
+  last_.controller = name();
+  last_.strength = strength_;
+  last_.u = Eigen::VectorXd::Zero(m_);
+  publish(last_);
+  record(stamp, last_.u);
   set_step(stamp.step);
   set_state(ComponentState::Running);
 }

@@ -15,7 +15,13 @@ PlantService::PlantService(const config::Scenario& scenario, Endpoint& endpoint,
       realtime_(scenario.run.mode == config::RunMode::Realtime),
       blend_steps_(static_cast<std::uint64_t>(std::llround(scenario.run.bumpless_time / scenario.time.step))),
       x_(scenario.plant.x0),
-      step_(scenario.time.step) {}
+      u_in_effect_(Eigen::VectorXd::Zero(scenario.plant.model.inputs())),
+      disturbance_link_(net::link_model(scenario.network, net::LinkKind::DisturbanceToPlant, "disturbance", "plant")),
+      step_(scenario.time.step) {
+  if (auto link = net::link_model(scenario.network, net::LinkKind::ControllerToPlant, "controller", "plant")) {
+    actuator_.emplace(std::move(*link), scenario.time.step, net::LinkQueue::Receiver::EventDriven);
+  }
+}
 
 std::optional<std::string> PlantService::owner() const {
   const RunCommand::Member* best = nullptr;
@@ -151,9 +157,12 @@ bool PlantService::publish_output() {
   const Disturbance* seg = batch_for(k_);
   if (seg == nullptr) return false;
   const auto j = static_cast<Eigen::Index>(k_ - seg->stamp.step);
+  seen_ = seen_segment(*seg, k_);
+  // d_k as the plant sees it (without a disturbance link, the generator's own d_k)
+  const Eigen::VectorXd d_k = disturbance_link_ ? Eigen::VectorXd(seen_.V * seen_.w) : Eigen::VectorXd(seg->d.col(j));
   last_output_.stamp = {k_, time_.time_of(k_)};
   last_output_.x = x_;
-  last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, seg->d.col(j));
+  last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, d_k);
   last_output_.u_applied = u_prev_;
   last_output_.u_source = u_prev_source_;
   publish(last_output_);
@@ -162,8 +171,8 @@ bool PlantService::publish_output() {
   const auto m = stepper_.model().inputs();
   const auto& o = last_output_;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
-  Eigen::VectorXd row(o.x.size() + o.y.size() + 2 * m + seg->d.rows() + seg->w.rows());
-  row << o.x, o.y, (k_ > 0 ? u_prev_ : zero), (k_ > 0 ? u_cmd_prev_ : zero), seg->d.col(j), seg->w.col(j);
+  Eigen::VectorXd row(o.x.size() + o.y.size() + 2 * m + d_k.size() + seen_.w.size());
+  row << o.x, o.y, (k_ > 0 ? u_prev_ : zero), (k_ > 0 ? u_cmd_prev_ : zero), d_k, seen_.w;
   record(o.stamp, row, o.u_source);
   published_ = true;
   set_step(k_);
@@ -207,17 +216,51 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
     u_prev_source_ = who;
   }
   if (cmd == nullptr) u_cmd_prev_ = u;
-  const Disturbance& seg = *batch_for(k_);  // there since output k_ was published
-  x_ = stepper_.step(time_.time_of(k_), time_.time_of(k_ + 1), x_, u,
-                     {seg.W, seg.V, seg.w.col(static_cast<Eigen::Index>(k_ - seg.stamp.step))});
+  integrate_interval(u);
   if (!x_.allFinite()) throw std::runtime_error("the plant state is not finite after step " + std::to_string(k_));
-  u_prev_ = u;
   commands_.erase(commands_.begin(), commands_.upper_bound(k_));
   ++k_;
   published_ = false;
   while (!batches_.empty() && batches_.begin()->second.stamp.step + batches_.begin()->second.count() <= k_) {
     batches_.erase(batches_.begin());
   }
+}
+
+sim::ExosystemSegment PlantService::seen_segment(const Disturbance& batch, std::uint64_t k) {
+  sim::ExosystemSegment seg{batch.W, batch.V, batch.w.col(static_cast<Eigen::Index>(k - batch.stamp.step))};
+  if (!disturbance_link_) return seg;
+  const net::Fate fate = disturbance_link_->fate(k);
+  if (!fate.lost) return sim::delayed(seg, fate.delay);
+  // Lost: d held over the interval at its value at t_k⁻, the end of the previous one (W = 0, so d = V w constant);
+  // at k = 0 at d_0 itself.
+  const auto q = seg.W.rows();
+  if (k == 0) return {Eigen::MatrixXd::Zero(q, q), seg.V, seg.w};
+  return {Eigen::MatrixXd::Zero(q, q), seen_.V, stepper_.last_w()};
+}
+
+void PlantService::integrate_interval(const Eigen::VectorXd& u) {
+  const double t0 = time_.time_of(k_), t1 = time_.time_of(k_ + 1);
+  if (!actuator_) {
+    x_ = stepper_.step(t0, t1, x_, u, seen_);
+    u_prev_ = u;
+    return;
+  }
+  // u_k enters the link; what arrives over [t_k, t_{k+1}) takes effect at its arrival time.
+  if (actuator_->send(k_)) in_flight_.emplace(k_, u);
+  Eigen::VectorXd u0 = u_in_effect_;
+  std::vector<sim::InputSwitch> switches;
+  for (const auto& a : actuator_->due(k_)) {
+    const auto it = in_flight_.find(a.sample);
+    if (a.offset == 0.0) {
+      u0 = it->second;
+    } else {
+      switches.push_back({t0 + a.offset, it->second});
+    }
+    u_in_effect_ = it->second;
+    in_flight_.erase(in_flight_.begin(), it);  // older commands can only arrive late now
+  }
+  x_ = stepper_.step(t0, t1, x_, u0, switches, seen_);
+  u_prev_ = u_in_effect_;
 }
 
 void PlantService::advance() {

@@ -3,6 +3,7 @@
 #include "dobcsim/config/readers.h"
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/record/metrics.h"
+#include "dobcsim/record/network_report.h"
 #include "dobcsim/services/recorder.h"
 
 #include <nlohmann/json.hpp>
@@ -578,9 +579,14 @@ struct Runner::Impl {
       }
     }
     if (!failed) {
-      const auto m = record::compute_metrics(recorder.recording(), s.time.duration, s.metrics.window_start,
-                                             s.metrics.estimate_window);
+      auto m = record::compute_metrics(recorder.recording(), s.time.duration, s.metrics.window_start,
+                                       s.metrics.estimate_window);
       try {
+        if (!s.network.empty()) {
+          m.links = record::link_figures(s);
+          record::write_file_atomic(options.out_dir / "network.csv", record::network_csv(s));
+          result.files.push_back(options.out_dir / "network.csv");
+        }
         record::write_file_atomic(options.out_dir / "metrics.json", record::metrics_json(m, s.name));
         result.files.push_back(options.out_dir / "metrics.json");
       } catch (const record::FileWriteError& e) {

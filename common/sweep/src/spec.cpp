@@ -2,6 +2,7 @@
 
 #include "dobcsim/config/readers.h"
 #include "dobcsim/config/scenario.h"
+#include "dobcsim/util/counter_random.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -18,17 +19,9 @@ using config::MapReader;
 
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 // The k-th uniform number in (0, 1) of draw (seed, sample, key): 53 random bits, never 0 (for the logarithm).
 double unit(std::uint64_t seed, std::uint64_t sample, std::uint64_t key, std::uint64_t k) {
-  const std::uint64_t bits = splitmix64(splitmix64(splitmix64(splitmix64(seed) ^ sample) ^ key) ^ k);
-  return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53;
+  return util::open_unit(util::draw_bits(seed, {sample, key, k}));
 }
 
 Distribution parse_distribution(const ConfigNode& node) {
@@ -74,11 +67,7 @@ std::string strip_derived(const config::Scenario& s) {
 }
 
 // FNV-1a of a key's path: a key's draws do not change when other keys are added to the sweep.
-std::uint64_t key_id(const std::string& path) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const unsigned char ch : path) h = (h ^ ch) * 0x100000001b3ULL;
-  return h;
-}
+std::uint64_t key_id(const std::string& path) { return util::fnv1a(path); }
 
 }  // namespace
 

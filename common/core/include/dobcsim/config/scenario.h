@@ -13,12 +13,14 @@
 //                or {component: NAME, observer, strength, params: {...}} (a user component, docs/sdk.md)
 //   metrics:     window_start [s], estimate_window [s]
 //   run:         start_timeout, stall_timeout, resend_period [s] (wall-clock supervision only)
+//   network:     seed, links: kind → {delay, loss, on_missing} (net/link.h, docs/networked.md)
 //   derived:     written by the runner (the robust gain and its certificate); ignored when read
 #include "dobcsim/config/config_node.h"
 #include "dobcsim/control/riccati.h"
 #include "dobcsim/design/dobc_design.h"
 #include "dobcsim/estimation/disturbance_observer.h"
 #include "dobcsim/model/plant_model.h"
+#include "dobcsim/net/link.h"
 #include "dobcsim/sim/cvode_integrator.h"
 
 #include <Eigen/Core>
@@ -148,6 +150,7 @@ struct Scenario {
   MetricsSettings metrics;
   RunSettings run;
   std::vector<TimelineEvent> timeline;  ///< sorted by step
+  net::NetworkSettings network;         ///< empty: every link perfect (each sample arrives at its own instant)
 
   const ObserverSettings& observer(const std::string& name) const;      ///< throws std::out_of_range
   const ControllerSettings& controller(const std::string& name) const;  ///< throws std::out_of_range

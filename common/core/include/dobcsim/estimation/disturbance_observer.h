@@ -49,12 +49,14 @@ class DisturbanceObserver {
   Eigen::VectorXd w_hat(const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& x) const {
     return v - L_ * x;
   }
+  /// ŵ_{k+1} = e^{Wh} ŵ_k: the exosystem model run open loop over one step (no measurement came).
+  Eigen::VectorXd predict_w(const Eigen::Ref<const Eigen::VectorXd>& w_hat) const { return W_step_ * w_hat; }
   /// d̂ = V ŵ.
   Eigen::VectorXd d_hat(const Eigen::Ref<const Eigen::VectorXd>& w_hat) const { return V_ * w_hat; }
 
  private:
   model::PlantModel plant_;
-  Eigen::MatrixXd W_, V_, L_, M_, G_, Phi_, Gamma_;
+  Eigen::MatrixXd W_, V_, L_, M_, G_, Phi_, Gamma_, W_step_;  // W_step_ = e^{Wh}
   double h_;
 };
 

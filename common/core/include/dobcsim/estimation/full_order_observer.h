@@ -35,6 +35,9 @@ class FullOrderObserver {
   /// ẑ_{k+1} from ẑ_k and u_k, y_k held over [t_k, t_k + h).
   Eigen::VectorXd next_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k, const Eigen::Ref<const Eigen::VectorXd>& u_k,
                          const Eigen::Ref<const Eigen::VectorXd>& y_k) const;
+  /// ẑ_{k+1} open loop, when no y_k came: y_k replaced by its prediction ŷ_k = C ẑ_k + F2 f2(x̂_k, t_k), so that the
+  /// innovation is zero and only the model A ẑ + F1 f1 + B u is propagated.
+  Eigen::VectorXd predict_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k, const Eigen::Ref<const Eigen::VectorXd>& u_k) const;
   Eigen::VectorXd x_hat(const Eigen::Ref<const Eigen::VectorXd>& z) const { return z.head(n_); }
   Eigen::VectorXd w_hat(const Eigen::Ref<const Eigen::VectorXd>& z) const { return z.tail(z.size() - n_); }
   Eigen::VectorXd d_hat(const Eigen::Ref<const Eigen::VectorXd>& z) const { return V_ * w_hat(z); }

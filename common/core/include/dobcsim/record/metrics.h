@@ -11,6 +11,7 @@
 //                    [t_s, t_s + switch_window] against the same window before the switch
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -45,6 +46,14 @@ struct SignalFigures {
   double peak_abs_all = 0.0;  ///< over the whole run
 };
 
+/// What the network did on one link instance (net/link.h): the counts of its realisation over the run.
+struct LinkFigures {
+  std::string link;  ///< the instance, e.g. "dob->dobc"
+  std::string kind;  ///< e.g. "observer->controller"
+  std::uint64_t sent = 0, delivered = 0, lost = 0, late = 0;
+  double delay_mean = 0.0, delay_p50 = 0.0, delay_p99 = 0.0, delay_max = 0.0;  ///< [s], of the samples not lost
+};
+
 struct Metrics {
   double window_start = 0.0;
   double window_end = 0.0;
@@ -54,6 +63,7 @@ struct Metrics {
   std::vector<SignalFigures> inputs;
   std::map<std::string, double> max_estimate_error;  ///< per observer, over the estimate window
   std::vector<SwitchFigures> switches;
+  std::vector<LinkFigures> links;  ///< only for a scenario with a network section
 };
 
 /// Throws std::invalid_argument if the recording is empty or its vectors have different lengths.

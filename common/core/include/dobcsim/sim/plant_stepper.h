@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <vector>
 
 namespace dobcsim::sim {
 
@@ -22,6 +23,15 @@ struct ExosystemSegment {
   Eigen::MatrixXd W;
   Eigen::MatrixXd V;
   Eigen::VectorXd w;  ///< w(t_k)
+};
+
+/// The segment of the disturbance seen τ late: d(t − τ) = V e^{W(t − t_k)} (e^{−Wτ} w_k) on the interval.
+ExosystemSegment delayed(const ExosystemSegment& segment, double tau);
+
+/// u held from time t on (a command that takes effect inside the interval).
+struct InputSwitch {
+  double t = 0.0;
+  Eigen::VectorXd u;
 };
 
 class PlantStepper {
@@ -35,6 +45,14 @@ class PlantStepper {
   Eigen::VectorXd step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
                        const Eigen::Ref<const Eigen::VectorXd>& u, const ExosystemSegment& segment);
 
+  /// As step(), with u held from t0 and then each switch's input from its time on (times increasing, in
+  /// (t0, t1)): the solver is re-initialised at every switch, since the input jumps there.
+  Eigen::VectorXd step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
+                       const Eigen::Ref<const Eigen::VectorXd>& u, const std::vector<InputSwitch>& switches,
+                       const ExosystemSegment& segment);
+  /// w(t1) of the last step (the exosystem state it integrated alongside x).
+  Eigen::VectorXd last_w() const { return w_end_; }
+
   long rhs_evaluations() const { return integrator_ ? integrator_->rhs_evaluations() : 0; }
 
  private:
@@ -43,6 +61,7 @@ class PlantStepper {
   // Inputs of the interval being integrated; read by the RHS.
   Eigen::VectorXd u_;
   ExosystemSegment segment_;
+  Eigen::VectorXd w_end_;
   std::unique_ptr<CvodeIntegrator> integrator_;  // recreated when the segment's size changes
 };
 

@@ -10,7 +10,12 @@
 //
 // It starts at the first sample it receives (k₀), so it can join a running loop, answers in step order and
 // never skips a step.
+//
+// Network (scenario `network:` links plant->controller or observer->controller, net/link.h): at t_k the law gets the
+// newest sample that has arrived, as if current, and again the same one when nothing new has arrived (hold); before
+// the first arrives the command is 0.
 #include "dobcsim/config/scenario.h"
+#include "dobcsim/net/link.h"
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/runtime/component.h"
 
@@ -26,11 +31,14 @@ class ControllerService final : public runtime::Component {
                     runtime::Endpoint& endpoint, runtime::ComponentOptions options);
 
  private:
+  using Sample = std::pair<Eigen::VectorXd, Eigen::VectorXd>;  // (x or x̂, d̂)
   void handle(const runtime::Delivery& delivery) override;
   void on_run_until(std::uint64_t, const runtime::RunCommand&) override {}
   void on_resend() override;
   /// u_k from x and d̂ (d̂ ignored by state feedback).
   void answer(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
+  /// Step k's sample, in order: through the link (if any) to answer().
+  void receive(const runtime::StepStamp& stamp, Sample sample);
 
   config::TimeSettings time_;
   std::unique_ptr<sdk::ControlLaw> law_;
@@ -39,7 +47,10 @@ class ControllerService final : public runtime::Component {
   std::int32_t strength_;
   Eigen::Index n_, m_;  // states, inputs
   std::optional<std::uint64_t> next_;
-  std::map<std::uint64_t, std::pair<runtime::StepStamp, std::pair<Eigen::VectorXd, Eigen::VectorXd>>> pending_;
+  std::map<std::uint64_t, std::pair<runtime::StepStamp, Sample>> pending_;
+  std::optional<net::LinkQueue> link_;     // the link of its input, when modelled
+  std::map<std::uint64_t, Sample> in_flight_;
+  std::optional<Sample> held_;             // the newest sample that arrived
   runtime::ControlCommand last_;
 };
 

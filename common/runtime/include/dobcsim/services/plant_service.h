@@ -13,11 +13,19 @@
 // Real time: sample k goes out at wall time T_k = T_0 + k h; the owner's command must arrive before T_{k+1}, or the
 // step is a deadline miss and the previous input is held. The plant never waits longer than the step.
 //
+// Network (scenario `network:`, lockstep only, net/link.h): the owner's u_k goes through the link controller->plant
+// and takes effect when it arrives, at t_k + τ_k, inside the interval if τ_k is not a whole number of steps (the
+// integration stops there and switches); until the first command arrives the input is 0. A lost command leaves
+// the input as it was. Output k then reports as u_{k−1} the input in effect at the end of [t_{k−1}, t_k).
+// The link disturbance->plant makes the plant see the disturbance late, d(t − τ_k) on [t_k, t_{k+1}), or held at
+// its last value over an interval whose segment was lost; y_k and the recording use the disturbance seen.
+//
 // Owner rule: of the controllers in the runner's latest list whose dobcsim/control writer is alive (MANUAL_BY_TOPIC
 // liveliness), the one with the highest strength; ties go to the name that sorts first. When the owner changes,
 // the jump u_new − u_applied is blended out linearly over run.bumpless_time (bumpless transfer), and the switch is
 // logged with its wall-clock takeover time.
 #include "dobcsim/config/scenario.h"
+#include "dobcsim/net/link.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/sim/plant_stepper.h"
 
@@ -55,6 +63,10 @@ class PlantService final : public runtime::Component {
   /// Integrates [t_k, t_{k+1}] with the command `cmd` from `who` (nullptr: hold the previous input) and moves on.
   void integrate(const runtime::ControlCommand* cmd, const std::string& who);
   const runtime::Disturbance* batch_for(std::uint64_t k) const;
+  /// The exosystem segment the plant is subject to over step k (the generator's, or as the network delivers it).
+  sim::ExosystemSegment seen_segment(const runtime::Disturbance& batch, std::uint64_t k);
+  /// Integrates [t_k, t_{k+1}] from the owner's (blended) u_k: held, or through the actuator link.
+  void integrate_interval(const Eigen::VectorXd& u);
   const runtime::ControlCommand* owner_command() const;  // the owner's command for k_, if it is there
   Clock::time_point deadline(std::uint64_t k) const { return t0_ + std::chrono::duration_cast<Clock::duration>(step_ * static_cast<double>(k)); }
 
@@ -71,6 +83,12 @@ class PlantService final : public runtime::Component {
   Eigen::VectorXd u_prev_, u_cmd_prev_;  // u_{k−1} applied and as commanded, and its owner, for output k
   std::string u_prev_source_;
   std::map<std::uint64_t, runtime::Disturbance> batches_;  // by first sample
+  sim::ExosystemSegment seen_;                              // the segment of step k_, once output k_ is published
+  // Network (lockstep): the actuator link and the commands in flight on it; the disturbance link.
+  std::optional<net::LinkQueue> actuator_;
+  std::map<std::uint64_t, Eigen::VectorXd> in_flight_;
+  Eigen::VectorXd u_in_effect_;
+  std::optional<net::LinkModel> disturbance_link_;
   std::map<std::uint64_t, std::map<std::string, runtime::ControlCommand>> commands_;
   std::vector<runtime::RunCommand::Member> members_;
   std::set<std::string> lost_;                      // controllers whose writer lost liveliness

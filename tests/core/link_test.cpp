@@ -1,0 +1,191 @@
+// Network links (net/link.h): the draws against their closed-form statistics, and the receivers' rules against a
+// brute-force statement of them.
+#include "dobcsim/net/link.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace dobcsim::net {
+namespace {
+
+constexpr double kH = 0.001;
+
+DelayModel delay(DelayModel::Kind kind, double a, double b = 0.0, double min = 0.0, double max = 0.0) {
+  DelayModel d;
+  d.kind = kind;
+  d.a = a;
+  d.b = b;
+  d.min = min;
+  d.max = max;
+  return d;
+}
+
+LinkSpec delay_spec(DelayModel d) {
+  LinkSpec s;
+  s.delay = std::move(d);
+  return s;
+}
+
+TEST(Link, DrawsArePureFunctionsOfSeedInstanceAndSample) {
+  LinkSpec s = delay_spec(delay(DelayModel::Kind::Uniform, 0.0, 0.01));
+  s.loss = {LossModel::Kind::Bernoulli, 0.3};
+  LinkModel a(s, 7, "dob->dobc"), b(s, 7, "dob->dobc"), other(s, 7, "plant->dob"), reseeded(s, 8, "dob->dobc");
+  std::vector<Fate> forwards;
+  for (std::uint64_t k = 0; k < 1000; ++k) forwards.push_back(b.fate(k));
+  int same_other = 0, same_seed = 0;
+  for (std::uint64_t k = 1000; k-- > 0;) {  // asked backwards: the draws of k do not depend on the order
+    const auto fa = a.fate(k), fb = forwards[k];
+    EXPECT_EQ(fa.lost, fb.lost);
+    EXPECT_EQ(fa.delay, fb.delay);
+    const auto fo = other.fate(k), fr = reseeded.fate(k);
+    same_other += fo.lost == fa.lost && fo.delay == fa.delay;
+    same_seed += fr.lost == fa.lost && fr.delay == fa.delay;
+  }
+  // Only lost-and-lost coincidences (p² = 9 %) can agree: the delays of two realisations never coincide.
+  EXPECT_LT(same_other, 150);
+  EXPECT_LT(same_seed, 150);
+}
+
+// Mean and variance of n draws against the distribution's, within 5 standard errors.
+void expect_moments(const std::vector<double>& v, double mean, double var) {
+  const double n = static_cast<double>(v.size());
+  const double m = std::accumulate(v.begin(), v.end(), 0.0) / n;
+  double s2 = 0.0;
+  for (const double x : v) s2 += (x - m) * (x - m);
+  s2 /= n - 1.0;
+  EXPECT_NEAR(m, mean, 5.0 * std::sqrt(var / n));
+  EXPECT_NEAR(s2, var, 5.0 * var * std::sqrt(2.0 / n) + 1e-18);
+}
+
+std::vector<double> delays(LinkSpec s, std::uint64_t n) {
+  LinkModel m(std::move(s), 11, "a->b");
+  std::vector<double> v;
+  for (std::uint64_t k = 0; k < n; ++k) v.push_back(m.fate(k).delay);
+  return v;
+}
+
+TEST(Link, UniformNormalAndEmpiricalDelaysHaveTheirMoments) {
+  const auto u = delays(delay_spec(delay(DelayModel::Kind::Uniform, 0.002, 0.010)), 200000);
+  expect_moments(u, 0.006, 0.008 * 0.008 / 12.0);
+  EXPECT_GE(*std::min_element(u.begin(), u.end()), 0.002);
+  EXPECT_LE(*std::max_element(u.begin(), u.end()), 0.010);
+
+  // Normal(μ, σ) truncated symmetrically to μ ± σ: mean μ, variance σ²(1 − 2φ(1)/(2Φ(1) − 1)).
+  const DelayModel n = delay(DelayModel::Kind::Normal, 0.02, 0.005, 0.015, 0.025);
+  const auto v = delays(delay_spec(n), 200000);
+  const double phi1 = std::exp(-0.5) / std::sqrt(2.0 * M_PI), Phi1 = 0.5 * std::erfc(-1.0 / std::sqrt(2.0));
+  expect_moments(v, 0.02, 0.005 * 0.005 * (1.0 - 2.0 * phi1 / (2.0 * Phi1 - 1.0)));
+  EXPECT_GE(*std::min_element(v.begin(), v.end()), 0.015);
+  EXPECT_LE(*std::max_element(v.begin(), v.end()), 0.025);
+
+  DelayModel e;
+  e.kind = DelayModel::Kind::Empirical;
+  e.values = {0.001, 0.003, 0.007};
+  std::map<double, int> hits;
+  for (const double x : delays(delay_spec(e), 90000)) ++hits[x];
+  ASSERT_EQ(hits.size(), 3u);
+  for (const auto& [x, count] : hits) EXPECT_NEAR(count, 30000, 5.0 * std::sqrt(90000 * (1.0 / 3) * (2.0 / 3))) << x;
+}
+
+TEST(Link, BernoulliAndGilbertElliottLossHaveTheirRatesAndBursts) {
+  LinkSpec b;
+  b.loss = {LossModel::Kind::Bernoulli, 0.2};
+  LinkModel mb(b, 3, "a->b");
+  const std::uint64_t n = 200000;
+  std::uint64_t lost = 0;
+  for (std::uint64_t k = 0; k < n; ++k) lost += mb.fate(k).lost;
+  EXPECT_NEAR(static_cast<double>(lost) / n, 0.2, 5.0 * std::sqrt(0.2 * 0.8 / n));
+
+  // Gilbert–Elliott with loss only in B: bursts are the stays in B, geometric with mean 1/r; rate p/(p + r).
+  LinkSpec g;
+  g.loss = {LossModel::Kind::GilbertElliott, 0.01, 0.25, 0.0, 1.0};
+  EXPECT_DOUBLE_EQ(g.loss.stationary_rate(), 0.01 / 0.26);
+  LinkModel mg(g, 3, "a->b");
+  std::uint64_t lost_g = 0, bursts = 0;
+  bool previous = false;
+  for (std::uint64_t k = 0; k < 1000000; ++k) {
+    const bool l = mg.fate(k).lost;
+    lost_g += l;
+    bursts += l && !previous;
+    previous = l;
+  }
+  EXPECT_NEAR(static_cast<double>(lost_g) / 1e6, 0.01 / 0.26, 0.003);
+  EXPECT_NEAR(static_cast<double>(lost_g) / static_cast<double>(bursts), 1.0 / 0.25, 0.15);
+  // The chain is memoised forwards; asking for the past walks it again and gives the same answers.
+  EXPECT_EQ(mg.fate(17).lost, LinkModel(g, 3, "a->b").fate(17).lost);
+}
+
+// The rule at the sample instants, stated directly: at step k the receiver has the newest j ≤ k, not lost, with
+// j + ⌈τ_j/h⌉ ≤ k; it is new if newer than what it had.
+TEST(Link, SampleInstantReceiversGetTheNewestArrivedSampleAndCountTheRest) {
+  LinkSpec s = delay_spec(delay(DelayModel::Kind::Uniform, 0.0, 0.0045));
+  s.loss = {LossModel::Kind::Bernoulli, 0.1};
+  const std::uint64_t n = 5000;
+  LinkModel truth(s, 5, "plant->dob");
+  std::vector<Fate> fates;
+  for (std::uint64_t k = 0; k < n; ++k) fates.push_back(truth.fate(k));
+  LinkQueue q(LinkModel(s, 5, "plant->dob"), kH, LinkQueue::Receiver::SampleInstants);
+  std::optional<std::uint64_t> had;
+  std::uint64_t used = 0, lost = 0;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    q.send(k);
+    std::optional<std::uint64_t> newest;
+    for (std::uint64_t j = 0; j <= k; ++j) {
+      if (!fates[j].lost && j + static_cast<std::uint64_t>(std::ceil(fates[j].delay / kH - 1e-9)) <= k) newest = j;
+    }
+    const auto expected = newest && (!had || *newest > *had) ? newest : std::nullopt;
+    ASSERT_EQ(q.take(k), expected) << "step " << k;
+    if (expected) {
+      had = expected;
+      ++used;
+    }
+    lost += fates[k].lost;
+  }
+  q.finish();
+  EXPECT_EQ(q.counts().sent, n);
+  EXPECT_EQ(q.counts().delivered, used);
+  EXPECT_EQ(q.counts().lost, lost);
+  EXPECT_EQ(q.counts().sent, q.counts().delivered + q.counts().lost + q.counts().late);
+  EXPECT_GT(q.counts().late, 0u);  // delays up to 4.5 h overtake each other
+}
+
+TEST(Link, EventDrivenArrivalsKeepTheirTimeInsideTheInterval) {
+  LinkQueue q(LinkModel(delay_spec(delay(DelayModel::Kind::Constant, 2.5 * kH)), 1, "controller->plant"), kH,
+              LinkQueue::Receiver::EventDriven);
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    q.send(k);
+    const auto due = q.due(k);
+    if (k < 2) {
+      EXPECT_TRUE(due.empty());
+      continue;
+    }
+    ASSERT_EQ(due.size(), 1u);
+    EXPECT_EQ(due[0].sample, k - 2);
+    EXPECT_NEAR(due[0].offset, 0.5 * kH, 1e-15);
+  }
+  // A delay of exactly one step arrives at the next instant, not inside the interval before it.
+  LinkQueue whole(LinkModel(delay_spec(delay(DelayModel::Kind::Constant, kH)), 1, "c->plant"), kH, LinkQueue::Receiver::EventDriven);
+  whole.send(0);
+  EXPECT_TRUE(whole.due(0).empty());
+  whole.send(1);
+  const auto due = whole.due(1);
+  ASSERT_EQ(due.size(), 1u);
+  EXPECT_EQ(due[0].sample, 0u);
+  EXPECT_EQ(due[0].offset, 0.0);
+}
+
+TEST(Link, APerfectLinkDeliversEverySampleAtItsOwnInstant) {
+  LinkQueue q(std::nullopt, kH, LinkQueue::Receiver::SampleInstants);
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    ASSERT_TRUE(q.send(k));
+    ASSERT_EQ(q.take(k), k);
+  }
+  EXPECT_EQ(q.counts().delivered, 100u);
+}
+
+}  // namespace
+}  // namespace dobcsim::net
