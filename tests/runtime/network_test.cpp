@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <complex>
+
 namespace dobcsim {
 namespace {
 using testing::column;
@@ -119,6 +121,39 @@ TEST(Network, OneWholeStepOfActuationDelayGivesTheAugmentedLoop) {
   EXPECT_NEAR(rate, rho_delayed, 0.02 * rho_delayed);
 }
 
+// The delay margin of the paper's DOBC gain on the A4D, from the loop L(jω) = −K (jωI − A0)⁻¹ B0 (crossover
+// ω_c, phase margin φ_m, margin φ_m/ω_c ≈ 11.35 ms; the ZOH adds about h/2): the loop with the actuator link
+// 1 ms short of it runs, 1 ms beyond it diverges and the run says so.
+TEST(Network, TheA4dLoopDivergesBeyondTheDelayMarginOfItsGain) {
+  const auto base = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 3.0);
+  const auto& m = base.plant.model;
+  const Eigen::MatrixXd& Kd = base.controller("dobc").K;
+  using C = std::complex<double>;
+  double margin = 0.0, previous = 0.0;
+  for (double lw = -1.0; lw < 4.0; lw += 1e-4) {
+    const double w = std::pow(10.0, lw);
+    const Eigen::MatrixXcd M = C(0, w) * Eigen::MatrixXcd::Identity(4, 4) - m.A0.cast<C>();
+    const C L = -(Kd.cast<C>() * M.partialPivLu().solve(m.B0.cast<C>()))(0, 0);
+    if (previous > 1.0 && std::abs(L) <= 1.0) margin = (M_PI + std::arg(L)) / w;  // φ_m = π + ∠L(jω_c)
+    previous = std::abs(L);
+  }
+  ASSERT_NEAR(margin, 0.01135, 0.0001);
+  auto run = [&](double tau, const std::string& tag) {
+    auto s = base;
+    net::LinkSpec spec;
+    spec.delay.a = tau;
+    s.network.links = {{net::LinkKind::ControllerToPlant, spec}};
+    return testing::run_in_process(s, testing::fresh_dir(tag));
+  };
+  const double effective = margin - base.time.step / 2;
+  const auto inside = run(effective - 0.001, "net-margin-in");
+  EXPECT_EQ(inside.exit_code, 0) << inside.verdict;
+  const auto beyond = run(effective + 0.001, "net-margin-out");
+  EXPECT_EQ(beyond.exit_code, services::kRunFailed);
+  EXPECT_NE(beyond.verdict.find("the loop diverged"), std::string::npos) << beyond.verdict;
+  EXPECT_NE(beyond.verdict.find("run.divergence_limit"), std::string::npos) << beyond.verdict;
+}
+
 // A lossy, jittered sensor link: the law gets the newest sample that has arrived (zero-order hold at the
 // receiver). Independently: the same link model, the rule j + ⌈τ_j/h⌉ ≤ k, and the exact ZOH plant.
 TEST(Network, ALossySensorLinkFeedsTheLawTheNewestArrivedSample) {
@@ -178,11 +213,16 @@ TEST(Network, TheSameSeedGivesTheSameRecordingAndAnotherSeedAnother) {
   EXPECT_EQ(testing::slurp(a / "recording.csv"), testing::slurp(b / "recording.csv"));
   EXPECT_EQ(testing::slurp(a / "network.csv"), testing::slurp(b / "network.csv"));
   EXPECT_NE(testing::slurp(a / "recording.csv"), testing::slurp(c / "recording.csv"));
-  // Without a network section nothing of it appears.
-  const auto plain = testing::fresh_dir("net-plain");
+  // Without a network section nothing of it appears; with every link modelled but perfect (delay 0, loss 0), the
+  // recording is the same bytes.
+  const auto plain = testing::fresh_dir("net-plain"), zero = testing::fresh_dir("net-zero");
   ASSERT_EQ(testing::run_in_process(base, plain).exit_code, 0);
   EXPECT_FALSE(std::filesystem::exists(plain / "network.csv"));
   EXPECT_EQ(testing::slurp(plain / "metrics.json").find("network"), std::string::npos);
+  auto perfect = base;
+  for (const auto kind : net::kLinkKinds) perfect.network.links.emplace_back(kind, net::LinkSpec{});
+  ASSERT_EQ(testing::run_in_process(perfect, zero).exit_code, 0);
+  EXPECT_EQ(testing::slurp(plain / "recording.csv"), testing::slurp(zero / "recording.csv"));
 }
 
 // A4D's disturbance observer with its sensor link losing bursts: on a step when nothing new arrived, predict

@@ -40,6 +40,23 @@ TEST_F(Distributed, FourProcessesGiveTheSameBytesAsOneProcessAndAsARerun) {
   for (const char* f : {"scenario.yaml", "run.json", "logs/plant.log", "logs/dobc.log"}) EXPECT_TRUE(fs::exists(dir_ / "a" / f)) << f;
 }
 
+// The network model lives in the receiving components, so the processes apply the same realisation as one process.
+TEST_F(Distributed, NetworkLinksGiveTheSameBytesInFourProcessesAsInOne) {
+  const auto s = scenario("dobc.yaml", 2.0,
+                          "network:\n  seed: 5\n  links:\n"
+                          "    plant->observer: {loss: {gilbert_elliott: {p: 0.02, r: 0.3}}, on_missing: predict}\n"
+                          "    observer->controller: {delay: {uniform: [0, 0.0035]}, loss: 0.1}\n"
+                          "    controller->plant: {delay: {normal: {mean: 0.0015, std: 0.0005}}}\n");
+  const auto a = run({s, "--out", (dir_ / "a").string(), "--domain", "103", "--no-plots", "-q"}, "a.log");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const auto c = run({s, "--out", (dir_ / "c").string(), "--in-process", "--no-plots", "-q"}, "c.log");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  for (const char* f : {"recording.csv", "network.csv", "metrics.json"}) {
+    EXPECT_EQ(testing::read_file(dir_ / "a" / f), testing::read_file(dir_ / "c" / f)) << f;
+  }
+  EXPECT_NE(testing::read_file(dir_ / "a/metrics.json").find("\"dob->dobc\""), std::string::npos);
+}
+
 TEST_F(Distributed, ComparisonRunsBothLoopsWritesPlotsAndMeetsTheAccuracyTable) {
   const auto robust = testing::a4d("robust.yaml"), dobc = testing::a4d("dobc.yaml");
   const auto r = run({robust, dobc, "--out", (dir_ / "cmp").string(), "--domain", "102", "-q"});

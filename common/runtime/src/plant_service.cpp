@@ -1,5 +1,7 @@
 #include "dobcsim/services/plant_service.h"
 
+#include "dobcsim/config/readers.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +16,7 @@ PlantService::PlantService(const config::Scenario& scenario, Endpoint& endpoint,
       stepper_(scenario.plant.model, scenario.plant.integrator),
       realtime_(scenario.run.mode == config::RunMode::Realtime),
       blend_steps_(static_cast<std::uint64_t>(std::llround(scenario.run.bumpless_time / scenario.time.step))),
+      divergence_limit_(scenario.run.divergence_limit),
       x_(scenario.plant.x0),
       u_in_effect_(Eigen::VectorXd::Zero(scenario.plant.model.inputs())),
       disturbance_link_(net::link_model(scenario.network, net::LinkKind::DisturbanceToPlant, "disturbance", "plant")),
@@ -158,8 +161,8 @@ bool PlantService::publish_output() {
   if (seg == nullptr) return false;
   const auto j = static_cast<Eigen::Index>(k_ - seg->stamp.step);
   seen_ = seen_segment(*seg, k_);
-  // d_k as the plant sees it (without a disturbance link, the generator's own d_k)
-  const Eigen::VectorXd d_k = disturbance_link_ ? Eigen::VectorXd(seen_.V * seen_.w) : Eigen::VectorXd(seg->d.col(j));
+  // d_k as the plant sees it (the generator's own d_k unless the disturbance link delayed it or lost it)
+  const Eigen::VectorXd d_k = seen_shifted_ ? Eigen::VectorXd(seen_.V * seen_.w) : Eigen::VectorXd(seg->d.col(j));
   last_output_.stamp = {k_, time_.time_of(k_)};
   last_output_.x = x_;
   last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, d_k);
@@ -218,6 +221,12 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
   if (cmd == nullptr) u_cmd_prev_ = u;
   integrate_interval(u);
   if (!x_.allFinite()) throw std::runtime_error("the plant state is not finite after step " + std::to_string(k_));
+  Eigen::Index i = 0;
+  if (const double peak = x_.cwiseAbs().maxCoeff(&i); peak > divergence_limit_) {
+    throw std::runtime_error("the loop diverged: |x" + std::to_string(i + 1) + "| = " + config::format_double(peak) +
+                             " at t = " + config::format_double(time_.time_of(k_ + 1)) + " s (step " + std::to_string(k_ + 1) +
+                             ") exceeds run.divergence_limit = " + config::format_double(divergence_limit_));
+  }
   commands_.erase(commands_.begin(), commands_.upper_bound(k_));
   ++k_;
   published_ = false;
@@ -228,8 +237,10 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
 
 sim::ExosystemSegment PlantService::seen_segment(const Disturbance& batch, std::uint64_t k) {
   sim::ExosystemSegment seg{batch.W, batch.V, batch.w.col(static_cast<Eigen::Index>(k - batch.stamp.step))};
+  seen_shifted_ = false;
   if (!disturbance_link_) return seg;
   const net::Fate fate = disturbance_link_->fate(k);
+  seen_shifted_ = fate.lost || fate.delay > 0.0;
   if (!fate.lost) return sim::delayed(seg, fate.delay);
   // Lost: d held over the interval at its value at t_k⁻, the end of the previous one (W = 0, so d = V w constant);
   // at k = 0 at d_0 itself.

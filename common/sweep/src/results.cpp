@@ -81,6 +81,12 @@ std::vector<std::pair<std::string, double>> flatten_metrics(const std::string& t
     }
   }
   for (const auto& [observer, e] : j.at("estimates").items()) out.emplace_back(observer + ".max_abs_error", e.at("max_abs_error").get<double>());
+  if (const auto net = j.find("network"); net != j.end()) {
+    for (const auto& [link, f] : net->items()) {
+      out.emplace_back(link + ".loss_rate", f.at("loss_rate").get<double>());
+      out.emplace_back(link + ".delay_mean", f.at("delay_s").at("mean").get<double>());
+    }
+  }
   return out;
 }
 

@@ -123,6 +123,8 @@ struct RunSettings {
   double start_timeout = 30.0;  ///< [s] wall clock allowed for all components to start and match
   double stall_timeout = 10.0;  ///< [s] wall clock without progress before a component is declared stuck
   double resend_period = 0.05;  ///< [s] wall clock before a waiting component re-sends its last sample
+  /// The loop has diverged when some |x_i| exceeds this (in the states' units): the run stops there and says so.
+  double divergence_limit = 1e6;
 };
 
 /// A scripted event at a step boundary (docs/scenarios.md): the runner holds the plant before sample `step`,

@@ -74,6 +74,7 @@ class PlantService final : public runtime::Component {
   sim::PlantStepper stepper_;
   bool realtime_;
   std::uint64_t blend_steps_;
+  double divergence_limit_;
   std::uint64_t k_ = 0;
   Eigen::VectorXd x_;
   bool published_ = false;   // output k_ has been published
@@ -84,6 +85,7 @@ class PlantService final : public runtime::Component {
   std::string u_prev_source_;
   std::map<std::uint64_t, runtime::Disturbance> batches_;  // by first sample
   sim::ExosystemSegment seen_;                              // the segment of step k_, once output k_ is published
+  bool seen_shifted_ = false;                               // seen_ is not the generator's (delayed or held)
   // Network (lockstep): the actuator link and the commands in flight on it; the disturbance link.
   std::optional<net::LinkQueue> actuator_;
   std::map<std::uint64_t, Eigen::VectorXd> in_flight_;

@@ -1,0 +1,11 @@
+# Networked-control study (docs/networked.md): Bernoulli loss of 0..30 % on the estimate link observer->controller (DOBC only: the robust law runs once, as the reference), the last sample held;
+# five realisations of the loss per value (network.seed).
+name: loss-estimate
+scenarios: [robust.yaml, dobc.yaml]
+seed: 11
+grid:
+  network.links.observer->controller.loss: [0, 0.05, 0.1, 0.2, 0.3]
+sample:
+  count: 5
+  keys:
+    network.seed: {integers: [1, 1000000000]}
