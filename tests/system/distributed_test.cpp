@@ -57,6 +57,37 @@ TEST_F(Distributed, NetworkLinksGiveTheSameBytesInFourProcessesAsInOne) {
   EXPECT_NE(testing::read_file(dir_ / "a/metrics.json").find("\"dob->dobc\""), std::string::npos);
 }
 
+// A component that someone stopped (SIGSTOP) dies with a runner that is killed: no orphan waits forever. The runner
+// shares the test's process group, as one started by a script does; so the kernel does not wake the stopped
+// orphan (it sends SIGHUP and SIGCONT only when a process group is orphaned).
+TEST_F(Distributed, AStoppedComponentDiesWithAKilledRunner) {
+  const auto s = scenario("dobc.yaml", 120.0);
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "k").string(), "--domain", "104", "--no-plots", "-q"},
+                        dir_ / "k.log", /*own_group=*/false);
+  pid_t observer = -1;
+  for (int i = 0; i < 300 && observer < 0; ++i) {
+    for (const auto& p : testing::processes_mentioning(dir_.string())) {
+      if (p.find("dobcsim-observer") != std::string::npos) observer = std::stoi(p.substr(0, p.find(':')));
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_GT(observer, 0) << "the observer never started";
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(::kill(observer, SIGSTOP), 0);
+  ASSERT_EQ(::kill(runner.pid(), SIGKILL), 0);
+  runner.wait(5000ms);
+  bool gone = false;
+  for (int i = 0; i < 100 && !gone; ++i) {
+    gone = testing::processes_mentioning(dir_.string()).empty();
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_TRUE(gone) << "left behind: " << (gone ? "" : testing::processes_mentioning(dir_.string()).front());
+  if (!gone) {  // do not leave it for the next test
+    ::kill(observer, SIGKILL);
+    for (const auto& p : testing::processes_mentioning(dir_.string())) ::kill(std::stoi(p.substr(0, p.find(':'))), SIGKILL);
+  }
+}
+
 TEST_F(Distributed, ComparisonRunsBothLoopsWritesPlotsAndMeetsTheAccuracyTable) {
   const auto robust = testing::a4d("robust.yaml"), dobc = testing::a4d("dobc.yaml");
   const auto r = run({robust, dobc, "--out", (dir_ / "cmp").string(), "--domain", "102", "-q"});

@@ -24,13 +24,16 @@ struct Completed {
 /// A child process; killed (SIGKILL) and reaped when destroyed if still running.
 class Child {
  public:
-  Child(std::vector<std::string> args, const std::filesystem::path& log) {
+  /// own_group: in a process group of its own (killed as a group at the end); else in the test's, as a process
+  /// started from a script without job control is.
+  Child(std::vector<std::string> args, const std::filesystem::path& log, bool own_group = true) {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
+    own_group_ = own_group;
     pid_ = ::fork();
     if (pid_ == 0) {
-      ::setpgid(0, 0);
+      if (own_group) ::setpgid(0, 0);
       const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(fd, 1);
       ::dup2(fd, 2);
@@ -40,7 +43,7 @@ class Child {
   }
   ~Child() {
     if (pid_ > 0 && !reaped_) {
-      ::kill(-pid_, SIGKILL);
+      if (own_group_) ::kill(-pid_, SIGKILL);
       ::kill(pid_, SIGKILL);
       wait(std::chrono::seconds(10));
     }
@@ -66,6 +69,7 @@ class Child {
  private:
   pid_t pid_ = -1;
   bool reaped_ = false;
+  bool own_group_ = true;
 };
 
 inline std::string read_file(const std::filesystem::path& p) {

@@ -108,7 +108,7 @@ void ProcessLauncher::start(const PlannedComponent& c) {
   }
   if (!options_.qos_file.empty()) args.insert(args.end(), {"--qos", options_.qos_file.string()});
   const fs::path log = options_.log_dir / (c.name + ".log");
-  const pid_t pid = runtime::spawn(args, log);
+  const pid_t pid = runtime::spawn(args, log, SIGKILL);  // dies with the runner, even if stopped
   auto child = std::make_unique<Child>();
   child->pid = pid;
   Child* raw = child.get();

@@ -12,7 +12,7 @@
 
 namespace dobcsim::runtime {
 
-pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal) {
   std::vector<std::string> copy = args;
   std::vector<char*> argv;
   for (auto& a : copy) argv.push_back(a.data());
@@ -22,7 +22,7 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     // Child: die with the parent, write to the log, then become the program.
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    ::prctl(PR_SET_PDEATHSIG, death_signal);
     if (::getppid() != parent) ::_exit(127);
     sigset_t none;
     sigemptyset(&none);

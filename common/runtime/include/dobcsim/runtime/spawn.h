@@ -1,8 +1,12 @@
 #pragma once
 // Starting a child process the way every dobcsim supervisor does (the runner's components, the sweep's runs):
-// it dies with its parent (PR_SET_PDEATHSIG = SIGTERM, so it can stop its own children), has no blocked signals,
-// reads /dev/null and writes stdout and stderr to `log` (created or truncated).
+// it dies with its parent (PR_SET_PDEATHSIG = `death_signal`), has no blocked signals, reads /dev/null and writes
+// stdout and stderr to `log` (created or truncated). SIGTERM lets a child that has children of its own stop them
+// (a sweep's dobcsim-run); SIGKILL also ends a child that is stopped (SIGSTOP), which would never act on a SIGTERM
+// (the runner's components: the runner keeps the data, and they use no shared memory that could be left behind).
 #include <sys/types.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <string>
@@ -12,7 +16,7 @@ namespace dobcsim::runtime {
 
 /// fork + execv(args[0], args). Returns the child's pid; throws std::runtime_error if fork fails. A child that
 /// cannot exec exits with 127.
-pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log);
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal = SIGTERM);
 
 /// "exited with code 3", "was killed by signal 9 (SIGKILL)".
 std::string describe_wait_status(int status);
