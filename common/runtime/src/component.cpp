@@ -208,16 +208,16 @@ Component::Clock::time_point Component::next_deadline() const {
 
 void Component::step(const Event* event) {
   try {
+    if (event != nullptr) dispatch(*event);
+    if (finished_) return;
+    const auto now = Clock::now();
     if (event != nullptr) {
-      dispatch(*event);
       const auto* d = std::get_if<Delivery>(event);
       if (d != nullptr && !std::holds_alternative<RunCommand>(d->message)) {
-        last_input_ = Clock::now();
+        last_input_ = now;
         resend_after_ = resend_first_;
       }
     }
-    if (finished_) return;
-    const auto now = Clock::now();
     if (now >= wakeup_time()) on_wakeup();
     if (has_output_ && now >= last_input_ + resend_after_) {
       on_resend();
@@ -243,10 +243,10 @@ bool Component::poll() {
   while (!finished_) {
     const auto event = endpoint_.inbox().try_pop();
     if (!event) break;
-    step(&*event);
+    step(&*event);  // the timers too
     worked = true;
   }
-  if (!finished_ && Clock::now() >= next_deadline()) {
+  if (!worked && !finished_ && Clock::now() >= next_deadline()) {
     step(nullptr);
     worked = true;
   }

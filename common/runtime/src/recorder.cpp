@@ -1,17 +1,33 @@
 #include "dobcsim/services/recorder.h"
 
-#include "dobcsim/config/readers.h"
-
+#include <algorithm>
+#include <charconv>
 #include <stdexcept>
 
 namespace dobcsim::services {
 using namespace runtime;
 
 namespace {
-void append(std::string& line, const Eigen::VectorXd& v) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
+// Where the parts of a row are (Recorder::Row): [x, y | u, ucmd | d, w | d̂, ŵ of each observer].
+struct Layout {
+  Eigen::Index n, p, m, q;
+  Eigen::Index u() const { return n + p; }
+  Eigen::Index dw() const { return n + p + 2 * m; }
+  Eigen::Index estimate(std::size_t observer) const { return dw() + (m + q) * static_cast<Eigen::Index>(1 + observer); }
+};
+
+// A number as config::format_double writes it (the shortest text that reads back to the same double,
+// std::to_chars), appended in place: no string per number.
+void append_number(std::string& line, double value) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  line.append(buf, ec == std::errc() ? end : buf);
+}
+// ",v1,v2,…"
+void append(std::string& line, const double* v, Eigen::Index count) {
+  for (Eigen::Index i = 0; i < count; ++i) {
     line += ',';
-    line += config::format_double(v[i]);
+    append_number(line, v[i]);
   }
 }
 void names(std::string& line, const std::string& prefix, Eigen::Index count) {
@@ -21,12 +37,10 @@ void names(std::string& line, const std::string& prefix, Eigen::Index count) {
   throw std::runtime_error("two different reports of " + what + " for step " + std::to_string(step) +
                            ": the lockstep is broken");
 }
-template <class T>
-void set_once(std::optional<T>& slot, T value, const std::string& what, std::uint64_t step, bool (*same)(const T&, const T&)) {
-  if (slot && !same(*slot, value)) conflict(what, step);
-  slot = std::move(value);
+// Entries at..at+size of a row's numbers
+Eigen::Map<Eigen::VectorXd> part(std::vector<double>& values, Eigen::Index at, Eigen::Index size) {
+  return {values.data() + at, size};
 }
-bool same_plant(const auto& a, const auto& b) { return a.x == b.x && a.y == b.y && a.d == b.d && a.w == b.w; }
 }  // namespace
 
 std::string csv_header(const config::Scenario& s) {
@@ -53,10 +67,16 @@ Recorder::Recorder(const config::Scenario& scenario, record::PartialFile* csv)
       p_(scenario.plant.model.outputs()),
       m_(scenario.plant.model.inputs()),
       q_(scenario.disturbance.W.rows()),
+      width_(Layout{n_, p_, m_, q_}.estimate(scenario.observers.size())),
       csv_(csv) {
+  // Room for every row at once: the recording grows by a row per step (no reallocation and copy as it grows).
+  const auto rows = static_cast<std::size_t>(steps_);
+  recording_.t.reserve(rows);
+  for (auto* v : {&recording_.x, &recording_.u, &recording_.u_cmd, &recording_.d}) v->reserve(rows);
+  recording_.source.reserve(rows);
   for (const auto& o : scenario.observers) {
     observers_.push_back(o.name);
-    recording_.d_hat[o.name];
+    recording_.d_hat[o.name].reserve(rows);
   }
   if (csv_ != nullptr) csv_->append(csv_header(scenario));
 }
@@ -66,106 +86,130 @@ void Recorder::on_message(const Message& message) {
   if (b == nullptr) return;
   if (b->role == Role::Plant) {
     take_plant(*b);
-  } else if (b->role == Role::Observer && recording_.d_hat.count(b->component) != 0) {
-    take_observer(*b);
+  } else if (const auto o = std::find(observers_.begin(), observers_.end(), b->component);
+             b->role == Role::Observer && o != observers_.end()) {
+    take_observer(*b, static_cast<std::size_t>(o - observers_.begin()));
   } else {
     return;  // controllers' own reports are not part of the CSV (the plant reports what it applied)
   }
   write_ready_rows();
 }
 
+Recorder::Row& Recorder::row(std::uint64_t k) {
+  while (rows_.size() <= k - next_row_) {
+    if (spare_.empty()) {
+      rows_.push_back({std::vector<double>(static_cast<std::size_t>(width_)), {}, std::vector<unsigned char>(2 + observers_.size())});
+    } else {
+      rows_.push_back(std::move(spare_.back()));
+      spare_.pop_back();
+    }
+  }
+  return rows_[static_cast<std::size_t>(k - next_row_)];
+}
+
 void Recorder::take_plant(const RecordBatch& b) {
   // [x_k, y_k, u_{k−1} applied, u_{k−1} commanded, d_k, w_k]
   if (b.values.cols() != n_ + p_ + 3 * m_ + q_) throw std::runtime_error("the plant's record has the wrong width");
+  const Layout at{n_, p_, m_, q_};
   for (Eigen::Index j = 0; j < b.values.rows(); ++j) {
     const auto k = b.stamp.step + static_cast<std::uint64_t>(j);
-    const Eigen::VectorXd r = b.values.row(j).transpose();
+    const auto r = b.values.row(j).transpose();
     if (k < steps_ && k >= next_row_) {
-      set_once(rows_[k].plant, PlantRow{r.segment(0, n_), r.segment(n_, p_), r.segment(n_ + p_ + 2 * m_, m_), r.tail(q_)},
-               "the plant state", k, &same_plant<PlantRow, PlantRow>);
+      Row& row = this->row(k);
+      const auto xy = r.head(n_ + p_), dw = r.tail(m_ + q_);
+      auto row_xy = part(row.values, 0, n_ + p_), row_dw = part(row.values, at.dw(), m_ + q_);
+      if (!row.have[0]) {
+        row_xy = xy;
+        row_dw = dw;
+        row.have[0] = 1;
+      } else if (row_xy != xy || row_dw != dw) {
+        conflict("the plant state", k);
+      }
     }
     if (k >= 1 && k - 1 >= next_row_ && k - 1 < steps_) {
-      auto& prev = rows_[k - 1];
-      const Eigen::VectorXd u = r.segment(n_ + p_, m_), u_cmd = r.segment(n_ + p_ + m_, m_);
+      Row& prev = row(k - 1);
+      const auto u = r.segment(n_ + p_, 2 * m_);  // [u, ucmd]
       const std::string& source = b.text.at(static_cast<std::size_t>(j));
-      if (prev.u && (*prev.u != u || prev.u_source != source || prev.u_cmd != u_cmd)) conflict("the applied input", k - 1);
-      prev.u = u;
-      prev.u_cmd = u_cmd;
-      prev.u_source = source;
+      auto prev_u = part(prev.values, at.u(), 2 * m_);
+      if (!prev.have[1]) {
+        prev_u = u;
+        prev.u_source = source;
+        prev.have[1] = 1;
+      } else if (prev_u != u || prev.u_source != source) {
+        conflict("the applied input", k - 1);
+      }
     }
   }
 }
 
-void Recorder::take_observer(const RecordBatch& b) {
+void Recorder::take_observer(const RecordBatch& b, std::size_t observer) {
   // [d̂_k, ŵ_k, x̂_k]
   if (b.values.cols() < m_ + q_) throw std::runtime_error("observer '" + b.component + "' has a record of the wrong width");
+  const Eigen::Index at = Layout{n_, p_, m_, q_}.estimate(observer);
   for (Eigen::Index j = 0; j < b.values.rows(); ++j) {
     const auto k = b.stamp.step + static_cast<std::uint64_t>(j);
     if (k >= steps_ || k < next_row_) continue;
-    Estimate e{b.values.row(j).segment(0, m_).transpose(), b.values.row(j).segment(m_, q_).transpose()};
-    const auto [it, inserted] = rows_[k].estimates.emplace(b.component, e);
-    if (!inserted && (it->second.d_hat != e.d_hat || it->second.w_hat != e.w_hat)) conflict("observer '" + b.component + "'", k);
+    Row& row = this->row(k);
+    const auto e = b.values.row(j).head(m_ + q_).transpose();
+    auto row_e = part(row.values, at, m_ + q_);
+    if (!row.have[2 + observer]) {
+      row_e = e;
+      row.have[2 + observer] = 1;
+    } else if (row_e != e) {
+      conflict("observer '" + b.component + "'", k);
+    }
   }
 }
 
 bool Recorder::ready(const Row& row) const {
-  if (!row.plant || !row.u) return false;
-  for (const auto& o : observers_) {
-    if (row.estimates.count(o) == 0) return false;
-  }
-  return true;
+  return std::all_of(row.have.begin(), row.have.end(), [](unsigned char h) { return h != 0; });
 }
 
 void Recorder::write_ready_rows() {
-  std::string line, block;  // block: the rows ready now, appended in one write
-  for (auto it = rows_.find(next_row_); it != rows_.end() && ready(it->second); it = rows_.find(next_row_)) {
-    const Row& r = it->second;
+  const Layout at{n_, p_, m_, q_};
+  block_.clear();  // the rows ready now, appended in one write
+  while (!rows_.empty() && ready(rows_.front())) {
+    Row& r = rows_.front();
     const double t = static_cast<double>(next_row_) * step_;  // t_k = k h, as every component computes it
-    line.clear();
-    line += std::to_string(next_row_);
-    line += ',';
-    line += config::format_double(t);
-    append(line, r.plant->x);
-    append(line, r.plant->y);
-    append(line, *r.u);
-    append(line, r.u_cmd);
-    line += ',';
-    line += r.u_source;
-    append(line, r.plant->d);
-    append(line, r.plant->w);
+    block_ += std::to_string(next_row_);
+    block_ += ',';
+    append_number(block_, t);
+    append(block_, r.values.data(), at.dw());  // x, y, u, ucmd
+    block_ += ',';
+    block_ += r.u_source;
+    append(block_, r.values.data() + at.dw(), width_ - at.dw());  // d, w, each observer's d̂, ŵ
+    block_ += '\n';
     recording_.t.push_back(t);
-    recording_.x.push_back(r.plant->x);
-    recording_.u.push_back(*r.u);
-    recording_.u_cmd.push_back(r.u_cmd);
+    recording_.x.emplace_back(part(r.values, 0, n_));
+    recording_.u.emplace_back(part(r.values, at.u(), m_));
+    recording_.u_cmd.emplace_back(part(r.values, at.u() + m_, m_));
     recording_.source.push_back(r.u_source);
-    recording_.d.push_back(r.plant->d);
-    for (const auto& o : observers_) {
-      const auto& e = r.estimates.at(o);
-      append(line, e.d_hat);
-      append(line, e.w_hat);
-      recording_.d_hat[o].push_back(e.d_hat);
+    recording_.d.emplace_back(part(r.values, at.dw(), m_));
+    for (std::size_t o = 0; o < observers_.size(); ++o) {
+      recording_.d_hat.find(observers_[o])->second.emplace_back(part(r.values, at.estimate(o), m_));
     }
-    line += '\n';
-    block += line;
-    rows_.erase(it);
+    std::fill(r.have.begin(), r.have.end(), 0);
+    spare_.push_back(std::move(r));
+    rows_.pop_front();
     ++next_row_;
   }
-  if (!block.empty() && csv_ != nullptr) csv_->append(block);
+  if (!block_.empty() && csv_ != nullptr) csv_->append(block_);
   written_ = next_row_;
 }
 
 std::string Recorder::waiting_for() const {
   if (complete()) return "nothing";
-  const auto it = rows_.find(next_row_);
   const std::string k = std::to_string(next_row_);
-  if (it == rows_.end()) return "every report of step " + k;
-  const Row& r = it->second;
+  if (rows_.empty() || std::none_of(rows_.front().have.begin(), rows_.front().have.end(), [](unsigned char h) { return h != 0; })) {
+    return "every report of step " + k;
+  }
+  const Row& r = rows_.front();
   std::string out;
   auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
-  if (!r.plant) add("the plant's sample " + k);
-  if (!r.u) add("the plant's sample " + std::to_string(next_row_ + 1) + " (with the input applied at step " + k + ")");
-  for (const auto& o : observers_) {
-    if (r.estimates.count(o) == 0) add("observer '" + o + "' at step " + k);
+  if (!r.have[0]) add("the plant's sample " + k);
+  if (!r.have[1]) add("the plant's sample " + std::to_string(next_row_ + 1) + " (with the input applied at step " + k + ")");
+  for (std::size_t o = 0; o < observers_.size(); ++o) {
+    if (!r.have[2 + o]) add("observer '" + observers_[o] + "' at step " + k);
   }
   return out;
 }

@@ -14,8 +14,7 @@
 #include "dobcsim/runtime/messages.h"
 
 #include <cstdint>
-#include <map>
-#include <optional>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -38,32 +37,31 @@ class Recorder {
   const record::Recording& recording() const { return recording_; }
 
  private:
-  struct PlantRow {
-    Eigen::VectorXd x, y, d, w;
-  };
-  struct Estimate {
-    Eigen::VectorXd d_hat, w_hat;
-  };
+  /// Row k as it is joined: its numbers in CSV order [x_k, y_k, u_k, ucmd_k, d_k, w_k, then d̂_k, ŵ_k of each
+  /// observer], and which reports came: the plant's sample k, its sample k + 1 (with u_k), each observer's.
   struct Row {
-    std::optional<PlantRow> plant;
-    std::optional<Eigen::VectorXd> u;
-    Eigen::VectorXd u_cmd;
+    std::vector<double> values;
     std::string u_source;
-    std::map<std::string, Estimate> estimates;
+    std::vector<unsigned char> have;  ///< [plant, u, observer 1, observer 2, …]
   };
   void take_plant(const runtime::RecordBatch& b);
-  void take_observer(const runtime::RecordBatch& b);
+  void take_observer(const runtime::RecordBatch& b, std::size_t observer);
   void write_ready_rows();
   bool ready(const Row& row) const;
+  /// Row k ≥ next_row_ (k < steps_), made empty if it is not there yet.
+  Row& row(std::uint64_t k);
 
   std::uint64_t steps_;
   double step_;
   Eigen::Index n_, p_, m_, q_;
+  Eigen::Index width_;  ///< numbers in a row
   std::vector<std::string> observers_;
   record::PartialFile* csv_;
   std::uint64_t next_row_ = 0;
   std::uint64_t written_ = 0;
-  std::map<std::uint64_t, Row> rows_;
+  std::deque<Row> rows_;     ///< rows_[i] is row next_row_ + i
+  std::vector<Row> spare_;   ///< written rows, kept for their storage
+  std::string block_;        ///< the CSV text of the rows written at once
   record::Recording recording_;
 };
 
