@@ -13,6 +13,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 constexpr std::size_t kMaxHeld = 100000;  // data events held before the first run command (a few in practice)
+static_assert(kTopicCount <= 32, "members_ holds a member's topics as the bits of a std::uint32_t");
 }  // namespace
 
 Component::Component(std::string name, Role role, Endpoint& endpoint, ComponentOptions options)
@@ -25,28 +26,34 @@ void Component::publish(const Message& message) {
   mark_published();
 }
 
+void Component::publish(Message&& message) {
+  endpoint_.publish_owned(std::move(message));
+  mark_published();
+}
+
 void Component::record(const StepStamp& stamp, const Eigen::Ref<const Eigen::VectorXd>& row, const std::string& text) {
-  const auto rows = static_cast<std::uint64_t>(record_.text.size());
-  if (rows > 0 && (stamp.step != record_.stamp.step + rows || row.size() != record_width_)) flush_record();
-  if (record_.text.empty()) {
-    record_.stamp = stamp;
+  const auto rows = static_cast<std::uint64_t>(record_text_.size());
+  if (rows > 0 && (stamp.step != record_stamp_.step + rows || row.size() != record_width_)) flush_record();
+  if (record_text_.empty()) {
+    record_stamp_ = stamp;
     record_width_ = row.size();
     record_since_ = std::chrono::steady_clock::now();
   }
   record_rows_.insert(record_rows_.end(), row.data(), row.data() + row.size());
-  record_.text.push_back(text);
-  if (record_.text.size() >= options_.record_batch) flush_record();
+  record_text_.push_back(text);
+  if (record_text_.size() >= options_.record_batch) flush_record();
 }
 
 void Component::flush_record() {
-  if (record_.text.empty()) return;
-  record_.component = name_;
-  record_.role = role_;
-  record_.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      record_rows_.data(), static_cast<Eigen::Index>(record_.text.size()), record_width_);
-  endpoint_.publish(record_);
+  if (record_text_.empty()) return;
+  // The rows stay here until they are sent (a failed send leaves them for the next flush).
+  endpoint_.publish_owned(RecordBatch{
+      name_, role_, record_stamp_,
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          record_rows_.data(), static_cast<Eigen::Index>(record_text_.size()), record_width_),
+      record_text_});
   record_rows_.clear();
-  record_.text.clear();
+  record_text_.clear();
 }
 
 void Component::set_state(ComponentState state, std::string message) {
@@ -70,7 +77,7 @@ void Component::publish_status() {
   if (s.message.empty() && state_ != ComponentState::Done) s.message = waiting_for();
   s.stats = loop_stats();
   s.drops = drops_;
-  endpoint_.publish(s);
+  endpoint_.publish_owned(std::move(s));
 }
 
 TopicDrops& Component::drops(Topic topic) {
@@ -83,12 +90,7 @@ TopicDrops& Component::drops(Topic topic) {
 
 bool Component::admitted(const std::string& participant, Topic topic) const {
   const auto it = members_.find(participant);
-  if (it == members_.end()) return false;
-  for (const Role role : it->second) {
-    const auto writes = endpoint_spec(role, "").writes;
-    if (std::find(writes.begin(), writes.end(), topic) != writes.end()) return true;
-  }
-  return false;
+  return it != members_.end() && (it->second >> static_cast<unsigned>(topic) & 1u) != 0;
 }
 
 void Component::on_command(const RunCommand& cmd) {
@@ -104,7 +106,10 @@ void Component::on_command(const RunCommand& cmd) {
     }
   }
   members_.clear();
-  for (const auto& m : cmd.members) members_[m.identity].push_back(m.role);
+  for (const auto& m : cmd.members) {
+    auto& topics = members_[m.identity];
+    for (const Topic t : endpoint_spec(m.role, "").writes) topics |= 1u << static_cast<unsigned>(t);
+  }
   if (!data_open_ && members_.count(me) != 0) {
     endpoint_.open_data();  // admitted: now (and only now) this participant matches the data topics
     data_open_ = true;
@@ -202,7 +207,7 @@ void Component::begin() {
 Component::Clock::time_point Component::next_deadline() const {
   auto deadline = has_output_ ? std::min(next_status_, last_input_ + resend_after_) : next_status_;
   if (asserts_) deadline = std::min(deadline, next_liveliness_);
-  if (!record_.text.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
+  if (!record_text_.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
   return std::min(deadline, wakeup_time());
 }
 
@@ -224,7 +229,7 @@ void Component::step(const Event* event) {
       last_input_ = now;
       resend_after_ = std::min(resend_after_ * 2, resend_max_);
     }
-    if (!record_.text.empty() && now - record_since_ >= options_.record_latency) flush_record();
+    if (!record_text_.empty() && now - record_since_ >= options_.record_latency) flush_record();
     if (asserts_ && now >= next_liveliness_) {
       endpoint_.assert_liveliness(Topic::Control);
       next_liveliness_ = now + options_.liveliness_period;
@@ -238,7 +243,7 @@ void Component::step(const Event* event) {
   }
 }
 
-bool Component::poll() {
+bool Component::poll(Clock::time_point now) {
   bool worked = false;
   while (!finished_) {
     const auto event = endpoint_.inbox().try_pop();
@@ -246,7 +251,7 @@ bool Component::poll() {
     step(&*event);  // the timers too
     worked = true;
   }
-  if (!worked && !finished_ && Clock::now() >= next_deadline()) {
+  if (!worked && !finished_ && now >= next_deadline()) {
     step(nullptr);
     worked = true;
   }

@@ -13,13 +13,14 @@ class InMemoryBus::Port final : public Endpoint {
   Port(InMemoryBus& bus, EndpointSpec spec) : Endpoint(std::move(spec)), bus_(bus) {}
   ~Port() override { bus_.disconnect(this); }
 
-  void publish(const Message& message) override {
+  void publish(const Message& message) override { publish_owned(Message(message)); }
+  void publish_owned(Message&& message) override {
     if (!contains(spec_.writes, topic_of(message))) {
       throw std::logic_error(spec_.name + " publishes on " + std::string(topic_name(topic_of(message))) +
                              " without a writer for it");
     }
     require_finite(message);
-    bus_.deliver(*this, message);
+    bus_.deliver(*this, std::move(message));
   }
   std::vector<EndpointMatch> matches() const override { return bus_.matches_of(*this); }
   void flush(Topic, std::chrono::milliseconds) override {}
@@ -38,14 +39,17 @@ std::unique_ptr<Endpoint> InMemoryBus::connect(EndpointSpec spec) {
   return port;
 }
 
-void InMemoryBus::deliver(const Port& from, const Message& message) {
+void InMemoryBus::deliver(const Port& from, Message&& message) {
   const Topic topic = topic_of(message);
   std::lock_guard lock(mutex_);  // one lock for the whole delivery keeps every reader's order the same
+  Port* last = nullptr;  // the reader before is sent a copy once the next one is known
   for (Port* p : ports_) {
     if (p == &from || !contains(p->spec().reads, topic)) continue;
     if (drop_ && drop_(from.spec().name, p->spec().name, message)) continue;
-    p->receive(Delivery{message, from.spec().name, from.spec().name});
+    if (last != nullptr) last->receive(Delivery{message, from.spec().name, from.spec().name});
+    last = p;
   }
+  if (last != nullptr) last->receive(Delivery{std::move(message), from.spec().name, from.spec().name});
 }
 
 void InMemoryBus::disconnect(const Port* port) {

@@ -207,9 +207,10 @@ bool InlineLauncher::pump() {
   // Rounds until nothing is left to do, at most 64: the runner gets its turn (records, supervision) regularly.
   for (int round = 0; round < 64; ++round) {
     bool worked = false;
+    const auto now = std::chrono::steady_clock::now();  // a component that has events reads the clock after each
     for (auto& e : entries_) {
       if (!e.component) continue;
-      worked = e.component->poll() || worked;
+      worked = e.component->poll(now) || worked;
       if (e.component->finished()) finish(e);
     }
     std::erase_if(entries_, [](const Entry& e) { return !e.component; });

@@ -55,8 +55,9 @@ class Component {
   /// thread (services::InlineLauncher) calls the same pieces through poll().
   int run();
   void begin();
-  /// Handles every event queued now and the timers that are due; never blocks. True if it did anything.
-  bool poll();
+  /// Handles every event queued now (and after each, the timers that are due); with none queued, the timers due at
+  /// `now` (the caller's clock reading, one for several components). Never blocks. True if it did anything.
+  bool poll(Clock::time_point now);
   /// When the component next has something to do if no event arrives (a re-send, a heartbeat, real-time pacing).
   Clock::time_point next_deadline() const;
   bool finished() const { return finished_; }
@@ -86,6 +87,7 @@ class Component {
   virtual void on_wakeup() {}
 
   void publish(const Message& message);
+  void publish(Message&& message);  ///< a message made to be sent (a temporary) is handed over, not copied
   /// Adds step `stamp`'s row to this component's record (see RecordBatch for each role's columns). Rows go out
   /// in batches; a batch is also sent when the component pauses, finishes or fails, so the recorder has every
   /// step a component completed unless the process is killed (then it loses at most one batch).
@@ -118,8 +120,9 @@ class Component {
   std::int32_t strength_ = 0;
   std::uint64_t last_command_seq_ = 0;
   bool has_output_ = false;
-  RecordBatch record_;
-  std::vector<double> record_rows_;  // row-major, record_width_ per row
+  StepStamp record_stamp_;                // of the first row not sent yet
+  std::vector<std::string> record_text_;  // a text per row
+  std::vector<double> record_rows_;       // row-major, record_width_ per row
   Eigen::Index record_width_ = 0;
   std::chrono::steady_clock::time_point record_since_;
   bool finished_ = false;
@@ -131,7 +134,7 @@ class Component {
   Clock::time_point next_status_, next_liveliness_, last_input_;
   bool have_members_ = false;                        // a run command with the members has arrived
   bool data_open_ = false;                           // this component was admitted: its data endpoints exist
-  std::map<std::string, std::vector<Role>> members_;  // participant identity → the roles it was admitted as
+  std::map<std::string, std::uint32_t> members_;     // participant identity → the topics its roles write (bit t)
   std::deque<Event> held_;                           // data events that came before the members were known
   std::vector<TopicDrops> drops_;
 };

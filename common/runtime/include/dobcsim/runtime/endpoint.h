@@ -85,6 +85,9 @@ class Endpoint {
   /// Sends to every matched reader of the message's topic. The topic must be in spec().writes. Throws
   /// std::invalid_argument for a non-finite sample (nothing is sent) and std::runtime_error if sending fails.
   virtual void publish(const Message& message) = 0;
+  /// publish() of a message the caller gives away: the in-memory bus hands it to its last reader instead of
+  /// copying it (others send it as publish() does).
+  virtual void publish_owned(Message&& message) { publish(message); }
   /// Current matched-peer counts of every reader and writer.
   virtual std::vector<EndpointMatch> matches() const = 0;
   /// Waits (at most `timeout`) until every matched reader acknowledged what was sent on `topic`.

@@ -23,7 +23,7 @@ class InMemoryBus {
  private:
   class Port;
   friend class Port;
-  void deliver(const Port& from, const Message& message);
+  void deliver(const Port& from, Message&& message);  ///< copies to each reader but the last, which gets `message`
   void disconnect(const Port* port);
   std::vector<EndpointMatch> matches_of(const Port& port) const;
 
