@@ -99,9 +99,11 @@ TEST(Network, OneWholeStepOfActuationDelayGivesTheAugmentedLoop) {
   ASSERT_LT(rho_nominal, 1.0);
   ASSERT_GT(rho_delayed, 1.0);
 
-  const auto s = scenario(with_stiff_gain(kLinear), "network: {links: {controller->plant: {delay: 0.05}}}\n");
+  const auto s = scenario(with_stiff_gain(kLinear), "network: {links: {controller->plant: {delay: 0.05}}}\n"
+                                                    "run: {divergence_limit: 1.0e12}\n");  // it grows, as it should
   const auto out = testing::fresh_dir("net-aug");
-  ASSERT_EQ(testing::run_in_process(s, out).exit_code, 0);
+  const auto result = testing::run_in_process(s, out);
+  ASSERT_EQ(result.exit_code, 0) << result.verdict;
   const auto x = recorded_x(out);
   Eigen::VectorXd z(3);
   z << s.plant.x0, 0.0;
