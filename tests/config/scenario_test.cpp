@@ -149,6 +149,12 @@ TEST_F(ScenarioFiles, NonFiniteNumbersAreRefused) {
   const auto text = error_of(std::string("include: a4d.yaml\ntime: {step: fast, duration: 1}\n") + kDobcTail);
   EXPECT_NE(text.find("time.step"), std::string::npos) << text;
   EXPECT_NE(text.find("expected a number"), std::string::npos) << text;
+  // An entry beyond 1e15 is named where it is, not later as a gain that does not stabilise the plant.
+  const auto huge = error_of(std::string("include: a4d.yaml\nplant: {A0: [[1e308, 32.37, 0, 32.2], [-0.00014, -1.475, 1, 0], "
+                                         "[-0.0111, -34.72, -2.793, 0], [0, 0, 1, 0]]}\n") + kDobcTail);
+  EXPECT_NE(huge.find("plant.A0[1][1]"), std::string::npos) << huge;
+  EXPECT_NE(huge.find("too large for a matrix or vector entry: at most 1e+15"), std::string::npos) << huge;
+  EXPECT_EQ(huge.find("Hurwitz"), std::string::npos) << huge;
 }
 
 TEST_F(ScenarioFiles, EpsilonWithoutStabilisingSolutionReportsTheRange) {

@@ -44,7 +44,7 @@ Eigen::MatrixXd rows_matrix(const ConfigNode& node) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), cols);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     for (std::size_t c = 0; c < rows[r].items().size(); ++c) {
-      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = as_double(rows[r].items()[c]);
+      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = as_entry(rows[r].items()[c]);
     }
   }
   return m;
@@ -112,6 +112,16 @@ double as_double(const ConfigNode& node) {
   double v = 0.0;
   if (!parse_number(node.text(), v)) node.fail("expected a number (or a multiple of pi), found " + node.brief());
   if (!std::isfinite(v)) node.fail("value " + node.brief() + " is not finite; expected a finite number");
+  return v;
+}
+
+double as_entry(const ConfigNode& node) {
+  const double v = as_double(node);
+  if (std::abs(v) > kMaxEntry) {
+    node.fail("value " + node.brief() + " is too large for a matrix or vector entry: at most " + format_double(kMaxEntry) +
+              " in magnitude (beyond, the eigenvalue, Riccati and integration arithmetic has no digits left for the "
+              "other entries; rescale the units)");
+  }
   return v;
 }
 
@@ -203,7 +213,7 @@ Eigen::VectorXd as_vector(const ConfigNode& node, Eigen::Index size) {
     for (std::size_t i = 0; i < node.items().size(); ++i) {
       const auto& item = node.items()[i];
       if (!item.is_scalar()) item.fail("a vector is a flat list of numbers [a, b, c]; found " + item.brief());
-      v[static_cast<Eigen::Index>(i)] = as_double(item);
+      v[static_cast<Eigen::Index>(i)] = as_entry(item);
     }
   } else if (node.is_map() && node.entries().size() == 1 && node.entries().front().first == "zeros") {
     v = Eigen::VectorXd::Zero(as_int(node.entries().front().second, 0, kMaxDimension));

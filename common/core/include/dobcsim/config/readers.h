@@ -35,6 +35,11 @@ class MapReader {
 };
 
 double as_double(const ConfigNode& node);
+/// Largest |entry| of a matrix or vector: double precision keeps about 16 digits, so an entry of 1e15 next to
+/// entries of order 1 already leaves none of them any significance in A0 + B0 K, e^{Ah} or a Riccati solution.
+inline constexpr double kMaxEntry = 1e15;
+/// as_double with |value| ≤ kMaxEntry (the entries of matrices and vectors).
+double as_entry(const ConfigNode& node);
 /// as_double with lo ≤ value ≤ hi (or lo < value when lo_open).
 double as_double_in(const ConfigNode& node, double lo, double hi, bool lo_open = false);
 std::int64_t as_int(const ConfigNode& node, std::int64_t lo, std::int64_t hi);
