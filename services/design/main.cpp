@@ -35,8 +35,9 @@ std::string eigs(const Eigen::VectorXcd& e) {
 void print(const std::string& who, const config::DesignedGain& d, const Eigen::MatrixXd& gain) {
   const auto& c = d.certificate;
   std::printf("%s — LMI %s, %s: %s\n", who.c_str(), c.lmi.c_str(), d.verified_only ? "given gain verified" : "designed",
-              c.holds ? "HOLDS" : "DOES NOT HOLD");
+              c.holds ? (c.certified() ? "HOLDS, certified" : "HOLDS, NOT CERTIFIED") : "DOES NOT HOLD");
   std::printf("  %s\n", c.message.c_str());
+  if (c.holds && !c.certified()) std::printf("  not certified: %s\n", c.not_certified_because().c_str());
   std::printf("  α = %g, margin = %.4g, λ = %.4g, gain bound = %.4g, solver: %s (CSDP code %d)\n", d.options.alpha, c.margin,
               c.lambda, c.bound, design::to_string(c.status).c_str(), c.solver_code);
   std::printf("  eigenvalues: %s (decay rate %.4g)\n", eigs(c.eigenvalues).c_str(), c.decay_rate);

@@ -78,6 +78,26 @@ TEST(Design, AGainThatDestabilisesIsRefused) {
   EXPECT_FALSE(verify_disturbance_observer(p, testing::a4d_W(), testing::a4d_V(), L).holds);
 }
 
+// A solution CSDP calls "inaccurate" is checked and may hold, but it is not a certificate; an optimum with a margin
+// far above the solver's tolerance is (A4D, α = 2: the LMI (16) design is the first, the observer's LMI (17) the second).
+TEST(Design, AnInaccurateSolverPointHoldsButIsNotCertified) {
+  const auto p = testing::a4d_plant();
+  const auto k = design_state_feedback(p, {2.0}).certificate;
+  ASSERT_TRUE(k.holds) << k.message;
+  ASSERT_EQ(k.status, SdpStatus::Inaccurate);
+  EXPECT_FALSE(k.certified());
+  EXPECT_NE(k.not_certified_because().find("CSDP reported 'inaccurate'"), std::string::npos) << k.not_certified_because();
+  const auto l = design_disturbance_observer(p, testing::a4d_W(), testing::a4d_V(), {2.0}).certificate;
+  ASSERT_EQ(l.status, SdpStatus::Optimal);
+  EXPECT_GE(l.margin, Certificate::kCertifiedMargin);
+  EXPECT_TRUE(l.certified());
+  EXPECT_EQ(l.not_certified_because(), "");
+  Certificate thin = l;
+  thin.margin = 1e-9;
+  EXPECT_FALSE(thin.certified());
+  EXPECT_NE(thin.not_certified_because().find("too close to CSDP's tolerance"), std::string::npos);
+}
+
 TEST(Design, StateFeedbackMeetsTheDecayRateAndItsCertificateChecksOut) {
   const auto p = testing::a4d_plant();
   for (double alpha : {0.5, 1.0, 2.0}) {

@@ -191,6 +191,16 @@ GainDesign design_state_feedback(const model::PlantModel& p, const DesignOptions
   return out;
 }
 
+std::string Certificate::not_certified_because() const {
+  if (certified()) return {};
+  if (!holds) return "the LMI does not hold";
+  if (status != SdpStatus::Optimal) {
+    return "CSDP reported '" + to_string(status) + "' (code " + std::to_string(solver_code) +
+           "), not an optimum: the LMI holds when checked in double precision, but the solver did not prove it";
+  }
+  return "the margin " + fmt(margin) + " is below " + fmt(kCertifiedMargin) + ", too close to CSDP's tolerance (1e-8)";
+}
+
 Certificate verify_state_feedback(const model::PlantModel& p, const Mat& K, double alpha) {
   const auto n = p.states();
   if (K.rows() != p.inputs() || K.cols() != n) throw std::invalid_argument("K must be (inputs)×(states)");

@@ -544,6 +544,8 @@ static void emit_certificate(YAML::Emitter& e, const DesignedGain& d) {
   kv(e, "origin", std::string(d.verified_only ? "given, verified" : "designed"));
   kvd(e, "alpha", d.options.alpha);
   kv(e, "holds", c.holds);
+  kv(e, "certified", c.certified());
+  if (c.holds && !c.certified()) kv(e, "not_certified_because", c.not_certified_because());
   kvd(e, "margin", c.margin);
   if (!std::isnan(c.lambda)) kvd(e, "lambda", c.lambda);
   if (!std::isnan(c.bound)) kvd(e, "gain_bound", c.bound);

@@ -55,6 +55,14 @@ struct Certificate {
   Eigen::VectorXcd eigenvalues;    ///< of A0 + B0K, W + L B0 V, or A − LC
   double decay_rate = 0.0;         ///< −max Re of those eigenvalues
   std::string message;
+  /// What a reviewer can accept as a proof: it holds (checked again in double precision at the solver's point) and
+  /// CSDP reports an optimum — "inaccurate" is a partial success, possibly not a feasible point — with the margin
+  /// well above CSDP's own tolerances (1e-8). A gain that holds but is not certified still stabilises the nominal
+  /// plant (its eigenvalues say so); its LMI is then shown numerically, not proven by the solver.
+  static constexpr double kCertifiedMargin = 1e-7;
+  bool certified() const { return holds && status == SdpStatus::Optimal && margin >= kCertifiedMargin; }
+  /// Why it is not certified ("" when it is).
+  std::string not_certified_because() const;
 };
 
 struct GainDesign {
