@@ -135,6 +135,26 @@ namespace {
 
 // A timeline event that changes the disturbance takes effect exactly at its step (the generator knows it in
 // advance); the plant and the recording see the new exosystem from there on.
+// A controller started and killed at the same instant never joins: the run goes on with the standby (it stalled
+// for the stall timeout, the plant waiting for the dead controller's first command), and the recording is that of
+// a run without the two events.
+TEST(ClosedLoop, StartingAndKillingAControllerAtOneInstantChangesNothing) {
+  auto text = [&](const std::string& timeline) {
+    return config::parse_scenario(config::ConfigNode::parse("include: " + a4d("timeline.yaml") + R"(
+time: {duration: 3}
+metrics: {window_start: 1, estimate_window: 0.5}
+run: {stall_timeout: 5}
+)" + timeline, "same.yaml"), "same.yaml");
+  };
+  const auto both = text("timeline:\n  - {at: 1.5, start: dobc}\n  - {at: 1.5, kill: dobc}\n");
+  const auto none = text("timeline: null\n");  // no events: dobc never starts
+  const auto a = testing::fresh_dir("same-a"), b = testing::fresh_dir("same-b");
+  const auto ra = testing::run_in_process(both, a);
+  ASSERT_EQ(ra.exit_code, 0) << ra.verdict;
+  ASSERT_EQ(testing::run_in_process(none, b).exit_code, 0);
+  EXPECT_EQ(testing::slurp(a / "recording.csv"), testing::slurp(b / "recording.csv"));
+}
+
 TEST(ClosedLoop, ADisturbanceChangeInTheTimelineTakesEffectAtItsStep) {
   auto s = config::parse_scenario(config::ConfigNode::parse("include: " + a4d("dobc.yaml") + R"(
 time: {duration: 2}

@@ -406,6 +406,7 @@ struct Runner::Impl {
         launcher.signal(e.target, e.kind == K::Kill ? SIGKILL : SIGTERM);
         std::erase_if(members, [&](const auto& m) { return m.name == e.target; });
         running.erase(e.target);
+        joining.erase(e.target);  // started at this same instant: it never joins
       }
     }
     set_phase(Phase::Joining);
