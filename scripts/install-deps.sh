@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, from Debian 12's apt, whatever dobcsim needs to build, test and plot that is not installed yet.
-# Needs root (or sudo). Usage: scripts/install-deps.sh [--containers]   (--containers: also podman & co.)
+# Needs root (or sudo). Usage: scripts/install-deps.sh [--containers] [--fuzz]
+#   --containers: also podman & co.;  --fuzz: also clang and its runtime (libFuzzer, ASan, UBSan) for scripts/fuzz.sh
 set -euo pipefail
 
 packages=(
@@ -19,9 +20,13 @@ packages=(
 if [[ ${DOBCSIM_SKIP_SLURM:-0} != 1 ]]; then
   packages+=(slurm-wlm munge)
 fi
-if [[ ${1:-} == --containers ]]; then
-  packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose)
-fi
+for arg in "$@"; do
+  case $arg in
+    --containers) packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose) ;;
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    *) echo "install-deps: unknown option '$arg' (expected --containers or --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

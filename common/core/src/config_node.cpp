@@ -119,7 +119,7 @@ struct NodeBuilder {
     }
     for (const auto& [key, value] : top.entries_) {
       if (value.is_null()) {
-        std::erase_if(base.entries_, [&](const auto& kv) { return kv.first == key; });
+        std::erase_if(base.entries_, [&k = key](const auto& kv) { return kv.first == k; });
         continue;
       }
       bool merged = false;

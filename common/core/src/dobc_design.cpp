@@ -7,6 +7,7 @@
 #include <unsupported/Eigen/KroneckerProduct>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace dobcsim::design {
@@ -88,7 +89,7 @@ bool observable(const Mat& A, const Mat& C, double* sigma_min) {
   // PBH: rank [λI − A; C] = n for every eigenvalue λ of A.
   const auto n = A.rows();
   const double scale = std::max(1.0, std::max(A.norm(), C.norm()));
-  double worst = INFINITY;
+  double worst = std::numeric_limits<double>::infinity();
   for (const auto& l : eig(A)) {
     Eigen::MatrixXcd M(n + C.rows(), n);
     M << l * Eigen::MatrixXcd::Identity(n, n) - A.cast<std::complex<double>>(), C.cast<std::complex<double>>();
@@ -336,8 +337,8 @@ namespace {
 struct FullOrderSolve {
   SdpResult r;
   Mat P2, R2;
-  double bound = INFINITY;
-  double margin = -INFINITY;
+  double bound = std::numeric_limits<double>::infinity();
+  double margin = -std::numeric_limits<double>::infinity();
   bool holds = false;
 };
 
@@ -387,8 +388,8 @@ GainDesign design_full_order_observer(const model::PlantModel& p, const Mat& W, 
   if (!observable(W, p.B0 * Vd, &sv)) throw DesignError("Assumption 2 fails: (W, B0 V) is not observable");
   const Mat Aa = s.A + o.alpha * I(s.A.rows());
   FullOrderSolve best;
-  double best_lambda = NAN;
-  double best_margin_seen = -INFINITY;
+  double best_lambda = std::numeric_limits<double>::quiet_NaN();
+  double best_margin_seen = -std::numeric_limits<double>::infinity();
   for (double lambda : log_grid(o.lambda_min, o.lambda_max, o.lambda_grid)) {
     auto f = solve_lmi12(s, Aa, lambda, o.margin);
     best_margin_seen = std::max(best_margin_seen, f.margin);

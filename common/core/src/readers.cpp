@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <regex>
 #include <sstream>
@@ -58,7 +59,7 @@ bool parse_number(std::string_view text, double& out) {
   static const std::regex non_finite(R"(^([+-]?)\.(inf|Inf|INF)$|^\.(nan|NaN|NAN)$)");
   std::smatch nm;
   if (std::regex_match(s, nm, non_finite)) {
-    out = nm[3].matched ? NAN : (nm[1] == "-" ? -INFINITY : INFINITY);
+    out = nm[3].matched ? std::numeric_limits<double>::quiet_NaN() : (nm[1] == "-" ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity());
     return true;
   }
   // [coefficient[*]]pi[/divisor]

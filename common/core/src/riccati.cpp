@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace dobcsim::control {
@@ -20,7 +21,7 @@ void require_square(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::Index n, 
 }
 
 double max_real(const Eigen::VectorXcd& eigs) {
-  double m = -INFINITY;
+  double m = -std::numeric_limits<double>::infinity();
   for (const auto& l : eigs) m = std::max(m, l.real());
   return m;
 }
@@ -77,7 +78,7 @@ CareResult solve_care(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::R
 
   CareResult result;
   const Eigen::VectorXcd h_eigs = Eigen::EigenSolver<Eigen::MatrixXd>(H, false).eigenvalues();
-  result.min_hamiltonian_real = INFINITY;
+  result.min_hamiltonian_real = std::numeric_limits<double>::infinity();
   for (const auto& l : h_eigs) result.min_hamiltonian_real = std::min(result.min_hamiltonian_real, std::abs(l.real()));
   if (result.min_hamiltonian_real <= options.axis_tolerance * std::max(1.0, H.norm())) {
     std::ostringstream os;
