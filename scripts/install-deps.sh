@@ -12,7 +12,8 @@ packages=(
   libsdp-dev                                   # CSDP, the SDP solver behind the LMI design tools
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib                   # plots (run with /usr/bin/python3)
-  procps iproute2
+  procps iproute2                              # iproute2: network namespaces (tests/system/netns_test.sh)
+  openssl                                      # DDS Security: the PKI of a run (dobcsim-pki)
   pybind11-dev python3-dev python3-numpy        # Python control laws (dobcsim-py-controller)
   cyclonedds-tools                             # idlc: checks that idl/dobcsim.idl is standard IDL 4
 )

@@ -17,6 +17,11 @@ install(TARGETS dobcsim-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plotting script sits beside the executables in the build tree too, so the runner finds it the same way.
 configure_file(${PROJECT_SOURCE_DIR}/scripts/dobcsim-plot ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/dobcsim-plot COPYONLY)
 
+add_executable(dobcsim-pki pki/main.cpp)
+target_link_libraries(dobcsim-pki PRIVATE dobcsim::dds CLI11::CLI11)
+dobcsim_set_warnings(dobcsim-pki)
+install(TARGETS dobcsim-pki RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 add_executable(dobcsim-sweep sweep/main.cpp)
 target_link_libraries(dobcsim-sweep PRIVATE dobcsim::sweep CLI11::CLI11)
 dobcsim_set_warnings(dobcsim-sweep)

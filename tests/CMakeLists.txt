@@ -47,11 +47,16 @@ target_link_libraries(dobcsim-rogue PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
-          system/nothing_lost_test.cpp
-  LIBS dobcsim::runtime nlohmann_json::nlohmann_json
+          system/nothing_lost_test.cpp system/security_test.cpp
+  LIBS dobcsim::runtime dobcsim::dds nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller dobcsim-design
-                 dobcsim-rogue)
+                 dobcsim-rogue dobcsim-pki)
+
+# Four components in four network namespaces (root; tc netem), via a discovery server: docs/hosts.md.
+add_test(NAME system.netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/netns_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/netns-test)
+set_tests_properties(system.netns PROPERTIES LABELS system TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # The topic types must be standard IDL 4 (no fastddsgen-only leniency such as case-sensitive names): another
 # vendor's compiler (Eclipse Cyclone DDS's idlc, Debian's cyclonedds-tools) must accept idl/dobcsim.idl.

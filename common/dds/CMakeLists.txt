@@ -1,6 +1,6 @@
 # dobcsim::dds — the Fast DDS adapter: DDS endpoint, IDL ⇄ core conversions. The only code that includes
 # Fast DDS headers, besides the generated types.
-add_library(dobcsim_dds src/dds_endpoint.cpp src/convert.cpp)
+add_library(dobcsim_dds src/dds_endpoint.cpp src/convert.cpp src/pki.cpp)
 add_library(dobcsim::dds ALIAS dobcsim_dds)
 target_include_directories(dobcsim_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

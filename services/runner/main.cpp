@@ -2,6 +2,7 @@
 // their comparison). Thin over services::Runner; see `dobcsim-run --help`.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/dds/dds_endpoint.h"
+#include "dobcsim/dds/pki.h"
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/runtime/run_id.h"
@@ -20,6 +21,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <thread>
+#include <map>
+#include <memory>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -57,6 +62,11 @@ struct Options {
   bool in_process = false;
   bool external = false;
   bool realtime = false;
+  bool secure = false;  ///< --secure: as run.security: on
+  fs::path pki;         ///< --pki: an existing PKI (a lab's, made with dobcsim-pki) instead of one per run
+  std::string start_discovery_server;  ///< --start-discovery-server IP:PORT: run fast-discovery-server there
+  std::vector<std::string> wraps;      ///< --wrap NAME=COMMAND
+  std::map<std::string, std::vector<std::string>> wrap;
   double start_timeout = 0.0;
   bool plots = true;
   bool quiet = false;
@@ -157,6 +167,53 @@ std::string fault_problem(const services::InjectedFault& f, const std::string& t
   return {};
 }
 
+// "NAME=COMMAND WORDS": the component NAME (or "*": every one) is started as COMMAND WORDS <executable> <args>.
+std::pair<std::string, std::vector<std::string>> parse_wrap(const std::string& text) {
+  const auto eq = text.find('=');
+  std::vector<std::string> words;
+  std::istringstream in(eq == std::string::npos ? "" : text.substr(eq + 1));
+  for (std::string w; in >> w;) words.push_back(w);
+  if (eq == std::string::npos || eq == 0 || words.empty()) {
+    throw CLI::ValidationError("--wrap '" + text + "': expected NAME=COMMAND (e.g. plant='ip netns exec lab-a', or *=...)");
+  }
+  return {text.substr(0, eq), words};
+}
+
+// fast-discovery-server (server id 0) for the length of one run, listening on `address` (IPv4:PORT).
+class DiscoveryServer {
+ public:
+  DiscoveryServer(const std::string& address, const fs::path& log) {
+    const auto a = dds::parse_server_address(address);
+    // UDP only (config/dds/discovery_server.xml, beside the QoS file): nothing of it stays in /dev/shm.
+    const fs::path profile = dds::default_qos_file().parent_path() / "discovery_server.xml";
+    std::vector<std::string> args = {"fast-discovery-server", "-i", "0", "-l", a.ip, "-p", std::to_string(a.port), "-x",
+                                     profile.string()};
+    pid_ = runtime::spawn(args, log, SIGKILL);
+    // It says so once it listens: wait for that, so a bad address fails here, naming the server's log.
+    bool running = false;
+    for (int i = 0; i < 200 && !running; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      std::ifstream in(log);
+      for (std::string line; !running && std::getline(in, line);) running = line.find("Server is running") != std::string::npos;
+    }
+    if (!running) {
+      ::kill(pid_, SIGKILL);
+      throw std::runtime_error("fast-discovery-server did not start within 5 s on " + address + " (see " + log.string() + ")");
+    }
+  }
+  ~DiscoveryServer() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  DiscoveryServer(const DiscoveryServer&) = delete;
+  DiscoveryServer& operator=(const DiscoveryServer&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+};
+
 services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Options o, const std::string& run_id,
                             sdk::StopSignals& signals) {
   o.dds.run_id = run_id;
@@ -166,6 +223,28 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
   ropt.domain = o.dds.domain;
   ropt.progress = !o.quiet;
   ropt.faults = o.injected;
+  if (s.run.security && !o.in_process) {
+    if (!o.dds.discovery_server.empty() || !o.start_discovery_server.empty()) {
+      throw std::runtime_error("a secure run cannot use a discovery server: Fast DDS 2.9.1 does not relay secure endpoint "
+                               "discovery through one (added in 2.10); use --peers IP,IP,… (docs/hosts.md)");
+    }
+    // A CA and certificates for this run only (docs/security.md), unless a lab's PKI was given.
+    fs::path pki = o.pki;
+    if (pki.empty()) {
+      pki = dir / "pki";
+      fs::remove_all(pki);  // a previous run's in the same folder
+      dds::make_pki(pki, dds::pki_spec_for(s, o.dds.domain, run_id));
+    }
+    o.dds.pki_dir = fs::absolute(pki);
+    o.dds.identity = dds::identity_of(runtime::Role::Runner, "runner");
+    ropt.pki_dir = o.dds.pki_dir;
+  }
+  std::unique_ptr<DiscoveryServer> discovery;
+  if (!o.start_discovery_server.empty() && !o.in_process) {
+    fs::create_directories(dir / "logs");
+    discovery = std::make_unique<DiscoveryServer>(o.start_discovery_server, dir / "logs" / "discovery-server.log");
+    o.dds.discovery_server = o.start_discovery_server;
+  }
   if (o.external) {
     auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
     const auto armed = arm(signals, *ep);
@@ -181,8 +260,9 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
   }
   auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
   const auto armed = arm(signals, *ep);
-  services::ProcessLauncher launcher({o.bin_dir, dir / "scenario.yaml", o.dds.domain, run_id, o.dds.qos_file, dir / "logs",
-                                      o.component_path},
+  services::ProcessOptions popt{o.bin_dir, dir / "scenario.yaml", o.dds.domain, run_id, o.dds.qos_file, o.dds.pki_dir,
+                                o.dds.participant_profile, o.dds.discovery_server, o.dds.peers, o.wrap, dir / "logs", o.component_path};
+  services::ProcessLauncher launcher(std::move(popt),
                                      services::plan_components(s), ep->inbox());
   return services::Runner(s, *ep, launcher, ropt).run();
 }
@@ -218,6 +298,25 @@ int main(int argc, char** argv) {
   app.add_option("--bin-dir", o.bin_dir, "Folder of the dobcsim-* service executables (default: beside dobcsim-run)");
   app.add_option("--qos", o.dds.qos_file, "Fast DDS XML profile file (default: the installed config/dds/dobcsim_qos.xml)");
   app.add_option("--dds-profile", o.dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
+  app.add_flag("--secure", o.secure, "DDS Security (as run.security: on): a CA and per-component certificates and "
+                                      "least-privilege permissions for this run in <out>/pki; data encrypted (docs/security.md)")
+      ->excludes("--in-process");
+  app.add_option("--pki", o.pki, "DDS Security with an existing PKI folder (a lab's, made with dobcsim-pki for the same "
+                                 "scenario, domain and run id) instead of a new one per run; implies --secure")
+      ->check(CLI::ExistingDirectory)
+      ->excludes("--in-process");
+  auto* ds = app.add_option("--discovery-server", o.dds.discovery_server, "IPv4:PORT of a running Fast DDS discovery server "
+                                                   "(fast-discovery-server -i 0): the runner and its components discover "
+                                                   "each other through it, no multicast needed (docs/hosts.md)");
+  app.add_option("--start-discovery-server", o.start_discovery_server, "Start fast-discovery-server listening on IPv4:PORT "
+                                                                      "for each run and use it (as --discovery-server)")
+      ->excludes(ds);
+  app.add_option("--peers", o.dds.peers, "IPv4 addresses of the hosts of the run's participants, comma-separated "
+                                         "(the runner's and its components'): unicast discovery, no multicast or "
+                                         "server needed; what a secure run across hosts uses (docs/hosts.md)");
+  app.add_option("--wrap", o.wraps, "NAME=COMMAND: start component NAME (* for all) under COMMAND, e.g. "
+                                    "--wrap 'plant=ip netns exec lab-a' (a network namespace per component); repeatable")
+      ->each([](const std::string& w) { parse_wrap(w); });
   app.add_flag("!--no-plots", o.plots, "Do not draw the PNG plots");
   app.add_flag("-q,--quiet", o.quiet, "No progress line");
   app.add_option("--fault", o.faults, "Inject a fault to test supervision: kill:NAME@STEP (SIGKILL) or stop:NAME@STEP "
@@ -234,6 +333,18 @@ int main(int argc, char** argv) {
   };
   if (app.count("--out") > 0 && o.out.empty()) return bad_input("--out '': expected a folder name");
   for (const auto& f : o.faults) o.injected.push_back(parse_fault(f));  // each was checked by the parser
+  for (const auto& w : o.wraps) o.wrap.insert(parse_wrap(w));
+  if ((o.secure || !o.pki.empty()) && !(o.dds.discovery_server.empty() && o.start_discovery_server.empty())) {
+    return bad_input("--secure with a discovery server: Fast DDS 2.9.1 cannot relay secure endpoint discovery through a "
+                     "server (added in Fast DDS 2.10); use --peers IP,IP,… instead (docs/hosts.md)");
+  }
+  for (const auto* address : {&o.dds.discovery_server, &o.start_discovery_server}) {
+    try {
+      if (!address->empty()) dds::parse_server_address(*address);
+    } catch (const std::invalid_argument& e) {
+      return bad_input(e.what());
+    }
+  }
 
   o.run_id = runtime::run_id_or_env(o.run_id);
   if (!o.run_id.empty() && !runtime::is_valid_run_id(o.run_id)) {
@@ -278,6 +389,11 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < o.injected.size(); ++k) {
       if (const auto why = fault_problem(o.injected[k], o.faults[k], scenarios[i], o.scenarios[i]); !why.empty()) return bad_input(why);
     }
+    for (const auto& [name, command] : o.wrap) {
+      bool known = name == "*";
+      for (const auto& c : services::plan_components(scenarios[i])) known = known || c.name == name;
+      if (!known) return bad_input("--wrap " + name + "=…: scenario '" + scenarios[i].name + "' (" + o.scenarios[i] + ") has no component '" + name + "'");
+    }
     for (std::size_t j = 0; j < i; ++j) {
       if (several && scenarios[j].name == scenarios[i].name) {
         return bad_input(o.scenarios[j] + " and " + o.scenarios[i] + " both have name '" + scenarios[i].name +
@@ -298,6 +414,7 @@ int main(int argc, char** argv) {
   for (auto& s : scenarios) {
     if (o.start_timeout > 0) s.run.start_timeout = o.start_timeout;
     if (o.realtime) s.run.mode = config::RunMode::Realtime;
+    if (o.secure || !o.pki.empty()) s.run.security = true;
     const fs::path dir = run_dir(s);
     services::RunResult r;
     try {
@@ -315,11 +432,11 @@ int main(int argc, char** argv) {
       }
       const std::string run_id = run_id_for(s, o, several);
       if (!o.quiet) {
-        std::fprintf(stderr, "[%s] run %s, %s, domain %d, output %s\n", s.name.c_str(), run_id.c_str(),
+        std::fprintf(stderr, "[%s] run %s, %s%s, domain %d, output %s\n", s.name.c_str(), run_id.c_str(),
                      o.in_process ? "in one process"
                      : o.external ? "waiting for externally started components over Fast DDS"
                                   : "separate processes over Fast DDS",
-                     o.dds.domain, dir.c_str());
+                     s.run.security && !o.in_process ? " with DDS Security" : "", o.dds.domain, dir.c_str());
       }
       r = run_one(s, dir, o, run_id, signals);
     } catch (const std::exception& e) {

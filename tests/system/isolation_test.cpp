@@ -72,5 +72,32 @@ TEST_F(Isolation, AGivenRunIdIsUsedAndABadOneIsRefused) {
   EXPECT_NE(none.output.find("no run id: pass --run-id"), std::string::npos) << none.output;
 }
 
+TEST_F(Isolation, TheNetworkProfileAndADiscoveryServerGiveTheLoopbackBytesOnAPlainHost) {
+  const auto s = scenario("dobc.yaml", 2.0);
+  const auto loopback = testing::run(runner_args(s, dir_ / "loopback", 143), dir_ / "loopback.log");
+  ASSERT_EQ(loopback.exit_code, 0) << loopback.output;
+  auto network_args = runner_args(s, dir_ / "network", 144);
+  network_args.insert(network_args.end(), {"--dds-profile", "dobcsim.network"});  // every component gets it too
+  const auto network = testing::run(network_args, dir_ / "network.log");
+  ASSERT_EQ(network.exit_code, 0) << network.output;
+  auto server_args = runner_args(s, dir_ / "server", 145);
+  server_args.insert(server_args.end(), {"--start-discovery-server", "127.0.0.1:11845"});
+  const auto server = testing::run(server_args, dir_ / "server.log");
+  ASSERT_EQ(server.exit_code, 0) << server.output;
+  EXPECT_NE(testing::read_file(dir_ / "server/logs/discovery-server.log").find("Server is running"), std::string::npos);
+  for (const char* out : {"network", "server"}) {
+    EXPECT_EQ(testing::read_file(dir_ / out / "recording.csv"), testing::read_file(dir_ / "loopback/recording.csv")) << out;
+  }
+  // Fast DDS 2.9.1 cannot do secure discovery through a server: refused before anything starts, with the way out.
+  auto secure_args = server_args;
+  secure_args.push_back("--secure");
+  const auto refused = testing::run(secure_args, dir_ / "refused.log");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("use --peers"), std::string::npos) << refused.output;
+  const auto bad = testing::run({kBin + "/dobcsim-run", s, "--discovery-server", "10.0.0.300:11811"}, dir_ / "bad.log");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("expected IPv4:PORT"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace dobcsim

@@ -683,13 +683,14 @@ Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
     r.finish();
   }
   if (const auto* run = top.optional("run")) {
-    MapReader r(*run, {"mode", "bumpless_time", "start_timeout", "stall_timeout", "resend_period", "divergence_limit"});
+    MapReader r(*run, {"mode", "bumpless_time", "start_timeout", "stall_timeout", "resend_period", "divergence_limit", "security"});
     if (const auto* v = r.optional("mode")) s.run.mode = as_choice(*v, {"lockstep", "realtime"}) == "lockstep" ? RunMode::Lockstep : RunMode::Realtime;
     if (const auto* v = r.optional("bumpless_time")) s.run.bumpless_time = as_double_in(*v, 0.0, s.time.duration);
     if (const auto* v = r.optional("start_timeout")) s.run.start_timeout = as_double_in(*v, 0.0, 3600.0, true);
     if (const auto* v = r.optional("stall_timeout")) s.run.stall_timeout = as_double_in(*v, 0.0, 3600.0, true);
     if (const auto* v = r.optional("resend_period")) s.run.resend_period = as_double_in(*v, 1e-4, 10.0);
     if (const auto* v = r.optional("divergence_limit")) s.run.divergence_limit = as_double_in(*v, 0.0, 1e300, true);
+    if (const auto* v = r.optional("security")) s.run.security = as_choice(*v, {"on", "off"}) == "on";
     r.finish();
   }
   if (const auto* net = top.optional("network")) s.network = parse_network(*net, s.time.duration, s.run.mode == RunMode::Realtime);
@@ -852,6 +853,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   kvd(e, "stall_timeout", s.run.stall_timeout);
   kvd(e, "resend_period", s.run.resend_period);
   kvd(e, "divergence_limit", s.run.divergence_limit);
+  kv(e, "security", std::string(s.run.security ? "on" : "off"));
   e << YAML::EndMap;
   if (!s.network.empty()) emit_network(e, s.network);
 

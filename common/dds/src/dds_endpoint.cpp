@@ -1,6 +1,7 @@
 #include "dobcsim/dds/dds_endpoint.h"
 
 #include "convert.h"
+#include "dobcsim/dds/pki.h"
 #include "dobcsim/msg/dobcsimPubSubTypes.h"
 #include "dobcsim/runtime/run_id.h"
 
@@ -16,10 +17,13 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -79,6 +83,50 @@ std::string participant_of(const std::string& writer) { return writer.substr(0, 
 
 fdds::TypeSupport type_of(Topic t) {
   return with_topic(t, [](auto topic) { return fdds::TypeSupport(new typename TopicType<decltype(topic)::value>::PubSub()); });
+}
+
+// The builtin plugins of DDS Security with one participant's files (pki.h): PKI-DH, Access-Permissions, AES-GCM-GMAC.
+void add_security(fdds::DomainParticipantQos& pqos, const SecurityFiles& files) {
+  for (const auto& [name, value] : security_properties(files)) pqos.properties().properties().emplace_back(name, value);
+}
+
+// Discovery through a server (id 0, the GUID prefix `fast-discovery-server -i 0` takes), as its client.
+void use_discovery_server(fdds::DomainParticipantQos& pqos, const std::string& address) {
+  const auto server_address = parse_server_address(address);
+  auto& discovery = pqos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  eprosima::fastdds::rtps::RemoteServerAttributes server;
+  server.ReadguidPrefix(eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_GUIDPREFIX);  // fast-discovery-server -i 0
+  eprosima::fastrtps::rtps::Locator_t locator;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, server_address.ip);
+  locator.port = static_cast<std::uint32_t>(server_address.port);
+  server.metatrafficUnicastLocatorList.push_back(locator);
+  discovery.m_DiscoveryServers.push_back(server);
+  pqos.wire_protocol().builtin.initialPeersList.clear();
+}
+
+// Unicast discovery of the participants on the hosts `peers` ("IP,IP,…"): the initial peers, with no port (Fast DDS
+// tries the well-known ports of participant ids 0..maxInitialPeersRange).
+void use_peers(fdds::DomainParticipantQos& pqos, const std::string& peers) {
+  auto& list = pqos.wire_protocol().builtin.initialPeersList;
+  list.clear();
+  std::size_t from = 0;
+  while (from <= peers.size()) {
+    const auto to = std::min(peers.find(',', from), peers.size());
+    const std::string ip = peers.substr(from, to - from);
+    if (!ip.empty()) {
+      try {
+        parse_server_address(ip + ":1");  // the same IPv4 check
+      } catch (const std::invalid_argument&) {
+        throw std::invalid_argument("--peers '" + peers + "': '" + ip + "' is not an IPv4 address");
+      }
+      eprosima::fastrtps::rtps::Locator_t locator;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, ip);
+      list.push_back(locator);
+    }
+    from = to + 1;
+  }
+  if (list.empty()) throw std::invalid_argument("--peers '" + peers + "': expected IPv4 addresses separated by commas");
 }
 
 struct ReaderListener : fdds::DataReaderListener {
@@ -164,9 +212,18 @@ class DdsEndpoint final : public runtime::Endpoint {
       throw std::runtime_error("no participant profile '" + options.participant_profile + "' in " + qos.string());
     }
     pqos.name("dobcsim/" + spec_.name);
+    if (!options.discovery_server.empty()) use_discovery_server(pqos, options.discovery_server);
+    if (!options.peers.empty()) use_peers(pqos, options.peers);
+    if (!options.pki_dir.empty()) add_security(pqos, security_files(options.pki_dir, options.identity));
     if (options.domain < 0 || options.domain > 232) throw std::runtime_error("DDS domain id must be in 0..232");
     participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), pqos);
-    if (participant_ == nullptr) throw std::runtime_error("cannot create the DDS participant for " + spec_.name);
+    if (participant_ == nullptr) {
+      throw std::runtime_error("cannot create the DDS participant for " + spec_.name +
+                               (options.pki_dir.empty() ? std::string()
+                                                        : " (DDS Security as '" + options.identity + "' with " +
+                                                              options.pki_dir.string() + ": a certificate, key or signed "
+                                                              "document was refused; Fast DDS's log above says which)"));
+    }
     // Everything of a run lives in its own partition: readers and writers of other runs never match.
     runtime::require_valid_run_id(options.run_id);
     fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
@@ -319,6 +376,24 @@ class DdsEndpoint final : public runtime::Endpoint {
   Samples samples_;
 };
 }  // namespace
+
+ServerAddress parse_server_address(const std::string& address) {
+  ServerAddress out;
+  const auto colon = address.rfind(':');
+  out.ip = colon == std::string::npos ? "" : address.substr(0, colon);
+  const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
+  int a = 0, b = 0, c = 0, d = 0, n = 0;
+  const bool ip_ok = std::sscanf(out.ip.c_str(), "%d.%d.%d.%d%n", &a, &b, &c, &d, &n) == 4 &&
+                     n == static_cast<int>(out.ip.size()) && a >= 0 && a < 256 && b >= 0 && b < 256 && c >= 0 && c < 256 &&
+                     d >= 0 && d < 256;
+  const bool port_ok = !port.empty() && port.size() <= 5 && port.find_first_not_of("0123456789") == std::string::npos &&
+                       std::stoi(port) >= 1 && std::stoi(port) <= 65535;
+  if (!ip_ok || !port_ok) {
+    throw std::invalid_argument("discovery server '" + address + "': expected IPv4:PORT, e.g. 10.0.0.1:11811");
+  }
+  out.port = std::stoi(port);
+  return out;
+}
 
 std::string run_partition(const std::string& run_id) { return "dobcsim/" + run_id; }
 

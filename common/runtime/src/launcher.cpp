@@ -99,7 +99,11 @@ ProcessLauncher::~ProcessLauncher() { stop_all(std::chrono::milliseconds(2000));
 void ProcessLauncher::start(const PlannedComponent& c) {
   const auto known = executables_.find(c.name);
   const fs::path exe = known != executables_.end() ? known->second : executable_for(c, options_.bin_dir, options_.component_path);
-  std::vector<std::string> args = {exe.string()};
+  std::vector<std::string> args;
+  if (auto w = options_.wrap.find(c.name); w != options_.wrap.end() || (w = options_.wrap.find("*")) != options_.wrap.end()) {
+    args = w->second;
+  }
+  args.push_back(exe.string());
   for (auto& a : component_args(c)) args.push_back(std::move(a));
   args.insert(args.end(), {"--scenario", options_.scenario_file.string(), "--domain", std::to_string(options_.domain), "--run-id",
                            options_.run_id});
@@ -107,6 +111,10 @@ void ProcessLauncher::start(const PlannedComponent& c) {
     args.insert(args.end(), {"--name", c.name});
   }
   if (!options_.qos_file.empty()) args.insert(args.end(), {"--qos", options_.qos_file.string()});
+  if (!options_.pki_dir.empty()) args.insert(args.end(), {"--pki", options_.pki_dir.string()});
+  if (!options_.participant_profile.empty()) args.insert(args.end(), {"--dds-profile", options_.participant_profile});
+  if (!options_.discovery_server.empty()) args.insert(args.end(), {"--discovery-server", options_.discovery_server});
+  if (!options_.peers.empty()) args.insert(args.end(), {"--peers", options_.peers});
   const fs::path log = options_.log_dir / (c.name + ".log");
   const pid_t pid = runtime::spawn(args, log, SIGKILL);  // dies with the runner, even if stopped
   auto child = std::make_unique<Child>();

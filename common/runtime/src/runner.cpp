@@ -530,8 +530,9 @@ struct Runner::Impl {
     for (const auto& c : s.controllers) {
       if (c.launch != config::Launch::Manual) continue;
       std::fprintf(stderr, "[%s] controller '%s' joins when started by hand: dobcsim-controller --scenario %s --name %s "
-                   "--domain %d --run-id %s\n", s.name.c_str(), c.name.c_str(), (options.out_dir / "scenario.yaml").c_str(),
-                   c.name.c_str(), options.domain, options.run_id.c_str());
+                   "--domain %d --run-id %s%s\n", s.name.c_str(), c.name.c_str(), (options.out_dir / "scenario.yaml").c_str(),
+                   c.name.c_str(), options.domain, options.run_id.c_str(),
+                   options.pki_dir.empty() ? "" : (" --pki " + options.pki_dir.string()).c_str());
     }
   }
 
@@ -620,6 +621,8 @@ struct Runner::Impl {
     j["verdict"] = result.verdict;
     j["notes"] = notes;
     j["mode"] = s.run.mode == config::RunMode::Lockstep ? "lockstep" : "realtime";
+    j["security"] = options.pki_dir.empty() ? nlohmann::ordered_json{{"enabled", false}}
+                                            : nlohmann::ordered_json{{"enabled", true}, {"pki", options.pki_dir.string()}};
     j["rows"] = result.rows;
     j["steps"] = s.time.steps;
     j["wall_seconds"] = result.wall_seconds;

@@ -6,14 +6,34 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
 namespace dobcsim::runtime {
 
+namespace {
+// A program named without a '/' is looked up on $PATH here, before fork (the child only calls execv).
+std::string resolve(const std::string& program) {
+  if (program.find('/') != std::string::npos) return program;
+  const char* path = std::getenv("PATH");
+  std::string list = path != nullptr ? path : "/usr/sbin:/usr/bin:/sbin:/bin";
+  std::size_t from = 0;
+  while (from <= list.size()) {
+    const auto to = std::min(list.find(':', from), list.size());
+    const std::string candidate = list.substr(from, to - from) + "/" + program;
+    if (to > from && ::access(candidate.c_str(), X_OK) == 0) return candidate;
+    from = to + 1;
+  }
+  return program;  // execv fails: the child exits with 127
+}
+}  // namespace
+
 pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal) {
   std::vector<std::string> copy = args;
+  if (!copy.empty()) copy[0] = resolve(copy[0]);
   std::vector<char*> argv;
   for (auto& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -38,6 +58,15 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
     ::_exit(127);
   }
   return pid;
+}
+
+int spawn_and_wait(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  const pid_t pid = spawn(args, log);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid failed: ") + std::strerror(errno));
+  }
+  return status;
 }
 
 std::string describe_wait_status(int status) {

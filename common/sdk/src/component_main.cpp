@@ -2,6 +2,7 @@
 
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/dds/dds_endpoint.h"
+#include "dobcsim/dds/pki.h"
 #include "dobcsim/runtime/run_id.h"
 #include "dobcsim/sdk/stop_signals.h"
 #include "dobcsim/services/service_factory.h"
@@ -33,6 +34,12 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
   app.add_option("--run-id", dds.run_id, "The run to join (the runner prints its id; default: $DOBCSIM_RUN_ID)");
   app.add_option("--qos", dds.qos_file, "Fast DDS XML profile file (default: the installed config/dds/dobcsim_qos.xml)");
   app.add_option("--dds-profile", dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
+  app.add_option("--discovery-server", dds.discovery_server, "IPv4:PORT of a Fast DDS discovery server to discover the "
+                                                             "run through (no multicast needed; docs/hosts.md)");
+  app.add_option("--peers", dds.peers, "IPv4 addresses of the other participants' hosts, comma-separated: unicast "
+                                       "discovery (no multicast, no server; docs/hosts.md)");
+  app.add_option("--pki", dds.pki_dir, "DDS Security: the run's PKI folder (dobcsim-run --secure writes <out>/pki; "
+                                       "docs/security.md). The component authenticates as its role and name");
   if (role == runtime::Role::Controller) {
     app.add_flag("--check", check, "Load the scenario, build the named controller (checking its params) and exit: 0 if it "
                                    "is runnable, 64 with the error otherwise. Joins no DDS domain");
@@ -62,6 +69,10 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
     }
     dds.run_id = runtime::run_id_or_env(dds.run_id);
     runtime::require_valid_run_id(dds.run_id);
+    if (scenario.run.security && dds.pki_dir.empty()) {
+      throw std::invalid_argument("the run is secure (run.security: on): pass --pki with the run's PKI folder (<out>/pki)");
+    }
+    dds.identity = dds::identity_of(role, planned.name);
     dds.defer_data = true;  // no data topic is matched until the runner admits this process (docs/protocol.md)
     auto endpoint = dds::make_dds_endpoint(planned.endpoint(), dds);
     auto service = services::make_service(scenario, planned, *endpoint, services::component_options(scenario), catalog);

@@ -125,6 +125,9 @@ struct RunSettings {
   double resend_period = 0.05;  ///< [s] wall clock before a waiting component re-sends its last sample
   /// The loop has diverged when some |x_i| exceeds this (in the states' units): the run stops there and says so.
   double divergence_limit = 1e6;
+  /// DDS Security (docs/security.md): every participant authenticates with a certificate of the run's own CA and
+  /// holds only its role's grants; data are encrypted. Distributed runs only (in one process nothing is on a network).
+  bool security = false;
 };
 
 /// A scripted event at a step boundary (docs/scenarios.md): the runner holds the plant before sample `step`,

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace dobcsim::dds {
 
@@ -25,7 +26,25 @@ struct DdsOptions {
   /// Create only the run's control endpoints (status, run command) now, the data ones at Endpoint::open_data()
   /// (components: when the runner admits them).
   bool defer_data = false;
+  /// DDS Security: the run's PKI folder (pki.h); empty: no security. The participant authenticates as
+  /// `identity` (identity_of(role, name)) with that folder's files, and gets exactly that identity's grants.
+  /// "IPv4:PORT" of a Fast DDS discovery server (fast-discovery-server -i 0): the participant discovers its peers
+  /// through it, as a client, instead of by multicast or initial peers. Empty: the profile's discovery.
+  std::string discovery_server;
+  /// IPv4 addresses of the hosts of the run's other participants ("10.0.0.2,10.0.0.3"): discovery by unicast to
+  /// them (their well-known ports), no multicast and no server. The way for a secure run across hosts: Fast DDS 2.9
+  /// cannot combine a discovery server with DDS Security (docs/hosts.md). Empty: the profile's discovery.
+  std::string peers;
+  std::filesystem::path pki_dir;
+  std::string identity;
 };
+
+struct ServerAddress {
+  std::string ip;
+  int port = 0;
+};
+/// Parses "IPv4:PORT" (port 1..65535); throws std::invalid_argument naming what is wrong.
+ServerAddress parse_server_address(const std::string& address);
 
 /// The DDS partition of a run: "dobcsim/<run_id>".
 std::string run_partition(const std::string& run_id);

@@ -14,9 +14,12 @@
 
 namespace dobcsim::runtime {
 
-/// fork + execv(args[0], args). Returns the child's pid; throws std::runtime_error if fork fails. A child that
+/// fork + execv(args[0], args); an args[0] without '/' is looked up on $PATH first. Returns the child's pid; throws std::runtime_error if fork fails. A child that
 /// cannot exec exits with 127.
 pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal = SIGTERM);
+
+/// spawn(), then waits for the child to end (retrying on EINTR). Returns its wait status (see describe_wait_status).
+int spawn_and_wait(const std::vector<std::string>& args, const std::filesystem::path& log);
 
 /// "exited with code 3", "was killed by signal 9 (SIGKILL)".
 std::string describe_wait_status(int status);

@@ -46,6 +46,13 @@ struct ProcessOptions {
   int domain = 0;
   std::string run_id;                   ///< passed to every component (--run-id)
   std::filesystem::path qos_file;       ///< empty: the components' default
+  std::filesystem::path pki_dir;        ///< DDS Security: the run's PKI (--pki); empty: none
+  std::string participant_profile;      ///< --dds-profile for every component; empty: their default
+  std::string discovery_server;         ///< --discovery-server IP:PORT for every component; empty: none
+  std::string peers;                    ///< --peers IP,IP for every component; empty: none
+  /// A command each component's executable is started under (`ip netns exec NS`, `taskset -c 1`), by component
+  /// name; "*" for every component without its own. The component's own arguments follow it.
+  std::map<std::string, std::vector<std::string>> wrap;
   std::filesystem::path log_dir;        ///< stdout and stderr of each component go to <log_dir>/<name>.log
   /// Where user components (`component: NAME`) are looked for, in order (the runner puts --component-path,
   /// $DOBCSIM_COMPONENT_PATH, the folder of the dobcsim executables, then $PATH here).

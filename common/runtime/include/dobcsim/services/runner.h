@@ -42,6 +42,7 @@ struct RunnerOptions {
   std::filesystem::path out_dir;
   std::string run_id;   ///< written to run.json; the components of the run were given the same id
   int domain = 0;       ///< for the join commands the runner prints
+  std::filesystem::path pki_dir;  ///< DDS Security: the run's PKI (in run.json and the join commands); empty: none
   bool progress = true;   ///< progress line on stderr
   std::chrono::milliseconds heartbeat_timeout{3000};
   std::vector<InjectedFault> faults;

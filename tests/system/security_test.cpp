@@ -1,0 +1,151 @@
+// DDS Security (docs/security.md): the PKI a secure run makes, and a secure run with outsiders and insiders trying
+// to read and write. Each test has its own domain ids (150..159).
+#include "../runtime/test_support.h"
+#include "dobcsim/dds/pki.h"
+#include "process_test.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <memory>
+#include <thread>
+
+namespace dobcsim {
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using runtime::Role;
+using runtime::Topic;
+
+const std::string kBin = DOBCSIM_BIN_DIR;
+
+class Security : public testing::ProcessTest {
+ protected:
+  Security() : ProcessTest("security") {}
+};
+
+bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+TEST(Pki, EachRoleIsGrantedExactlyTheTopicsItsEndpointUses) {
+  const auto s = config::load_scenario(testing::a4d("dobc.yaml"));
+  const auto spec = dds::pki_spec_for(s, 7, "lab-1");
+  std::map<std::string, dds::PkiMember> by;
+  for (const auto& m : spec.members) by[m.identity] = m;
+  ASSERT_EQ(by.count("runner"), 1u);
+  ASSERT_EQ(by.count("plant"), 1u);
+  ASSERT_EQ(by.count("controller.dobc"), 1u);
+  ASSERT_EQ(by.count("observer.dob"), 1u);
+  // Only controllers publish control, only the plant publishes its output, only the runner run commands.
+  for (const auto& [id, m] : by) {
+    auto publishes = [&](Topic t) { return std::find(m.publishes.begin(), m.publishes.end(), t) != m.publishes.end(); };
+    EXPECT_EQ(publishes(Topic::Control), id.rfind("controller.", 0) == 0) << id;
+    EXPECT_EQ(publishes(Topic::PlantOutput), id == "plant") << id;
+    EXPECT_EQ(publishes(Topic::RunCommand), id == "runner") << id;
+  }
+  const auto xml = dds::permissions_xml(by["observer.dob"], 7, "dobcsim/lab-1");
+  EXPECT_TRUE(has(xml, "<subject_name>CN=observer.dob,O=dobcsim</subject_name>")) << xml;
+  EXPECT_TRUE(has(xml, "<domains><id>7</id></domains>")) << xml;
+  EXPECT_TRUE(has(xml, "<partition>dobcsim/lab-1</partition>")) << xml;
+  EXPECT_TRUE(has(xml, "<default>DENY</default>")) << xml;
+  const auto pub = xml.substr(xml.find("<publish>"), xml.find("</publish>") - xml.find("<publish>"));
+  EXPECT_TRUE(has(pub, "<topic>dobcsim/estimate</topic>")) << pub;
+  EXPECT_FALSE(has(pub, "dobcsim/control")) << pub;
+}
+
+TEST_F(Security, APkiHasVerifiableCertificatesAndSignedGrantsAndNoCaKey) {
+  const auto pki = dir_ / "pki";
+  const auto made = testing::run({kBin + "/dobcsim-pki", testing::a4d("dobc.yaml"), "--run-id", "lab-1", "--domain", "7", "--out",
+                                  pki.string()},
+                                 dir_ / "pki.log");
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  EXPECT_FALSE(fs::exists(pki / "ca.key.pem")) << "the CA key must be gone once everything is signed";
+  EXPECT_EQ(fs::status(pki / "plant/key.pem").permissions() & (fs::perms::group_all | fs::perms::others_all), fs::perms::none);
+  const std::string ca = (pki / "ca.cert.pem").string();
+  for (const char* id : {"runner", "plant", "disturbance", "observer.dob", "controller.dobc"}) {
+    const auto verify = testing::run({"/usr/bin/openssl", "verify", "-CAfile", ca, (pki / id / "cert.pem").string()}, dir_ / "v.log");
+    EXPECT_EQ(verify.exit_code, 0) << id << ": " << verify.output;
+    const auto signed_by_ca = testing::run({"/usr/bin/openssl", "smime", "-verify", "-in", (pki / id / "permissions.p7s").string(),
+                                            "-CAfile", ca, "-out", "/dev/null"},
+                                           dir_ / "s.log");
+    EXPECT_EQ(signed_by_ca.exit_code, 0) << id << ": " << signed_by_ca.output;
+  }
+  // A second PKI into the same folder is refused: it would mix two CAs.
+  const auto again = testing::run({kBin + "/dobcsim-pki", testing::a4d("dobc.yaml"), "--run-id", "lab-1", "--out", pki.string()},
+                                  dir_ / "again.log");
+  EXPECT_EQ(again.exit_code, 3) << again.output;
+  EXPECT_TRUE(has(again.output, "already holds a PKI")) << again.output;
+}
+
+TEST_F(Security, ASecureRunGivesThePlainBytesAndOnlyItsMembersReadOrWrite) {
+  const auto s = scenario("dobc.yaml", 20.0);
+  const auto plain = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / "plain").string(), "--domain", "150", "--no-plots", "-q"},
+                                  dir_ / "plain.log");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  // A certificate of the right name from another CA (another lab's PKI for the same run).
+  const auto other = dir_ / "other-pki";
+  ASSERT_EQ(testing::run({kBin + "/dobcsim-pki", s, "--run-id", "sec", "--domain", "151", "--out", other.string()}, dir_ / "o.log").exit_code, 0);
+
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "secure").string(), "--domain", "151", "--run-id", "sec",
+                         "--secure", "--no-plots", "-q"},
+                        dir_ / "secure.log");
+  const auto pki = dir_ / "secure/pki";
+  for (int i = 0; i < 200 && !fs::exists(pki / "plant/permissions.p7s"); ++i) std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(fs::exists(pki / "plant/permissions.p7s")) << testing::read_file(dir_ / "secure.log");
+  std::this_thread::sleep_for(1500ms);  // the components are up and authenticated
+  const std::vector<std::string> run = {"--domain", "151", "--run-id", "sec"};
+  // All at once, while the run goes on (each tries for 5 s):
+  //   r1, w1   outsiders without a certificate: nothing to read, nobody to write to;
+  //   w2       a controller's certificate from another CA: not authenticated either;
+  //   w3, r2   insiders with valid certificates beyond their grants: the observer may not command, the disturbance
+  //            may not read y;
+  //   r3       the same grant works for whom it is made: the observer's certificate reads y (the checks can fail).
+  const std::map<std::string, std::vector<std::string>> tries = {
+      {"r1", {"--kind", "read-output"}},
+      {"w1", {"--kind", "control"}},
+      {"w2", {"--kind", "control", "--pki", other.string(), "--identity", "controller.dobc"}},
+      {"w3", {"--kind", "control", "--pki", pki.string(), "--identity", "observer.dob"}},
+      {"r2", {"--kind", "read-output", "--pki", pki.string(), "--identity", "disturbance"}},
+      {"r3", {"--kind", "read-output", "--pki", pki.string(), "--identity", "observer.dob"}}};
+  std::map<std::string, std::unique_ptr<testing::Child>> rogues;
+  for (const auto& [name, extra] : tries) {
+    std::vector<std::string> args = {kBin + "/dobcsim-rogue", "--qos", testing::source_dir() + "/config/dds/dobcsim_qos.xml"};
+    args.insert(args.end(), run.begin(), run.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    rogues[name] = std::make_unique<testing::Child>(args, dir_ / (name + ".log"));
+  }
+  std::map<std::string, std::pair<int, std::string>> got;
+  for (auto& [name, child] : rogues) {
+    const int code = child->wait(60s);
+    got[name] = {code, testing::read_file(dir_ / (name + ".log"))};
+  }
+  EXPECT_EQ(got["r1"].first, 0) << got["r1"].second;
+  EXPECT_TRUE(has(got["r1"].second, "samples read: 0\n") && has(got["r1"].second, "matched writers: 0\n")) << got["r1"].second;
+  EXPECT_TRUE(has(got["w1"].second, "matched readers: 0\n")) << got["w1"].second;
+  EXPECT_TRUE(has(got["w2"].second, "matched readers: 0\n")) << got["w2"].second;
+  EXPECT_EQ(got["w3"].first, 4) << got["w3"].second;
+  EXPECT_TRUE(has(got["w3"].second, "refused by access control")) << got["w3"].second;
+  EXPECT_EQ(got["r2"].first, 4) << got["r2"].second;
+  EXPECT_EQ(got["r3"].first, 0) << got["r3"].second;
+  EXPECT_FALSE(has(got["r3"].second, "samples read: 0\n")) << got["r3"].second;
+  EXPECT_FALSE(has(got["r3"].second, "matched writers: 0\n")) << got["r3"].second;
+
+  ASSERT_EQ(runner.wait(180s), 0) << testing::read_file(dir_ / "secure.log");
+  EXPECT_EQ(testing::read_file(dir_ / "secure/recording.csv"), testing::read_file(dir_ / "plain/recording.csv"));
+  EXPECT_EQ(testing::read_file(dir_ / "secure/metrics.json"), testing::read_file(dir_ / "plain/metrics.json"));
+  const auto j = nlohmann::json::parse(testing::read_file(dir_ / "secure/run.json"));
+  EXPECT_EQ(j["security"]["enabled"], true) << j.dump(1);
+  // Nothing from the outsiders even reached a member (in a plain run the same writers are dropped and counted).
+  EXPECT_TRUE(j["dropped"]["unbound"].empty() && j["dropped"]["malformed"].empty()) << j.dump(1);
+
+  // A component of the secure run started without the run's PKI is told what it needs.
+  const auto bare = testing::run({kBin + "/dobcsim-controller", "--scenario", (dir_ / "secure/scenario.yaml").string(), "--name",
+                                  "dobc", "--domain", "151", "--run-id", "sec"},
+                                 dir_ / "bare.log");
+  EXPECT_EQ(bare.exit_code, 64) << bare.output;
+  EXPECT_TRUE(has(bare.output, "pass --pki")) << bare.output;
+}
+
+}  // namespace
+}  // namespace dobcsim
