@@ -14,6 +14,7 @@ packages=(
   python3 python3-matplotlib                   # plots (run with /usr/bin/python3)
   procps iproute2                              # iproute2: network namespaces (tests/system/netns_test.sh)
   openssl                                      # DDS Security: the PKI of a run (dobcsim-pki)
+  stress-ng                                    # CPU load for the determinism-under-load test
   pybind11-dev python3-dev python3-numpy        # Python control laws (dobcsim-py-controller)
   cyclonedds-tools                             # idlc: checks that idl/dobcsim.idl is standard IDL 4
 )

@@ -53,6 +53,14 @@ dobcsim_add_gtest(system_tests
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller dobcsim-design
                  dobcsim-rogue dobcsim-pki)
 
+# Determinism under full CPU load (stress-ng): alone, so the load disturbs no other test's timing.
+add_executable(load_tests system/load_test.cpp)
+target_link_libraries(load_tests PRIVATE dobcsim::runtime nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(load_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+dobcsim_set_warnings(load_tests)
+gtest_discover_tests(load_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS system RUN_SERIAL TRUE)
+add_dependencies(load_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller)
+
 # Four components in four network namespaces (root; tc netem), via a discovery server: docs/hosts.md.
 add_test(NAME system.netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/netns_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/netns-test)

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,8 +43,11 @@ int run_program(std::vector<std::string> args) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // a check still running when the runner is stopped ends with it
+    if (::getppid() != parent) ::_exit(127);
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
@@ -269,7 +273,7 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
 }  // namespace
 
 int main(int argc, char** argv) {
-  sdk::StopSignals signals;
+  sdk::StopSignals signals("dobcsim-run");
   CLI::App app{"dobcsim-run: run scenarios as separate processes over Fast DDS (or in one process), record every step, "
                "compute the metrics and plot.\n\nExample: dobcsim-run scenarios/a4d/robust.yaml scenarios/a4d/dobc.yaml --out out/a4d"};
   Options o;

@@ -188,6 +188,24 @@ TEST_F(Distributed, UninvitedParticipantsAreDroppedCountedAndChangeNothing) {
   EXPECT_TRUE(c["dropped"]["unbound"].empty() && c["dropped"]["malformed"].empty()) << c.dump(1);
 }
 
+TEST_F(Distributed, ASignalWhileTheRunIsStillBeingSetUpStopsTheRunnerAtOnce) {
+  // A user component whose --check never ends (as a slow load would): the runner is still setting up the run.
+  const auto law = dir_ / "hanging-law";
+  std::ofstream(law) << "#!/bin/sh\nexec tail -f \"$0\"\n";  // hangs, its command line naming the file
+  fs::permissions(law, fs::perms::owner_all);
+  const auto s = scenario("dobc.yaml", 1.0, "controllers:\n  mine: {component: " + law.string() + ", launch: manual}\n");
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "out").string(), "--domain", "118", "--no-plots", "-q"},
+                        dir_ / "runner.log", false);
+  std::this_thread::sleep_for(1500ms);
+  ASSERT_FALSE(testing::processes_mentioning(law.string()).empty()) << "the check should be running";
+  ::kill(runner.pid(), SIGINT);
+  EXPECT_EQ(runner.wait(5s), 128 + SIGINT) << testing::read_file(dir_ / "runner.log");
+  EXPECT_NE(testing::read_file(dir_ / "runner.log").find("stopped by signal 2 (SIGINT)"), std::string::npos)
+      << testing::read_file(dir_ / "runner.log");
+  for (int i = 0; i < 50 && !testing::processes_mentioning(law.string()).empty(); ++i) std::this_thread::sleep_for(100ms);
+  EXPECT_TRUE(testing::processes_mentioning(law.string()).empty()) << "the component's check must end with the runner";
+}
+
 TEST_F(Distributed, BadInputsGiveAClearErrorAndStartNothing) {
   const auto bad = dir_ / "bad.yaml";
   std::ofstream(bad) << "include: " << testing::a4d("dobc.yaml") << "\ntime: {step: 0.001, duration: [1, 2}\n";

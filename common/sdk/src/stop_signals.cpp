@@ -2,11 +2,14 @@
 
 #include <signal.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <utility>
 
 namespace dobcsim::sdk {
 
-StopSignals::StopSignals() {
+StopSignals::StopSignals(std::string program) : program_(std::move(program)) {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
@@ -20,8 +23,11 @@ StopSignals::StopSignals() {
       std::lock_guard lock(mutex_);
       if (handler_) {
         handler_(sig);
-      } else {
-        pending_ = sig;  // e.g. Ctrl-C while the scenario is still loading: acted on as soon as a handler is armed
+      } else {  // nothing is running that could stop cleanly: stop now rather than after the loading
+        std::fprintf(stderr, "%s: stopped by signal %d (%s) before or between runs; nothing more is started\n",
+                     program_.c_str(), sig, sig == SIGINT ? "SIGINT" : "SIGTERM");
+        std::fflush(stderr);
+        std::_Exit(128 + sig);
       }
     }
   });
@@ -35,10 +41,6 @@ StopSignals::~StopSignals() {
 StopSignals::Armed StopSignals::on_signal(std::function<void(int)> handler) {
   std::lock_guard lock(mutex_);
   handler_ = std::move(handler);
-  if (pending_ != 0 && handler_) {
-    handler_(pending_);
-    pending_ = 0;
-  }
   return Armed(this);
 }
 

@@ -5,9 +5,13 @@
 //
 // The handler is armed for the lifetime of the Armed object on_signal() returns: declare that object after
 // whatever the handler touches, so it is disarmed (waiting for a handler that is running) before those die.
+// A signal while no handler is armed (the scenario still loading, a design being solved, a user component's
+// --check running, between two runs) ends the process at once: "<program>: stopped by signal N (…)", exit 128 + N.
+// Children started with runtime::spawn or the runner's checks die with it (PR_SET_PDEATHSIG).
 #include <atomic>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -15,7 +19,8 @@ namespace dobcsim::sdk {
 
 class StopSignals {
  public:
-  StopSignals();
+  /// `program`: the name the message gives.
+  explicit StopSignals(std::string program = "dobcsim");
   ~StopSignals();
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
@@ -41,7 +46,7 @@ class StopSignals {
   std::atomic<bool> quit_{false};
   std::mutex mutex_;  // guards handler_ and pending_, and is held while the handler runs
   std::function<void(int)> handler_;
-  int pending_ = 0;
+  std::string program_;
   std::thread thread_;
 };
 
