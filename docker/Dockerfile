@@ -54,11 +54,13 @@ ENV PATH=/opt/dobcsim/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbi
     MPLCONFIGDIR=/var/cache/dobcsim/matplotlib
 # The runtime libraries known so far and what dobcsim-plot needs: one cached layer. python3-munkres satisfies
 # python3-fonttools' "python3-scipy | python3-munkres", which otherwise brings scipy, pythran, g++ and boost (+500 MB).
+# fastdds-tools: fast-discovery-server (entrypoint discovery-server; docker/kube); openssl: dobcsim-pki / --secure.
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       libfastrtps2.9 libfastcdr1 libfoonathan-memory0.7.2 libtinyxml2-9 libssl3 libsqlite3-0 \
       libsundials-cvode6 libyaml-cpp0.7 libsdp0 liblapack3 libblas3 libgfortran5 \
       python3 python3-matplotlib python3-munkres python3-numpy \
+      fastdds-tools openssl \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && mkdir -p "$MPLCONFIGDIR" && python3 -c "import matplotlib.pyplot" && chmod -R a+rwX /var/cache/dobcsim
 COPY --from=build /opt/dobcsim /opt/dobcsim

@@ -1,6 +1,7 @@
 #!/bin/bash
 # Entrypoint of the dobcsim runtime image: starts one component by name, with its arguments.
 #   plant|disturbance|observer|controller|run|reference|plot [ARGS...]   (each takes --help)
+#   discovery-server [ARGS...]                                           fast-discovery-server (Fast DDS)
 #   help                                                                 this text
 # Example: podman run --rm --network NET localhost/dobcsim:runtime controller \
 #            --scenario /opt/dobcsim/share/dobcsim/scenarios/a4d/dobc.yaml --name dobc --domain 7 --run-id compose --dds-profile dobcsim.network
@@ -20,6 +21,7 @@ usage() {
 
 case ${1:-help} in
   help | -h | --help) usage; exit 0 ;;
+  discovery-server) shift; exec fast-discovery-server "$@" ;;
 esac
 # Any installed dobcsim-NAME answers to NAME (plant ... plot above, and whatever is added later).
 if [[ $1 =~ ^[a-z][a-z0-9-]*$ && -x $bin/dobcsim-$1 ]]; then

@@ -8,7 +8,9 @@
 #   3. a controller that cannot start (wrong name) makes the compose run fail with the runner's verdict (exit 1)
 #   4. a controller killed mid-run makes the compose run fail with the runner's verdict naming it (exit 1)
 #   5. a controller container started mid-run (compose run, scenarios/a4d/join.yaml) joins and takes over
-#   6. nothing is left afterwards: no container, no network, the podman service stopped
+#   6. the Kubernetes manifests (docker/kube/a4d.yaml: a pod per component, a discovery server, outputs on a
+#      volume) under `podman kube play` give the native run's recording.csv and metrics.json, byte for byte
+#   7. nothing is left afterwards: no container, no pod, no network, the podman service stopped
 # Prints the wall time of each stage. Work folder: out/ci-containers. DOBCSIM_CI_DOMAIN overrides the DDS domain
 # base (four consecutive ids are used); by default it is drawn per run from 120..215.
 set -euo pipefail
@@ -62,6 +64,8 @@ cleanup() {
   # Whatever of this run is still there (also if compose could not be reached).
   podman ps -a -q --filter "label=com.docker.compose.project=$project" | xargs -r podman rm -f >/dev/null 2>&1
   podman network exists "$network" 2>/dev/null && podman network rm -f "$network" >/dev/null 2>&1
+  [[ -n ${kube_yaml:-} ]] && podman kube down "$kube_yaml" >/dev/null 2>&1
+  podman network exists "$network-kube" 2>/dev/null && podman network rm -f "$network-kube" >/dev/null 2>&1
   dobcsim_podman_service_stop
   if ((rc != 0)); then
     summary
@@ -275,12 +279,40 @@ fi
 unset SCENARIO CONTROLLER DOBCSIM_DOMAIN OUT START_TIMEOUT RUNNER_ARGS
 end
 
+begin "kube: podman kube play docker/kube/a4d.yaml"
+# The manifests as a user would apply them, with this run's DDS domain and output folder (hostPath) put in.
+kube_yaml=$work/kube.yaml
+sed -e "s|--domain, \"0\"|--domain, \"$base\"|" -e "s|path: /tmp/dobcsim-kube|path: $work/kube|" docker/kube/a4d.yaml >"$kube_yaml"
+mkdir -p "$work/kube"
+podman network create "$network-kube" >/dev/null
+r=0
+if podman kube play --network "$network-kube" "$kube_yaml" >"$work/kube-play.log" 2>&1; then
+  r=$(timeout 300 podman wait dobcsim-runner-runner 2>>"$work/kube-play.log" || echo timeout)
+else
+  r=play-failed
+fi
+podman logs dobcsim-runner-runner >"$work/kube-runner.log" 2>&1 || true
+podman kube down "$kube_yaml" >>"$work/kube-play.log" 2>&1 || true
+podman network rm -f "$network-kube" >/dev/null 2>&1 || true
+same=1
+for f in recording.csv metrics.json; do cmp -s "$work/native/a4d-dobc/$f" "$work/kube/a4d-dobc/$f" || same=0; done
+echo "runner pod exit: $r; $(tail -n 1 "$work/kube-runner.log")"
+if [[ $r == 0 ]] && ((same)); then
+  pass "podman kube play: 6 pods (discovery server, 4 components, runner), recording.csv and metrics.json = native"
+else
+  fail "podman kube play: runner exit $r, recordings equal to native: $same (logs: $work/kube-play.log, $work/kube-runner.log)"
+  tail -n 30 "$work/kube-play.log" "$work/kube-runner.log" >&2
+fi
+end
+
 begin "cleanup"
 compose down --remove-orphans --timeout 5 >/dev/null 2>&1 || true
 dobcsim_podman_service_stop
 # Compose's containers are podman's own; --external adds build containers (buildah), which carry no labels.
 left_c=$(podman ps -a --filter "label=com.docker.compose.project=$project" -q | wc -l)
-left_n=$(podman network ls --format '{{.Name}}' | grep -c "^$network\$" || true)
+left_n=$(podman network ls --format '{{.Name}}' | grep -c "^$network\(-kube\)\?\$" || true)
+left_p=$(podman pod ps -q --filter name=dobcsim- | wc -l)
+left_c=$((left_c + left_p))
 containers_after=$(podman ps -a --external -q | wc -l)
 podman ps -a --external
 podman network ls

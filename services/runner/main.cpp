@@ -190,7 +190,7 @@ class DiscoveryServer {
     const auto a = dds::parse_server_address(address);
     // UDP only (config/dds/discovery_server.xml, beside the QoS file): nothing of it stays in /dev/shm.
     const fs::path profile = dds::default_qos_file().parent_path() / "discovery_server.xml";
-    std::vector<std::string> args = {"fast-discovery-server", "-i", "0", "-l", a.ip, "-p", std::to_string(a.port), "-x",
+    std::vector<std::string> args = {"fast-discovery-server", "-i", "0", "-l", a.host, "-p", std::to_string(a.port), "-x",
                                      profile.string()};
     pid_ = runtime::spawn(args, log, SIGKILL);
     // It says so once it listens: wait for that, so a bad address fails here, naming the server's log.

@@ -96,7 +96,7 @@ TEST_F(Isolation, TheNetworkProfileAndADiscoveryServerGiveTheLoopbackBytesOnAPla
   EXPECT_NE(refused.output.find("use --peers"), std::string::npos) << refused.output;
   const auto bad = testing::run({kBin + "/dobcsim-run", s, "--discovery-server", "10.0.0.300:11811"}, dir_ / "bad.log");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("expected IPv4:PORT"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("expected HOST:PORT"), std::string::npos) << bad.output;
 }
 
 }  // namespace

@@ -17,7 +17,15 @@ mkdir -p "$work"
 tag=dn$(( $$ % 100000 ))
 hub=${tag}h
 probe=${tag}p
-ip netns add "$probe" 2>/dev/null || skip "ip netns add failed (no permission to make namespaces here)"
+# Everything the test needs, tried once: a namespace, a veth pair into it, a bridge (a container build step has
+# none of this).
+if ! { ip netns add "$probe" && ip link add "v$probe" type veth peer name "q$probe" && ip link set "q$probe" netns "$probe" &&
+  ip -n "$probe" link add br0 type bridge; } 2>/dev/null; then
+  ip link del "v$probe" 2>/dev/null || true
+  ip netns del "$probe" 2>/dev/null || true
+  skip "cannot make network namespaces, veth pairs and bridges here (not privileged enough)"
+fi
+ip link del "v$probe" 2>/dev/null || true
 ip netns del "$probe"
 names=(plant disturbance dob dobc)
 cleanup() {

@@ -20,9 +20,15 @@
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <chrono>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -39,6 +45,17 @@ using runtime::Topic;
 
 namespace {
 constexpr const char* kDataProfile = "dobcsim/data";
+
+bool is_ipv4(const std::string& ip) {
+  int a = 0, b = 0, c = 0, d = 0, n = 0;
+  return std::sscanf(ip.c_str(), "%d.%d.%d.%d%n", &a, &b, &c, &d, &n) == 4 && n == static_cast<int>(ip.size()) && a >= 0 &&
+         a < 256 && b >= 0 && b < 256 && c >= 0 && c < 256 && d >= 0 && d < 256;
+}
+bool is_host_name(const std::string& h) {
+  return !h.empty() && h.size() <= 253 && h.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") ==
+                                               std::string::npos && std::isalnum(static_cast<unsigned char>(h.front())) != 0;
+}
+
 
 // The IDL type and generated TopicDataType of each topic of the registry.
 template <Topic T>
@@ -93,12 +110,13 @@ void add_security(fdds::DomainParticipantQos& pqos, const SecurityFiles& files) 
 // Discovery through a server (id 0, the GUID prefix `fast-discovery-server -i 0` takes), as its client.
 void use_discovery_server(fdds::DomainParticipantQos& pqos, const std::string& address) {
   const auto server_address = parse_server_address(address);
+  const std::string ip = resolve_ipv4(server_address.host, std::chrono::seconds(10));
   auto& discovery = pqos.wire_protocol().builtin.discovery_config;
   discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
   eprosima::fastdds::rtps::RemoteServerAttributes server;
   server.ReadguidPrefix(eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_GUIDPREFIX);  // fast-discovery-server -i 0
   eprosima::fastrtps::rtps::Locator_t locator;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, server_address.ip);
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, ip);
   locator.port = static_cast<std::uint32_t>(server_address.port);
   server.metatrafficUnicastLocatorList.push_back(locator);
   discovery.m_DiscoveryServers.push_back(server);
@@ -115,11 +133,7 @@ void use_peers(fdds::DomainParticipantQos& pqos, const std::string& peers) {
     const auto to = std::min(peers.find(',', from), peers.size());
     const std::string ip = peers.substr(from, to - from);
     if (!ip.empty()) {
-      try {
-        parse_server_address(ip + ":1");  // the same IPv4 check
-      } catch (const std::invalid_argument&) {
-        throw std::invalid_argument("--peers '" + peers + "': '" + ip + "' is not an IPv4 address");
-      }
+      if (!is_ipv4(ip)) throw std::invalid_argument("--peers '" + peers + "': '" + ip + "' is not an IPv4 address");
       eprosima::fastrtps::rtps::Locator_t locator;
       eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, ip);
       list.push_back(locator);
@@ -377,22 +391,43 @@ class DdsEndpoint final : public runtime::Endpoint {
 };
 }  // namespace
 
+
 ServerAddress parse_server_address(const std::string& address) {
   ServerAddress out;
   const auto colon = address.rfind(':');
-  out.ip = colon == std::string::npos ? "" : address.substr(0, colon);
+  out.host = colon == std::string::npos ? "" : address.substr(0, colon);
   const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
-  int a = 0, b = 0, c = 0, d = 0, n = 0;
-  const bool ip_ok = std::sscanf(out.ip.c_str(), "%d.%d.%d.%d%n", &a, &b, &c, &d, &n) == 4 &&
-                     n == static_cast<int>(out.ip.size()) && a >= 0 && a < 256 && b >= 0 && b < 256 && c >= 0 && c < 256 &&
-                     d >= 0 && d < 256;
+  const bool host_ok = is_ipv4(out.host) || (is_host_name(out.host) && out.host.find_first_not_of("0123456789.") != std::string::npos);
   const bool port_ok = !port.empty() && port.size() <= 5 && port.find_first_not_of("0123456789") == std::string::npos &&
                        std::stoi(port) >= 1 && std::stoi(port) <= 65535;
-  if (!ip_ok || !port_ok) {
-    throw std::invalid_argument("discovery server '" + address + "': expected IPv4:PORT, e.g. 10.0.0.1:11811");
+  if (!host_ok || !port_ok) {
+    throw std::invalid_argument("discovery server '" + address + "': expected HOST:PORT with HOST an IPv4 address or a host " +
+                                "name, e.g. 10.0.0.1:11811 or dobcsim-discovery:11811");
   }
   out.port = std::stoi(port);
   return out;
+}
+
+std::string resolve_ipv4(const std::string& host, std::chrono::milliseconds patience) {
+  if (is_ipv4(host)) return host;
+  const auto give_up = std::chrono::steady_clock::now() + patience;
+  int rc = 0;
+  for (;;) {
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_DGRAM;
+    addrinfo* found = nullptr;
+    rc = ::getaddrinfo(host.c_str(), nullptr, &hints, &found);
+    if (rc == 0 && found != nullptr) {
+      char text[INET_ADDRSTRLEN] = {};
+      ::inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof text);
+      ::freeaddrinfo(found);
+      return text;
+    }
+    if (std::chrono::steady_clock::now() >= give_up) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));  // a name service that is still starting (pods)
+  }
+  throw std::runtime_error("cannot resolve the host name '" + host + "' to an IPv4 address: " + ::gai_strerror(rc));
 }
 
 std::string run_partition(const std::string& run_id) { return "dobcsim/" + run_id; }

@@ -9,6 +9,7 @@
 // never throw and do no control work. Liveliness changes on dobcsim/control arrive as WriterLiveliness events.
 #include "dobcsim/runtime/endpoint.h"
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -28,7 +29,7 @@ struct DdsOptions {
   bool defer_data = false;
   /// DDS Security: the run's PKI folder (pki.h); empty: no security. The participant authenticates as
   /// `identity` (identity_of(role, name)) with that folder's files, and gets exactly that identity's grants.
-  /// "IPv4:PORT" of a Fast DDS discovery server (fast-discovery-server -i 0): the participant discovers its peers
+  /// "HOST:PORT" (IPv4 or a name, resolved when the participant is made) of a Fast DDS discovery server (fast-discovery-server -i 0): the participant discovers its peers
   /// through it, as a client, instead of by multicast or initial peers. Empty: the profile's discovery.
   std::string discovery_server;
   /// IPv4 addresses of the hosts of the run's other participants ("10.0.0.2,10.0.0.3"): discovery by unicast to
@@ -40,10 +41,10 @@ struct DdsOptions {
 };
 
 struct ServerAddress {
-  std::string ip;
+  std::string host;  ///< an IPv4 address or a host name (a Kubernetes service)
   int port = 0;
 };
-/// Parses "IPv4:PORT" (port 1..65535); throws std::invalid_argument naming what is wrong.
+/// Parses "HOST:PORT" (port 1..65535); throws std::invalid_argument naming what is wrong.
 ServerAddress parse_server_address(const std::string& address);
 
 /// The DDS partition of a run: "dobcsim/<run_id>".
@@ -51,6 +52,10 @@ std::string run_partition(const std::string& run_id);
 
 /// Creates the participant and its entities. Throws std::runtime_error naming what could not be created (the
 /// profile file, a profile, the participant, a topic, a writer or reader).
+/// `host` if it is an IPv4 address, else its first IPv4 address from the name service, trying for up to `patience`
+/// (a Kubernetes service name can take a moment to appear). Throws std::runtime_error naming the host.
+std::string resolve_ipv4(const std::string& host, std::chrono::milliseconds patience);
+
 std::unique_ptr<runtime::Endpoint> make_dds_endpoint(runtime::EndpointSpec spec, const DdsOptions& options);
 
 /// The QoS file used when none is given: $DOBCSIM_QOS_FILE, else <prefix>/share/dobcsim/config/dds/dobcsim_qos.xml
