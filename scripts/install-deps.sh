@@ -24,7 +24,9 @@ if [[ ${DOBCSIM_SKIP_SLURM:-0} != 1 ]]; then
 fi
 for arg in "$@"; do
   case $arg in
-    --containers) packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose) ;;
+    # dnsname: pods and containers on a podman network find each other by name (docker/kube: the discovery server)
+    --containers) packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose
+                             golang-github-containernetworking-plugin-dnsname) ;;
     --fuzz) packages+=(clang libclang-rt-14-dev) ;;
     *) echo "install-deps: unknown option '$arg' (expected --containers or --fuzz)" >&2; exit 2 ;;
   esac
