@@ -62,7 +62,7 @@ RUN apt-get update -qq \
       python3 python3-matplotlib python3-munkres python3-numpy \
       fastdds-tools openssl \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
- && mkdir -p "$MPLCONFIGDIR" && python3 -c "import matplotlib.pyplot" && chmod -R a+rwX /var/cache/dobcsim
+ && mkdir -p "$MPLCONFIGDIR" /out && python3 -c "import matplotlib.pyplot" && chmod -R a+rwX /var/cache/dobcsim
 COPY --from=build /opt/dobcsim /opt/dobcsim
 # Any library package the build stage found that the layer above lacks (none: no apt at all), then a check that
 # every executable loads and answers --help.
@@ -78,5 +78,6 @@ RUN missing=$(for p in $(cat /opt/dobcsim/share/dobcsim/runtime-packages.txt); d
  && for f in /opt/dobcsim/bin/dobcsim-*; do "$f" --help >/dev/null || { echo "$f --help failed" >&2; exit 1; }; done
 COPY docker/entrypoint.sh /usr/local/bin/dobcsim-entrypoint
 WORKDIR /out
+# (/out is made above: `podman kube play` does not create a missing working directory, `podman run` does)
 ENTRYPOINT ["/usr/local/bin/dobcsim-entrypoint"]
 CMD ["help"]

@@ -24,9 +24,10 @@ if [[ ${DOBCSIM_SKIP_SLURM:-0} != 1 ]]; then
 fi
 for arg in "$@"; do
   case $arg in
-    # dnsname: pods and containers on a podman network find each other by name (docker/kube: the discovery server)
+    # dnsname: pods and containers on a podman network find each other by name (docker/kube: the discovery server);
+    # catatonit: the pause process of a pod's infra container (podman kube play)
     --containers) packages+=(podman buildah runc uidmap slirp4netns debootstrap docker-compose
-                             golang-github-containernetworking-plugin-dnsname) ;;
+                             golang-github-containernetworking-plugin-dnsname catatonit) ;;
     --fuzz) packages+=(clang libclang-rt-14-dev) ;;
     *) echo "install-deps: unknown option '$arg' (expected --containers or --fuzz)" >&2; exit 2 ;;
   esac

@@ -23,6 +23,7 @@ spec:
   containers:
     - name: server
       image: localhost/dobcsim:runtime
+      workingDir: /tmp
       # UDP only (the profile file): nothing in /dev/shm
       args: [discovery-server, -i, "0", -l, 0.0.0.0, -p, "11811", -x, /opt/dobcsim/share/dobcsim/config/dds/discovery_server.xml]
 ---
@@ -34,6 +35,7 @@ spec:
   containers:
     - name: plant
       image: localhost/dobcsim:runtime
+      workingDir: /tmp
       env: [{name: DOBCSIM_HOLD_ON_EXIT, value: "1"}]
       args: [plant, --scenario, /opt/dobcsim/share/dobcsim/scenarios/a4d/dobc.yaml, --domain, "0", --run-id, kube,
              --dds-profile, dobcsim.network, --discovery-server, "dobcsim-discovery:11811"]
@@ -46,6 +48,7 @@ spec:
   containers:
     - name: disturbance
       image: localhost/dobcsim:runtime
+      workingDir: /tmp
       env: [{name: DOBCSIM_HOLD_ON_EXIT, value: "1"}]
       args: [disturbance, --scenario, /opt/dobcsim/share/dobcsim/scenarios/a4d/dobc.yaml, --domain, "0", --run-id, kube,
              --dds-profile, dobcsim.network, --discovery-server, "dobcsim-discovery:11811"]
@@ -58,6 +61,7 @@ spec:
   containers:
     - name: observer
       image: localhost/dobcsim:runtime
+      workingDir: /tmp
       env: [{name: DOBCSIM_HOLD_ON_EXIT, value: "1"}]
       args: [observer, --scenario, /opt/dobcsim/share/dobcsim/scenarios/a4d/dobc.yaml, --name, dob, --domain, "0",
              --run-id, kube, --dds-profile, dobcsim.network, --discovery-server, "dobcsim-discovery:11811"]
@@ -70,6 +74,7 @@ spec:
   containers:
     - name: controller
       image: localhost/dobcsim:runtime
+      workingDir: /tmp
       env: [{name: DOBCSIM_HOLD_ON_EXIT, value: "1"}]
       args: [controller, --scenario, /opt/dobcsim/share/dobcsim/scenarios/a4d/dobc.yaml, --name, dobc, --domain, "0",
              --run-id, kube, --dds-profile, dobcsim.network, --discovery-server, "dobcsim-discovery:11811"]
