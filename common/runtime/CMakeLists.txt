@@ -12,6 +12,7 @@ add_library(dobcsim_runtime
   src/observer_service.cpp
   src/controller_service.cpp
   src/controllers.cpp
+  src/observers.cpp
   src/service_factory.cpp
   src/recorder.cpp
   src/spawn.cpp

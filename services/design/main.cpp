@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   bool all_hold = true;
   try {
     for (auto& o : s.observers) {
+      if (o.kind == config::ObserverKind::Component) continue;  // a user's observer designs its own gains
       const bool full = o.kind == config::ObserverKind::FullOrder;
       if (redesign || alpha_l >= 0) {
         config::DesignedGain d;

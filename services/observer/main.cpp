@@ -2,6 +2,7 @@
 #include "dobcsim/sdk/main.h"
 
 int main(int argc, char** argv) {
-  return dobcsim::sdk::service_main(argc, argv, dobcsim::runtime::Role::Observer,
-                                    "dobcsim observer: the Section 4 disturbance observer (13), sampled exactly, published on dobcsim/estimate");
+  return dobcsim::sdk::observer_main(argc, argv, dobcsim::sdk::builtin_observers(),
+                                     "dobcsim observer: the paper's observers (Section 4 (13), Section 3 (4)), sampled exactly, "
+                                     "published on dobcsim/estimate");
 }

@@ -128,9 +128,9 @@ int check_components(const config::Scenario& s, const std::string& file, const O
   for (const auto& c : services::plan_components(s)) {
     if (c.component.empty()) continue;
     if (o.in_process) {
-      std::fprintf(stderr, "dobcsim-run: [%s] controller '%s' is the component '%s', an executable of its own: in-process "
-                   "runs take only built-in laws; run it without --in-process\n", s.name.c_str(), c.name.c_str(),
-                   c.component.c_str());
+      std::fprintf(stderr, "dobcsim-run: [%s] %s '%s' is the component '%s', an executable of its own: in-process "
+                   "runs take only built-in components; run it without --in-process\n", s.name.c_str(),
+                   std::string(runtime::role_name(c.role)).c_str(), c.name.c_str(), c.component.c_str());
       return services::kRunBadInput;
     }
     if (o.external) continue;  // started elsewhere, with their own files
@@ -145,8 +145,8 @@ int check_components(const config::Scenario& s, const std::string& file, const O
     for (auto& a : services::component_args(c)) check.push_back(std::move(a));
     check.insert(check.end(), {"--check", "--scenario", file, "--name", c.name});
     if (run_program(check) != 0) {
-      std::fprintf(stderr, "dobcsim-run: [%s] controller '%s' (%s) refused the scenario (its message is above)\n", s.name.c_str(),
-                   c.name.c_str(), exe.c_str());
+      std::fprintf(stderr, "dobcsim-run: [%s] %s '%s' (%s) refused the scenario (its message is above)\n", s.name.c_str(),
+                   std::string(runtime::role_name(c.role)).c_str(), c.name.c_str(), exe.c_str());
       return services::kRunBadInput;
     }
   }

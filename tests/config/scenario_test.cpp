@@ -424,5 +424,55 @@ TEST_F(ScenarioFiles, AGainsFileWrittenByDesignIsIncludable) {
   EXPECT_EQ(used.observer("dob").L, s.observer("dob").L);
 }
 
+// Observers that join and leave (launch: timeline, stop:): each controller must run within its observer's lifetime,
+// and the lifetimes are what the recorder expects rows for.
+TEST_F(ScenarioFiles, AnObserversLifetimeComesFromTheTimelineAndBoundsItsControllers) {
+  const std::string base = "include: a4d.yaml\nname: t\nobservers:\n  late: {kind: disturbance, launch: timeline, L: "
+                           "[[0, 0.1255, 0.0008, 0], [0, 0.6470, -0.0019, 0]]}\ncontrollers:\n"
+                           "  a: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]], observer: dob}\n";
+  const auto s = load_scenario(write("ok.yaml", base + "  b: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]], observer: late, "
+                                                       "launch: timeline}\ntimeline:\n  - {at: 5, start: late}\n"
+                                                       "  - {at: 10, start: b}\n  - {at: 15, stop: a}\n  - {at: 15, stop: dob}\n"));
+  EXPECT_EQ(s.active_steps("late"), std::make_pair(std::uint64_t{5000}, std::uint64_t{20001}));
+  EXPECT_EQ(s.active_steps("dob"), std::make_pair(std::uint64_t{0}, std::uint64_t{15000}));
+  EXPECT_EQ(s.active_steps("b"), std::make_pair(std::uint64_t{10000}, std::uint64_t{20001}));
+  std::ostringstream resolved;
+  write_scenario(s, resolved);
+  EXPECT_EQ(load_scenario(write("r.yaml", resolved.str())).active_steps("late").first, 5000u) << resolved.str();
+
+  auto msg = error_of(base + "  b: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]], observer: late, launch: timeline}\n"
+                             "timeline:\n  - {at: 5, start: b}\n  - {at: 6, start: late}\n");
+  EXPECT_NE(msg.find("controller 'b' runs from step 5000 to the end but its observer 'late' only from step 6000 to the end"),
+            std::string::npos) << msg;
+  msg = error_of(base + "timeline:\n  - {at: 5, start: late}\n  - {at: 8, stop: dob}\n");
+  EXPECT_NE(msg.find("controller 'a' runs from step 0 to the end but its observer 'dob' only from step 0 to step 8000"),
+            std::string::npos) << msg;
+  msg = error_of(base + "timeline:\n  - {at: 5, start: late}\n  - {at: 8, kill: late}\n");
+  EXPECT_NE(msg.find("an observer leaves with stop:"), std::string::npos) << msg;
+  msg = error_of(base);
+  EXPECT_NE(msg.find("observer 'late' has launch: timeline and no start event"), std::string::npos) << msg;
+  msg = error_of(base + "timeline:\n  - {at: 5, start: dob}\n");
+  EXPECT_NE(msg.find("observer 'dob' does not have launch: timeline"), std::string::npos) << msg;
+}
+
+TEST_F(ScenarioFiles, AUserObserverTakesOnlyItsParamsAndRoundTrips) {
+  const auto s = load_scenario(write("ok.yaml", "include: a4d.yaml\nname: t\nobservers:\n  eso: {component: linear-eso, params: "
+                                                "{omega0: 50}}\ncontrollers:\n  a: {law: dobc, K: [[2.3165, 9.9455, 4.0004, "
+                                                "13.8525]], observer: eso}\n"));
+  EXPECT_EQ(s.observer("eso").kind, ObserverKind::Component);
+  EXPECT_EQ(s.observer("eso").kind_name(), "linear-eso");
+  std::ostringstream resolved;
+  write_scenario(s, resolved);
+  const auto again = load_scenario(write("r.yaml", resolved.str()));
+  EXPECT_EQ(again.observer("eso").component, "linear-eso");
+  ASSERT_TRUE(again.observer("eso").params.has_value());
+  std::ostringstream twice;
+  write_scenario(again, twice);
+  EXPECT_EQ(twice.str(), resolved.str());
+  const auto msg = error_of("include: a4d.yaml\nname: t\nobservers:\n  eso: {component: linear-eso, L: [[1]]}\n"
+                            "controllers:\n  a: {law: robust, epsilon: 0.1, D: [[0], [0], [50], [0]], E: [[0, 1, 0, 0]]}\n");
+  EXPECT_NE(msg.find("'L' belongs to the built-in observers"), std::string::npos) << msg;
+}
+
 }  // namespace
 }  // namespace dobcsim::config

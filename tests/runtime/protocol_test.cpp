@@ -230,6 +230,7 @@ TEST(ObserverProtocol, StartsAtTheFirstSampleItSeesAndIgnoresStaleOnes) {
   PlantOutput p;
   p.stamp = {7, 0.007};
   p.x = s.plant.x0;
+  p.y = s.plant.model.C0 * s.plant.x0;  // every plant output carries y (an observer may use either)
   p.u_applied = Eigen::VectorXd::Zero(1);
   h.send(p);
   const auto e7 = h.next<Estimate>();

@@ -2,6 +2,7 @@
 // distributed loop: unsaturated it is the paper's DOBC bit for bit; saturated it respects its limit; it live-swaps
 // with the built-in DOBC at the documented step; its declared params give the scenario's file:line errors.
 #include "../system/process_test.h"
+#include "columns.h"
 
 #include <gtest/gtest.h>
 
@@ -17,22 +18,7 @@ using namespace std::chrono_literals;
 const std::string kBin = DOBCSIM_BIN_DIR;
 const std::string kExample = std::string(DOBCSIM_EXAMPLES_BIN) + "/saturated_dobc";
 
-// The columns of a recording.csv, by name.
-std::map<std::string, std::vector<std::string>> columns(const fs::path& csv) {
-  std::istringstream in(testing::read_file(csv));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream header(line);
-  for (std::string n; std::getline(header, n, ',');) names.push_back(n);
-  std::map<std::string, std::vector<std::string>> out;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::size_t i = 0;
-    for (std::string v; std::getline(row, v, ',') && i < names.size(); ++i) out[names[i]].push_back(v);
-  }
-  return out;
-}
+using testing::columns;
 
 class SdkExample : public testing::ProcessTest {
  protected:
@@ -131,7 +117,7 @@ TEST_F(SdkExample, AComponentThatIsNotOnThePathIsNamedWithWhereItWasLookedFor) {
   const auto ip = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / "ip").string(), "--in-process", "--no-plots"},
                                dir_ / "ip.log");
   EXPECT_EQ(ip.exit_code, 2) << ip.output;
-  EXPECT_NE(ip.output.find("in-process runs take only built-in laws"), std::string::npos) << ip.output;
+  EXPECT_NE(ip.output.find("in-process runs take only built-in components"), std::string::npos) << ip.output;
 }
 
 }  // namespace

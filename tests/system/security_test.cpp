@@ -1,5 +1,5 @@
 // DDS Security (docs/security.md): the PKI a secure run makes, and a secure run with outsiders and insiders trying
-// to read and write. Each test has its own domain ids (150..159).
+// to read and write. Each test has its own domain ids (156 and 157).
 #include "../runtime/test_support.h"
 #include "dobcsim/dds/pki.h"
 #include "process_test.h"
@@ -80,21 +80,21 @@ TEST_F(Security, APkiHasVerifiableCertificatesAndSignedGrantsAndNoCaKey) {
 
 TEST_F(Security, ASecureRunGivesThePlainBytesAndOnlyItsMembersReadOrWrite) {
   const auto s = scenario("dobc.yaml", 20.0);
-  const auto plain = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / "plain").string(), "--domain", "150", "--no-plots", "-q"},
+  const auto plain = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / "plain").string(), "--domain", "156", "--no-plots", "-q"},
                                   dir_ / "plain.log");
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   // A certificate of the right name from another CA (another lab's PKI for the same run).
   const auto other = dir_ / "other-pki";
-  ASSERT_EQ(testing::run({kBin + "/dobcsim-pki", s, "--run-id", "sec", "--domain", "151", "--out", other.string()}, dir_ / "o.log").exit_code, 0);
+  ASSERT_EQ(testing::run({kBin + "/dobcsim-pki", s, "--run-id", "sec", "--domain", "157", "--out", other.string()}, dir_ / "o.log").exit_code, 0);
 
-  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "secure").string(), "--domain", "151", "--run-id", "sec",
+  testing::Child runner({kBin + "/dobcsim-run", s, "--out", (dir_ / "secure").string(), "--domain", "157", "--run-id", "sec",
                          "--secure", "--no-plots", "-q"},
                         dir_ / "secure.log");
   const auto pki = dir_ / "secure/pki";
   for (int i = 0; i < 200 && !fs::exists(pki / "plant/permissions.p7s"); ++i) std::this_thread::sleep_for(50ms);
   ASSERT_TRUE(fs::exists(pki / "plant/permissions.p7s")) << testing::read_file(dir_ / "secure.log");
   std::this_thread::sleep_for(1500ms);  // the components are up and authenticated
-  const std::vector<std::string> run = {"--domain", "151", "--run-id", "sec"};
+  const std::vector<std::string> run = {"--domain", "157", "--run-id", "sec"};
   // All at once, while the run goes on (each tries for 5 s):
   //   r1, w1   outsiders without a certificate: nothing to read, nobody to write to;
   //   w2       a controller's certificate from another CA: not authenticated either;
@@ -141,7 +141,7 @@ TEST_F(Security, ASecureRunGivesThePlainBytesAndOnlyItsMembersReadOrWrite) {
 
   // A component of the secure run started without the run's PKI is told what it needs.
   const auto bare = testing::run({kBin + "/dobcsim-controller", "--scenario", (dir_ / "secure/scenario.yaml").string(), "--name",
-                                  "dobc", "--domain", "151", "--run-id", "sec"},
+                                  "dobc", "--domain", "157", "--run-id", "sec"},
                                  dir_ / "bare.log");
   EXPECT_EQ(bare.exit_code, 64) << bare.output;
   EXPECT_TRUE(has(bare.output, "pass --pki")) << bare.output;

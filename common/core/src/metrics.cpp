@@ -49,9 +49,13 @@ Metrics compute_metrics(const Recording& r, double duration, double window_start
   for (const auto& [name, d_hat] : r.d_hat) {
     if (d_hat.size() != n) throw std::invalid_argument("metrics: ragged estimate of " + name);
     double worst = 0.0;
+    std::size_t rows = 0;  // rows of the window in which the observer ran (NaN: it had not joined, or had left)
     for (std::size_t k = 0; k < n; ++k) {
-      if (r.t[k] >= m.estimate_window_start - 1e-12) worst = std::max(worst, (r.d[k] - d_hat[k]).cwiseAbs().maxCoeff());
+      if (r.t[k] < m.estimate_window_start - 1e-12 || d_hat[k].hasNaN()) continue;
+      worst = std::max(worst, (r.d[k] - d_hat[k]).cwiseAbs().maxCoeff());
+      ++rows;
     }
+    if (rows == 0) continue;  // it did not run in the window: no figure (not a 0)
     m.max_estimate_error[name] = worst;
   }
   if (r.source.size() == n) {

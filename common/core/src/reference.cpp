@@ -28,6 +28,10 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
   std::vector<std::optional<estimation::FullOrderObserver>> full;
   Eigen::Index dim = n + q;
   for (const auto& o : s.observers) {
+    if (o.kind == config::ObserverKind::Component) {
+      throw std::invalid_argument("reference: observer '" + o.name + "' is a user component (" + o.component +
+                                  "); the reference simulates the paper's observers only");
+    }
     const bool fo = o.kind == config::ObserverKind::FullOrder;
     offset.push_back(dim);
     size.push_back(fo ? n + q : q);

@@ -203,11 +203,34 @@ design::DesignOptions parse_design(const ConfigNode& node) {
   return o;
 }
 
+std::string parse_component_ref(const ConfigNode& node);
+
 ObserverSettings parse_observer(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
-  MapReader r(node, {"kind", "L", "design", "w_hat0", "x_hat0", "discretization"});
+  MapReader r(node, {"kind", "component", "params", "launch", "L", "design", "w_hat0", "x_hat0", "discretization"});
   ObserverSettings o;
   o.name = name;
+  o.where = node.where();
+  if (const auto* l = r.optional("launch")) {
+    o.launch = as_choice(*l, {"start", "timeline"}) == "start" ? Launch::Start : Launch::Timeline;
+  }
+  if (const auto* comp = r.optional("component")) {
+    for (const char* k : {"kind", "L", "design", "w_hat0", "x_hat0", "discretization"}) {
+      if (const auto* bad = r.optional(k)) {
+        bad->fail(std::string("'") + k + "' belongs to the built-in observers; a component takes its parameters in params: {...}");
+      }
+    }
+    o.kind = ObserverKind::Component;
+    o.component = parse_component_ref(*comp);
+    if (o.component.rfind("python:", 0) == 0) comp->fail("a Python observer is not supported yet; write it in C++ (docs/sdk.md)");
+    if (const auto* p = r.optional("params")) {
+      if (!p->is_map() && !p->is_null()) p->fail("params must be a map, found " + p->brief());
+      o.params = *p;
+    }
+    r.finish();
+    return o;
+  }
+  if (const auto* p = r.optional("params")) p->fail("params apply to component: observers; a built-in kind takes its keys directly");
   const auto& plant = s.plant.model;
   const auto& W = s.disturbance.W;
   const auto& Vd = s.disturbance.V;
@@ -275,6 +298,29 @@ ObserverSettings parse_observer(const std::string& name, const ConfigNode& node,
   return o;
 }
 
+// Every controller that reads an observer must run only while that observer does (it would wait for estimates
+// forever), and an observer with launch: timeline must be started by the timeline.
+void check_observer_lifetimes(const Scenario& s, const ConfigNode& controllers, const ConfigNode* timeline) {
+  const auto steps = [&](std::uint64_t k) { return k > s.time.steps ? std::string("the end") : "step " + std::to_string(k); };
+  for (const auto& o : s.observers) {
+    if (o.launch == Launch::Timeline && s.active_steps(o.name).first > s.time.steps) {
+      (timeline ? *timeline : controllers).fail("observer '" + o.name + "' has launch: timeline and no start event");
+    }
+  }
+  for (const auto& c : s.controllers) {
+    if (c.observer.empty()) continue;
+    const auto [c0, c1] = s.active_steps(c.name);
+    const auto [o0, o1] = s.active_steps(c.observer);
+    if (c0 > s.time.steps) continue;  // never runs
+    if (c.launch == Launch::Manual ? o0 != 0 || o1 <= s.time.steps : c0 < o0 || c1 > o1) {
+      const auto& at = *controllers.find(c.name);
+      at.fail("controller '" + c.name + "' runs from " + steps(c0) + " to " + steps(c1) + " but its observer '" + c.observer +
+              "' only from " + steps(o0) + " to " + steps(o1) + ": a controller must run within its observer's lifetime" +
+              (c.launch == Launch::Manual ? " (a manual controller may come at any step: its observer must run throughout)" : ""));
+    }
+  }
+}
+
 std::vector<TimelineEvent> parse_timeline(const ConfigNode& node, const Scenario& s) {
   if (!node.is_sequence()) node.fail("expected a list of events, found " + node.brief());
   std::vector<TimelineEvent> out;
@@ -301,7 +347,17 @@ std::vector<TimelineEvent> parse_timeline(const ConfigNode& node, const Scenario
             t->fail("controller '" + e.target + "' does not have launch: timeline, so the runner starts it at the start");
           }
         }
-        if (!known) t->fail("no controller named '" + e.target + "' (the timeline starts, stops and kills controllers)");
+        for (const auto& o : s.observers) {
+          if (o.name != e.target) continue;
+          known = true;
+          if (kind == TimelineEvent::Kind::Start && o.launch != Launch::Timeline) {
+            t->fail("observer '" + e.target + "' does not have launch: timeline, so the runner starts it at the start");
+          }
+          if (kind == TimelineEvent::Kind::Kill) {
+            t->fail("an observer leaves with stop: (its last record rows would be lost to a kill); --fault kill: tests a crash");
+          }
+        }
+        if (!known) t->fail("no controller or observer named '" + e.target + "' (the timeline starts, stops and kills them)");
       }
     }
     if (const auto* d = r.optional("disturbance")) {
@@ -577,6 +633,7 @@ static void emit_derived(YAML::Emitter& e, const Scenario& s) {
     e << YAML::EndMap;
   }
   for (const auto& o : s.observers) {
+    if (o.kind == ObserverKind::Component) continue;  // its gains are its own
     e << YAML::Key << ("observer_" + o.name) << YAML::Value << YAML::BeginMap;
     if (o.kind == ObserverKind::Disturbance) {
       kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L * m.B0 * s.disturbance.V)));
@@ -638,6 +695,38 @@ std::string to_string(ControllerLaw law) {
 
 std::string ControllerSettings::kind_name() const { return law == ControllerLaw::Component ? component : to_string(law); }
 
+std::pair<std::uint64_t, std::uint64_t> Scenario::active_steps(const std::string& n) const {
+  const std::uint64_t never = time.steps + 1;
+  Launch launch = Launch::Start;
+  bool found = false;
+  for (const auto& c : controllers) {
+    if (c.name == n) launch = c.launch, found = true;
+  }
+  for (const auto& o : observers) {
+    if (o.name == n) launch = o.launch, found = true;
+  }
+  if (!found) throw std::out_of_range("no controller or observer named '" + n + "'");
+  if (launch == Launch::Manual) return {0, never};
+  std::uint64_t first = launch == Launch::Start ? 0 : never;
+  for (const auto& e : timeline) {  // sorted by step
+    if (e.target != n) continue;
+    if (e.kind == TimelineEvent::Kind::Start && first == never) first = e.step;
+    if ((e.kind == TimelineEvent::Kind::Stop || e.kind == TimelineEvent::Kind::Kill) && first != never && e.step >= first) {
+      return {first, e.step};
+    }
+  }
+  return {first, never};
+}
+
+std::string ObserverSettings::kind_name() const {
+  switch (kind) {
+    case ObserverKind::Disturbance: return "disturbance";
+    case ObserverKind::FullOrder: return "full_order";
+    case ObserverKind::Component: break;
+  }
+  return component;
+}
+
 const ObserverSettings& Scenario::observer(const std::string& n) const {
   for (const auto& o : observers) {
     if (o.name == n) return o;
@@ -695,6 +784,7 @@ Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
   }
   if (const auto* net = top.optional("network")) s.network = parse_network(*net, s.time.duration, s.run.mode == RunMode::Realtime);
   if (const auto* tl = top.optional("timeline")) s.timeline = parse_timeline(*tl, s);
+  check_observer_lifetimes(s, ctl, top.optional("timeline"));
   bool any_at_start = false;
   for (const auto& c : s.controllers) any_at_start = any_at_start || c.launch == Launch::Start;
   if (!any_at_start) ctl.fail("at least one controller must have launch: start (the plant needs one from step 0)");
@@ -773,6 +863,16 @@ void write_scenario(const Scenario& s, std::ostream& out) {
     for (const auto& o : s.observers) {
       const bool full = o.kind == ObserverKind::FullOrder;
       e << YAML::Key << o.name << YAML::Value << YAML::BeginMap;
+      if (o.launch != Launch::Start) kv(e, "launch", std::string("timeline"));
+      if (o.kind == ObserverKind::Component) {
+        kv(e, "component", o.component);
+        if (o.params) {
+          e << YAML::Key << "params" << YAML::Value;
+          emit_node(e, *o.params);
+        }
+        e << YAML::EndMap;
+        continue;
+      }
       kv(e, "kind", std::string(full ? "full_order" : "disturbance"));
       kvm(e, "L", o.L);
       e << YAML::Key << "w_hat0" << YAML::Value;
@@ -885,6 +985,7 @@ void write_gains(const Scenario& s, std::ostream& out) {
   e << YAML::EndMap;
   e << YAML::Key << "observers" << YAML::Value << YAML::BeginMap;
   for (const auto& o : s.observers) {
+    if (o.kind == ObserverKind::Component) continue;
     e << YAML::Key << o.name << YAML::Value << YAML::BeginMap;
     kvm(e, "L", o.L);
     e << YAML::EndMap;

@@ -1,5 +1,6 @@
 #include "dobcsim/services/controller_service.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace dobcsim::services {
@@ -23,7 +24,8 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
       observer_(scenario.controller(name).observer),
       strength_(scenario.controller(name).strength),
       n_(scenario.plant.model.states()),
-      m_(scenario.plant.model.inputs()) {
+      m_(scenario.plant.model.inputs()),
+      first_step_(std::min(scenario.active_steps(name).first, scenario.time.steps)) {
   if (!law_) throw std::invalid_argument("controller '" + name + "' has no control law");
   set_strength(strength_);
   const auto kind = needs_estimate_ ? net::LinkKind::ObserverToController : net::LinkKind::PlantToController;
@@ -45,7 +47,9 @@ void ControllerService::handle(const Delivery& delivery) {
   } else {
     return;
   }
-  if (!next_) next_ = pending_.begin()->first;  // the first sample received starts this controller
+  // The first sample received starts this controller; one from before its start step (a sample the plant re-sent
+  // while holding for it to join) is not its to answer, so the start is the same in every run.
+  if (!next_) next_ = std::max(pending_.begin()->first, first_step_);
   pending_.erase(pending_.begin(), pending_.lower_bound(*next_));
   for (auto it = pending_.find(*next_); it != pending_.end() && *next_ < time_.steps; it = pending_.find(*next_)) {
     receive(it->second.first, std::move(it->second.second));

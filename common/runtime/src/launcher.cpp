@@ -70,7 +70,8 @@ fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, cons
     if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0) return candidate;
     looked += (looked.empty() ? "" : ", ") + dir.string();
   }
-  throw std::runtime_error("component '" + c.component + "' of controller '" + c.name + "' was not found on the component " +
+  throw std::runtime_error("component '" + c.component + "' of " + std::string(runtime::role_name(c.role)) + " '" + c.name +
+                           "' was not found on the component " +
                            "path (looked in: " + looked + "); build or install it, or pass --component-path DIR");
 }
 

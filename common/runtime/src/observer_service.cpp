@@ -1,26 +1,40 @@
 #include "dobcsim/services/observer_service.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace dobcsim::services {
 using namespace runtime;
 
 namespace {
-std::variant<estimation::DisturbanceObserver, estimation::FullOrderObserver> make(const config::Scenario& s,
-                                                                                   const config::ObserverSettings& o) {
-  if (o.kind == config::ObserverKind::FullOrder) {
-    return estimation::FullOrderObserver(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step);
+void require_size(const Eigen::VectorXd& v, Eigen::Index n, const std::string& what, std::uint64_t k) {
+  if (v.size() != n) {
+    throw std::invalid_argument(what + " at step " + std::to_string(k) + " has " + std::to_string(v.size()) +
+                                " entries, expected " + std::to_string(n));
   }
-  return estimation::DisturbanceObserver(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step, o.discretization);
+}
+void require_finite(const Eigen::VectorXd& v, const std::string& what, std::uint64_t k) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      throw std::invalid_argument(what + "[" + std::to_string(i + 1) + "] at step " + std::to_string(k) + " is " +
+                                  std::to_string(v[i]) + ": the observer produced a non-finite estimate");
+    }
+  }
 }
 }  // namespace
 
-ObserverService::ObserverService(const config::Scenario& scenario, const std::string& name, Endpoint& endpoint,
-                                 ComponentOptions options)
+ObserverService::ObserverService(const config::Scenario& scenario, const std::string& name,
+                                 std::unique_ptr<sdk::Observer> observer, Endpoint& endpoint, ComponentOptions options)
     : Component(name, Role::Observer, endpoint, options),
       time_(scenario.time),
-      settings_(scenario.observer(name)),
-      observer_(make(scenario, settings_)) {
+      observer_(std::move(observer)),
+      n_(scenario.plant.model.states()),
+      m_(scenario.plant.model.inputs()),
+      p_(scenario.plant.model.outputs()),
+      q_(scenario.disturbance.W.rows()),
+      first_step_(scenario.active_steps(name).first) {
+  if (!observer_) throw std::invalid_argument("observer '" + name + "' has no observer object");
   if (auto model = net::link_model(scenario.network, net::LinkKind::PlantToObserver, "plant", name)) {
     on_missing_ = model->spec().on_missing;
     link_.emplace(std::move(*model), scenario.time.step, net::LinkQueue::Receiver::SampleInstants);
@@ -30,14 +44,12 @@ ObserverService::ObserverService(const config::Scenario& scenario, const std::st
 void ObserverService::handle(const Delivery& delivery) {
   const auto* out = std::get_if<PlantOutput>(&delivery.message);
   if (out == nullptr) return;
-  const bool full = settings_.kind == config::ObserverKind::FullOrder;
-  const auto want = full ? std::get<1>(observer_).C().rows() : std::get<0>(observer_).L().cols();
-  const auto got = full ? out->y.size() : out->x.size();
-  if (got != want) {
-    throw std::invalid_argument("plant output " + std::to_string(out->stamp.step) + " has " + std::to_string(got) + " " +
-                                (full ? "outputs" : "states") + ", expected " + std::to_string(want));
-  }
-  if (!next_) next_ = out->stamp.step;  // the first sample received starts the observer
+  require_size(out->x, n_, "the state of plant output", out->stamp.step);
+  require_size(out->y, p_, "the output y of plant output", out->stamp.step);
+  if (out->u_applied.size() != 0) require_size(out->u_applied, m_, "u_applied of plant output", out->stamp.step);
+  // The first sample received starts the observer, but not one from before its start step (re-sent by the holding
+  // plant as it joined): so it starts at the same sample in every run.
+  if (!next_) next_ = std::max(out->stamp.step, first_step_);
   if (out->stamp.step < *next_) return;
   pending_.emplace(out->stamp.step, *out);
   for (auto it = pending_.find(*next_); it != pending_.end(); it = pending_.find(*next_)) {
@@ -58,8 +70,8 @@ void ObserverService::receive(const PlantOutput& out) {
       in_flight_.erase(in_flight_.begin(), std::next(it));
       seen.stamp = out.stamp;  // used at t_k as if it were current (zero-order hold at the receiver)
       update(seen);
-    } else if (state_.size() == 0) {
-      initial(out.stamp);  // nothing has arrived yet
+    } else if (!started_) {
+      take(out.stamp, observer_->initial());  // nothing has arrived yet
     } else if (on_missing_ == net::OnMissing::Predict) {
       predict(out.stamp);
     } else {
@@ -71,56 +83,35 @@ void ObserverService::receive(const PlantOutput& out) {
   finish_step(out.stamp);
 }
 
-void ObserverService::initial(const StepStamp& stamp) {
-  last_.stamp = stamp;
-  last_.observer = name();
-  last_.w_hat = settings_.w_hat0;
-  if (const auto* dob = std::get_if<estimation::DisturbanceObserver>(&observer_)) {
-    last_.d_hat = dob->d_hat(last_.w_hat);
-    last_.x_hat = Eigen::VectorXd::Zero(dob->L().cols());
-  } else {
-    const auto& fo = std::get<estimation::FullOrderObserver>(observer_);
-    const Eigen::VectorXd z0 = fo.initial_z(settings_.x_hat0, settings_.w_hat0);
-    last_.d_hat = fo.d_hat(z0);
-    last_.x_hat = settings_.x_hat0;
-  }
-}
-
 void ObserverService::predict(const StepStamp& stamp) {
-  last_.stamp = stamp;
-  if (const auto* dob = std::get_if<estimation::DisturbanceObserver>(&observer_)) {
-    last_.w_hat = dob->predict_w(last_.w_hat);  // ŵ_k = e^{Wh} ŵ_{k−1}
-    last_.d_hat = dob->d_hat(last_.w_hat);
-    state_ = last_.w_hat + dob->L() * previous_.x;  // v_k consistent with ŵ_k = v_k − L x for the held x
-  } else {
-    const auto& fo = std::get<estimation::FullOrderObserver>(observer_);
-    state_ = fo.predict_z(previous_.stamp.t, state_, previous_.u_applied);
-    last_.x_hat = fo.x_hat(state_);
-    last_.w_hat = fo.w_hat(state_);
-    last_.d_hat = fo.d_hat(state_);
+  if (auto v = observer_->predict(stamp.step, stamp.t)) {
+    take(stamp, std::move(*v));
+    previous_.stamp = stamp;
+    return;
   }
-  previous_.stamp = stamp;
+  PlantOutput held = previous_;  // it cannot predict: hold
+  held.stamp = stamp;
+  update(held);
 }
 
 void ObserverService::update(const PlantOutput& out) {
-  const bool first = state_.size() == 0;  // the first sample (that arrived) starts the observer
-  last_.stamp = out.stamp;
-  last_.observer = name();
-  if (auto* dob = std::get_if<estimation::DisturbanceObserver>(&observer_)) {
-    // v_k from v_{k−1} with x_{k−1}, f01(x_{k−1}, t_{k−1}) and the u_{k−1} the plant held, over [t_{k−1}, t_k)
-    state_ = first ? dob->initial_v(out.x, settings_.w_hat0) : dob->next_v(previous_.stamp.t, state_, previous_.x, out.u_applied);
-    last_.w_hat = dob->w_hat(state_, out.x);  // ŵ_k = v_k − L x_k
-    last_.d_hat = dob->d_hat(last_.w_hat);
-    last_.x_hat = out.x;  // x is measured: the estimate goes with x_k itself
-  } else {
-    auto& fo = std::get<estimation::FullOrderObserver>(observer_);
-    // ẑ_k from ẑ_{k−1} with u_{k−1} and y_{k−1} held over [t_{k−1}, t_k)
-    state_ = first ? fo.initial_z(settings_.x_hat0, settings_.w_hat0) : fo.next_z(previous_.stamp.t, state_, out.u_applied, previous_.y);
-    last_.x_hat = fo.x_hat(state_);
-    last_.w_hat = fo.w_hat(state_);
-    last_.d_hat = fo.d_hat(state_);
-  }
+  started_ = true;
+  take(out.stamp, observer_->update({out.stamp.step, out.stamp.t, out.x, out.y, out.u_applied}));
   previous_ = out;
+}
+
+void ObserverService::take(const StepStamp& stamp, sdk::EstimateValue v) {
+  require_size(v.d_hat, m_, "d̂ of observer '" + name() + "'", stamp.step);
+  if (v.w_hat.size() != 0) require_size(v.w_hat, q_, "ŵ of observer '" + name() + "' (or empty)", stamp.step);
+  require_size(v.x_hat, n_, "x̂ of observer '" + name() + "'", stamp.step);
+  require_finite(v.d_hat, "d̂", stamp.step);
+  require_finite(v.w_hat, "ŵ", stamp.step);
+  require_finite(v.x_hat, "x̂", stamp.step);
+  last_.stamp = stamp;
+  last_.observer = name();
+  last_.d_hat = std::move(v.d_hat);
+  last_.w_hat = std::move(v.w_hat);
+  last_.x_hat = std::move(v.x_hat);
 }
 
 void ObserverService::finish_step(const StepStamp& stamp) {

@@ -1,6 +1,8 @@
 #include "dobcsim/services/recorder.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <charconv>
 #include <stdexcept>
 
@@ -19,6 +21,7 @@ struct Layout {
 // A number as config::format_double writes it (the shortest text that reads back to the same double,
 // std::to_chars), appended in place: no string per number.
 void append_number(std::string& line, double value) {
+  if (std::isnan(value)) return;  // an empty cell: a value the component does not have (ŵ of an observer without a model)
   char buf[32];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
   line.append(buf, ec == std::errc() ? end : buf);
@@ -76,6 +79,7 @@ Recorder::Recorder(const config::Scenario& scenario, record::PartialFile* csv)
   recording_.source.reserve(rows);
   for (const auto& o : scenario.observers) {
     observers_.push_back(o.name);
+    active_.push_back(scenario.active_steps(o.name));
     recording_.d_hat[o.name].reserve(rows);
   }
   if (csv_ != nullptr) csv_->append(csv_header(scenario));
@@ -96,12 +100,20 @@ void Recorder::on_message(const Message& message) {
 }
 
 Recorder::Row& Recorder::row(std::uint64_t k) {
+  const Layout at{n_, p_, m_, q_};
   while (rows_.size() <= k - next_row_) {
     if (spare_.empty()) {
       rows_.push_back({std::vector<double>(static_cast<std::size_t>(width_)), {}, std::vector<unsigned char>(2 + observers_.size())});
     } else {
       rows_.push_back(std::move(spare_.back()));
       spare_.pop_back();
+    }
+    // An observer that does not run at this step (it joins later or has left): its cells are empty, not awaited.
+    const std::uint64_t j = next_row_ + rows_.size() - 1;
+    for (std::size_t o = 0; o < observers_.size(); ++o) {
+      if (j >= active_[o].first && j < active_[o].second) continue;
+      part(rows_.back().values, at.estimate(o), m_ + q_).setConstant(std::numeric_limits<double>::quiet_NaN());
+      rows_.back().have[2 + o] = 1;
     }
   }
   return rows_[static_cast<std::size_t>(k - next_row_)];
@@ -143,19 +155,31 @@ void Recorder::take_plant(const RecordBatch& b) {
 }
 
 void Recorder::take_observer(const RecordBatch& b, std::size_t observer) {
-  // [d̂_k, ŵ_k, x̂_k]
-  if (b.values.cols() < m_ + q_) throw std::runtime_error("observer '" + b.component + "' has a record of the wrong width");
+  // [d̂_k, ŵ_k, x̂_k], or [d̂_k, x̂_k] from an observer with no model of w (its ŵ cells are left empty)
+  const bool has_w = b.values.cols() == m_ + q_ + n_;
+  if (!has_w && b.values.cols() != m_ + n_) {
+    throw std::runtime_error("observer '" + b.component + "' has a record of " + std::to_string(b.values.cols()) +
+                             " columns, expected " + std::to_string(m_ + q_ + n_) + " [d̂, ŵ, x̂] or " +
+                             std::to_string(m_ + n_) + " [d̂, x̂]");
+  }
   const Eigen::Index at = Layout{n_, p_, m_, q_}.estimate(observer);
+  Eigen::VectorXd e(m_ + q_);
   for (Eigen::Index j = 0; j < b.values.rows(); ++j) {
     const auto k = b.stamp.step + static_cast<std::uint64_t>(j);
     if (k >= steps_ || k < next_row_) continue;
     Row& row = this->row(k);
-    const auto e = b.values.row(j).head(m_ + q_).transpose();
+    e.head(m_) = b.values.row(j).head(m_).transpose();
+    if (has_w) {
+      e.tail(q_) = b.values.row(j).segment(m_, q_).transpose();
+    } else {
+      e.tail(q_).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
     auto row_e = part(row.values, at, m_ + q_);
+    const bool same = (row_e.array() == e.array() || (row_e.array().isNaN() && e.array().isNaN())).all();
     if (!row.have[2 + observer]) {
       row_e = e;
       row.have[2 + observer] = 1;
-    } else if (row_e != e) {
+    } else if (!same) {
       conflict("observer '" + b.component + "'", k);
     }
   }

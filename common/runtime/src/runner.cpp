@@ -158,6 +158,13 @@ struct Runner::Impl {
     phase_since = Clock::now();
   }
 
+  PlannedComponent planned(const std::string& name) const {
+    for (const auto& c : plan_components(s)) {
+      if (c.name == name) return c;
+    }
+    throw std::invalid_argument("the scenario has no component named '" + name + "'");
+  }
+
   bool is_controller(const std::string& name) const {
     for (const auto& c : s.controllers) {
       if (c.name == name) return true;
@@ -397,7 +404,7 @@ struct Runner::Impl {
       std::fprintf(stderr, "\n[%s] t = %g s (step %llu): %s %s\n", s.name.c_str(), e.at, static_cast<unsigned long long>(e.step),
                    e.kind == K::Start ? "start" : e.kind == K::Stop ? "stop" : "kill", e.target.c_str());
       if (e.kind == K::Start) {
-        const auto c = find_component(s, Role::Controller, e.target);
+        const auto c = planned(e.target);
         running[c.name] = c;
         joining.insert(c.name);
         launcher.start(c);

@@ -14,7 +14,7 @@ std::vector<PlannedComponent> plan_components(const config::Scenario& s) {
   std::vector<PlannedComponent> out;
   out.push_back({Role::Plant, "plant", false, 0, {}});
   out.push_back({Role::Disturbance, "disturbance", false, 0, {}});
-  for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0, {}});
+  for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0, o.component});
   for (const auto& c : s.controllers) out.push_back({Role::Controller, c.name, c.needs_estimate(), c.strength, c.component});
   return out;
 }
@@ -23,6 +23,7 @@ std::vector<PlannedComponent> initial_components(const config::Scenario& s) {
   std::vector<PlannedComponent> out;
   for (const auto& c : plan_components(s)) {
     if (c.role == Role::Controller && s.controller(c.name).launch != config::Launch::Start) continue;
+    if (c.role == Role::Observer && s.observer(c.name).launch != config::Launch::Start) continue;
     out.push_back(c);
   }
   return out;
@@ -45,7 +46,9 @@ std::unique_ptr<runtime::Component> make_service(const config::Scenario& s, cons
   switch (c.role) {
     case Role::Plant: return std::make_unique<PlantService>(s, endpoint, options);
     case Role::Disturbance: return std::make_unique<DisturbanceService>(s, endpoint, options);
-    case Role::Observer: return std::make_unique<ObserverService>(s, c.name, endpoint, options);
+    case Role::Observer:
+      return std::make_unique<ObserverService>(s, c.name, sdk::make_observer(catalog.observers, s, s.observer(c.name)),
+                                               endpoint, options);
     case Role::Controller:
       return std::make_unique<ControllerService>(s, c.name, sdk::make_control_law(catalog.controllers, s, s.controller(c.name)),
                                                  endpoint, options);

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 
@@ -40,18 +41,21 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
                                        "discovery (no multicast, no server; docs/hosts.md)");
   app.add_option("--pki", dds.pki_dir, "DDS Security: the run's PKI folder (dobcsim-run --secure writes <out>/pki; "
                                        "docs/security.md). The component authenticates as its role and name");
-  if (role == runtime::Role::Controller) {
-    app.add_flag("--check", check, "Load the scenario, build the named controller (checking its params) and exit: 0 if it "
+  if (named) {
+    const std::string r(runtime::role_name(role));
+    app.add_flag("--check", check, "Load the scenario, build the named " + r + " (checking its params) and exit: 0 if it "
                                    "is runnable, 64 with the error otherwise. Joins no DDS domain");
-    app.add_flag("--params", list_params, "Print the parameters of each controller this executable provides and exit");
+    app.add_flag("--params", list_params, "Print the parameters of each " + r + " this executable provides and exit");
   }
   try {
     app.parse(argc, argv);
     if (list_params) {
-      for (const auto& c : catalog.controllers) {
+      const auto print = [](const auto& c) {
         std::printf("## %s\n\n%s\n\n%s\n", c.name.c_str(), c.description.c_str(),
                     c.schema.specs().empty() ? "(no params: it takes the scenario's keys)\n" : c.schema.markdown().c_str());
-      }
+      };
+      if (role == runtime::Role::Controller) std::for_each(catalog.controllers.begin(), catalog.controllers.end(), print);
+      if (role == runtime::Role::Observer) std::for_each(catalog.observers.begin(), catalog.observers.end(), print);
       return runtime::kExitDone;
     }
     if (scenario_opt->count() == 0) throw CLI::RequiredError("--scenario");
@@ -64,7 +68,8 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
     const auto scenario = config::load_scenario(scenario_file);
     const auto planned = services::find_component(scenario, role, name);
     if (check) {
-      sdk::make_control_law(catalog.controllers, scenario, scenario.controller(name));
+      if (role == runtime::Role::Controller) sdk::make_control_law(catalog.controllers, scenario, scenario.controller(name));
+      if (role == runtime::Role::Observer) sdk::make_observer(catalog.observers, scenario, scenario.observer(name));
       return runtime::kExitDone;
     }
     dds.run_id = runtime::run_id_or_env(dds.run_id);
@@ -98,6 +103,12 @@ int controller_main(int argc, char** argv, std::vector<ControllerComponent> comp
   services::Catalog catalog;
   catalog.controllers = std::move(components);
   return component_main(argc, argv, runtime::Role::Controller, description, catalog);
+}
+
+int observer_main(int argc, char** argv, std::vector<ObserverComponent> components, const std::string& description) {
+  services::Catalog catalog;
+  catalog.observers = std::move(components);
+  return component_main(argc, argv, runtime::Role::Observer, description, catalog);
 }
 
 int service_main(int argc, char** argv, runtime::Role role, const std::string& description) {

@@ -62,8 +62,9 @@ struct DisturbanceSettings {
   int batch = 50;        ///< samples per dobcsim/disturbance message
 };
 
-/// disturbance: the Section 4 observer (13), full state measured; full_order: the Section 3 observer (4) on y.
-enum class ObserverKind { Disturbance, FullOrder };
+/// disturbance: the Section 4 observer (13), full state measured; full_order: the Section 3 observer (4) on y;
+/// Component: an observer of the user's own (`component: NAME`, docs/sdk.md).
+enum class ObserverKind { Disturbance, FullOrder, Component };
 
 /// A gain designed at load time from an LMI (or a given gain checked against it), with the certificate.
 struct DesignedGain {
@@ -71,6 +72,10 @@ struct DesignedGain {
   design::Certificate certificate;
   bool verified_only = false;  ///< the gain was given, and only checked (dobcsim-design)
 };
+
+/// When the runner starts a controller or an observer: at the start of the run, at a timeline event, or never (someone starts
+/// it by hand, and it joins the run when it appears; controllers only).
+enum class Launch { Start, Timeline, Manual };
 
 struct ObserverSettings {
   std::string name;
@@ -80,14 +85,16 @@ struct ObserverSettings {
   Eigen::VectorXd x_hat0;  ///< x̂(0), full order only, default 0
   estimation::Discretization discretization = estimation::Discretization::ZeroOrderHold;
   std::optional<DesignedGain> designed;  ///< set when L came from `design:` (LMI (17) or (12))
+  std::string component;              ///< kind == Component: its executable, as for ControllerSettings::component
+  std::optional<ConfigNode> params;   ///< kind == Component: its `params:` (checked by the component's own schema)
+  SourceLocation where;               ///< of this observer's section, for errors found later (params)
+  Launch launch = Launch::Start;      ///< start or timeline (it joins at its event's step; stop: it leaves)
+  /// What the observer runs: the kind's name (disturbance, full_order), or the component's.
+  std::string kind_name() const;
 };
 
 /// A built-in law, or Component: a controller of the user's own (`component: NAME`, docs/sdk.md).
 enum class ControllerLaw { Dobc, Robust, StateFeedback, Component };
-
-/// When the runner starts a controller: at the start of the run, at a timeline event, or never (someone starts
-/// it by hand, and it joins the run when it appears).
-enum class Launch { Start, Timeline, Manual };
 
 struct ControllerSettings {
   std::string name;
@@ -136,7 +143,7 @@ struct TimelineEvent {
   enum class Kind { Start, Stop, Kill, Disturbance } kind = Kind::Start;
   double at = 0.0;         ///< [s]
   std::uint64_t step = 0;  ///< the first sample after the event: round(at / h)
-  std::string target;      ///< the controller (start, stop, kill)
+  std::string target;      ///< the controller or observer (start, stop, kill)
   // Disturbance: from `step` on, w_k = e^{W (t_k − t_event)} w_event, d_k = V w_k; w_event = w0 if given, else
   // the previous exosystem's w(t_event). The exosystem keeps its size.
   Eigen::MatrixXd W, V;
@@ -159,6 +166,10 @@ struct Scenario {
 
   const ObserverSettings& observer(const std::string& name) const;      ///< throws std::out_of_range
   const ControllerSettings& controller(const std::string& name) const;  ///< throws std::out_of_range
+  /// The samples [first, end) a controller or observer of `name` runs for, from its launch and the timeline: from
+  /// step 0 (launch: start) or its first start event, to its first stop or kill event after that (else N + 1).
+  /// {N + 1, N + 1} if it never starts; for a manual controller, [0, N + 1) (it may be there at any step).
+  std::pair<std::uint64_t, std::uint64_t> active_steps(const std::string& name) const;
 };
 
 /// Loads, merges includes, validates and resolves (computes the robust gains). Throws ConfigError.

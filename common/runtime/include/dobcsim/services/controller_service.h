@@ -46,6 +46,7 @@ class ControllerService final : public runtime::Component {
   std::string observer_;
   std::int32_t strength_;
   Eigen::Index n_, m_;  // states, inputs
+  std::uint64_t first_step_;  // its first sample: 0, or its timeline start (Scenario::active_steps)
   std::optional<std::uint64_t> next_;
   std::map<std::uint64_t, std::pair<runtime::StepStamp, Sample>> pending_;
   std::optional<net::LinkQueue> link_;     // the link of its input, when modelled

@@ -56,6 +56,7 @@ class Recorder {
   Eigen::Index n_, p_, m_, q_;
   Eigen::Index width_;  ///< numbers in a row
   std::vector<std::string> observers_;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> active_;  ///< each observer's steps [first, end) (Scenario::active_steps)
   record::PartialFile* csv_;
   std::uint64_t next_row_ = 0;
   std::uint64_t written_ = 0;

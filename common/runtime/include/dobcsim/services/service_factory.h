@@ -5,6 +5,7 @@
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/runtime/wiring.h"
 #include "dobcsim/sdk/controller.h"
+#include "dobcsim/sdk/observer.h"
 
 #include <memory>
 #include <string>
@@ -24,7 +25,7 @@ struct PlannedComponent {
 
 /// Plant, disturbance generator, every observer and every controller of the scenario, in that order.
 std::vector<PlannedComponent> plan_components(const config::Scenario& scenario);
-/// The components the runner starts at the beginning: all but controllers with launch: timeline or manual.
+/// The components the runner starts at the beginning: all but controllers and observers with launch: timeline or manual.
 std::vector<PlannedComponent> initial_components(const config::Scenario& scenario);
 /// The component named `name` with role `role` in the scenario; throws std::invalid_argument naming the
 /// names that exist if there is none.
@@ -33,6 +34,7 @@ PlannedComponent find_component(const config::Scenario& scenario, runtime::Role 
 /// The component kinds an executable (or an in-process run) can build; by default the paper's built-in ones.
 struct Catalog {
   std::vector<sdk::ControllerComponent> controllers = sdk::builtin_controllers();
+  std::vector<sdk::ObserverComponent> observers = sdk::builtin_observers();
 };
 
 /// The service for `component`. Throws config::ConfigError if the catalog lacks the controller's law or component,

@@ -2,16 +2,18 @@
 // The whole main of a component executable: arguments → scenario → DDS endpoint (in the run's partition) →
 // service → run() → exit code. A user's controller executable is
 //
-//   int main(int argc, char** argv) { return dobcsim::sdk::controller_main(argc, argv, {my_controller()}); }
+//   int main(int argc, char** argv) { return dobcsim::sdk::controller_main(argc, argv, {my_controller()}, "what it is"); }
+//   int main(int argc, char** argv) { return dobcsim::sdk::observer_main(argc, argv, {my_observer()}, "what it is"); }
 //
 // Options (every component): --scenario FILE --name NAME --domain N --run-id ID [--qos FILE] [--dds-profile P];
-// controllers also: --check (load the scenario, build the named controller's law, check its params, exit) and
+// controllers and observers also: --check (load the scenario, build the named controller's law, check its params, exit) and
 // --params (print each provided component's declared parameters as a Markdown table). `--help` lists them.
 //
 // Exit codes: 0 done (or --check passed); 1 failed at run time (the status topic says why); 2 stopped by Abort or
 // a signal; 64 bad arguments or scenario (the message names file:line:column, key and value).
 #include "dobcsim/runtime/messages.h"
 #include "dobcsim/sdk/controller.h"
+#include "dobcsim/sdk/observer.h"
 
 #include <string>
 #include <vector>
@@ -21,7 +23,10 @@ namespace dobcsim::sdk {
 /// The main of an executable that provides the controllers `components` (dobcsim-controller: builtin_controllers()).
 int controller_main(int argc, char** argv, std::vector<ControllerComponent> components, const std::string& description);
 
-/// The main of the built-in plant, disturbance generator and observer executables.
+/// The main of an executable that provides the observers `components` (dobcsim-observer: builtin_observers()).
+int observer_main(int argc, char** argv, std::vector<ObserverComponent> components, const std::string& description);
+
+/// The main of the built-in plant and disturbance generator executables.
 int service_main(int argc, char** argv, runtime::Role role, const std::string& description);
 
 }  // namespace dobcsim::sdk

@@ -1,0 +1,118 @@
+// The paper's observers on the observer SDK (sdk/observer.h), the same interface a user's observer implements.
+#include "dobcsim/estimation/disturbance_observer.h"
+#include "dobcsim/estimation/full_order_observer.h"
+#include "dobcsim/sdk/observer.h"
+
+#include <stdexcept>
+
+namespace dobcsim::sdk {
+
+LoopSizes ObserverContext::sizes() const {
+  const auto& m = scenario.plant.model;
+  return {m.states(), m.inputs(), m.outputs(), scenario.disturbance.W.rows()};
+}
+
+std::unique_ptr<Observer> make_observer(const std::vector<ObserverComponent>& components, const config::Scenario& scenario,
+                                        const config::ObserverSettings& settings) {
+  const std::string wanted = settings.kind_name();
+  const ObserverComponent* found = nullptr;
+  std::string offered;
+  for (const auto& c : components) {
+    if (c.name == wanted) found = &c;
+    offered += (offered.empty() ? "" : ", ") + c.name;
+  }
+  const auto& where = settings.params ? settings.params->where() : settings.where;
+  const std::string key = "observers." + settings.name;
+  if (found == nullptr) {
+    throw config::ConfigError(where, key, "observer '" + settings.name + "' runs '" + wanted + "', which this executable "
+                                          "does not provide (it provides: " + offered + ")");
+  }
+  const auto params = Params::parse(settings.params ? &*settings.params : nullptr, found->schema,
+                                    ObserverContext{scenario, settings, Params{}}.sizes(), settings.where);
+  try {
+    auto observer = found->make(ObserverContext{scenario, settings, params});
+    if (!observer) throw std::invalid_argument("the component made no observer");
+    return observer;
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(where, key + (settings.params ? ".params" : ""), e.what());
+  }
+}
+
+namespace {
+
+// Section 4, (13): v_k from v_{k−1} with x_{k−1}, f01(x_{k−1}, t_{k−1}) and u_{k−1} held over [t_{k−1}, t_k);
+// ŵ_k = v_k − L x_k, d̂_k = V ŵ_k, and x̂_k = x_k (measured).
+class PaperDisturbanceObserver final : public Observer {
+ public:
+  PaperDisturbanceObserver(const config::Scenario& s, const config::ObserverSettings& o)
+      : dob_(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step, o.discretization), w_hat0_(o.w_hat0) {}
+
+  EstimateValue initial() const override {
+    return {dob_.d_hat(w_hat0_), w_hat0_, Eigen::VectorXd::Zero(dob_.L().cols())};
+  }
+  EstimateValue update(const ObserverInput& in) override {
+    v_ = v_.size() == 0 ? dob_.initial_v(in.x, w_hat0_) : dob_.next_v(t_, v_, x_, in.u_previous);
+    t_ = in.t;
+    x_ = in.x;
+    w_ = dob_.w_hat(v_, in.x);
+    return {dob_.d_hat(w_), w_, in.x};
+  }
+  std::optional<EstimateValue> predict(std::uint64_t, double t) override {
+    w_ = dob_.predict_w(w_);  // ŵ_k = e^{Wh} ŵ_{k−1}
+    v_ = w_ + dob_.L() * x_;  // v_k consistent with ŵ_k = v_k − L x for the held x
+    t_ = t;
+    return EstimateValue{dob_.d_hat(w_), w_, x_};
+  }
+
+ private:
+  estimation::DisturbanceObserver dob_;
+  Eigen::VectorXd w_hat0_;
+  Eigen::VectorXd v_, x_, w_;  // v_{k−1}, x_{k−1}, ŵ_{k−1}
+  double t_ = 0.0;             // t_{k−1}
+};
+
+// Section 3, (4): ẑ = [x̂; ŵ] from y; ẑ_k from ẑ_{k−1} with u_{k−1} and y_{k−1} held over [t_{k−1}, t_k).
+class PaperFullOrderObserver final : public Observer {
+ public:
+  PaperFullOrderObserver(const config::Scenario& s, const config::ObserverSettings& o)
+      : fo_(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step), x_hat0_(o.x_hat0), w_hat0_(o.w_hat0) {}
+
+  EstimateValue initial() const override {
+    return {fo_.d_hat(fo_.initial_z(x_hat0_, w_hat0_)), w_hat0_, x_hat0_};
+  }
+  EstimateValue update(const ObserverInput& in) override {
+    z_ = z_.size() == 0 ? fo_.initial_z(x_hat0_, w_hat0_) : fo_.next_z(t_, z_, in.u_previous, y_);
+    t_ = in.t;
+    y_ = in.y;
+    u_ = in.u_previous;
+    return value();
+  }
+  std::optional<EstimateValue> predict(std::uint64_t, double t) override {
+    z_ = fo_.predict_z(t_, z_, u_);
+    t_ = t;
+    return value();
+  }
+
+ private:
+  EstimateValue value() const { return {fo_.d_hat(z_), fo_.w_hat(z_), fo_.x_hat(z_)}; }
+  estimation::FullOrderObserver fo_;
+  Eigen::VectorXd x_hat0_, w_hat0_;
+  Eigen::VectorXd z_, y_, u_;  // ẑ_{k−1}, y_{k−1}, u_{k−2} (the input held before the last sample)
+  double t_ = 0.0;
+};
+
+ObserverComponent builtin(std::string name, std::string description, bool full) {
+  return {std::move(name), std::move(description), ParamSchema{},
+          [full](const ObserverContext& c) -> std::unique_ptr<Observer> {
+            if (full) return std::make_unique<PaperFullOrderObserver>(c.scenario, c.settings);
+            return std::make_unique<PaperDisturbanceObserver>(c.scenario, c.settings);
+          }};
+}
+}  // namespace
+
+std::vector<ObserverComponent> builtin_observers() {
+  return {builtin("disturbance", "Section 4 disturbance observer (13), full state measured, sampled exactly", false),
+          builtin("full_order", "Section 3 full-order observer (4) of x and w from y, sampled exactly", true)};
+}
+
+}  // namespace dobcsim::sdk
