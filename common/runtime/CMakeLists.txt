@@ -13,6 +13,7 @@ add_library(dobcsim_runtime
   src/controller_service.cpp
   src/controllers.cpp
   src/observers.cpp
+  src/plants.cpp
   src/service_factory.cpp
   src/recorder.cpp
   src/spawn.cpp

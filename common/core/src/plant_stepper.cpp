@@ -7,8 +7,11 @@
 namespace dobcsim::sim {
 
 PlantStepper::PlantStepper(model::PlantModel model, IntegratorOptions options)
-    : model_(std::move(model)), options_(options) {
-  model_.validate();
+    : dynamics_(std::make_shared<model::LinearPlantDynamics>(std::move(model))), options_(options) {}
+
+PlantStepper::PlantStepper(std::shared_ptr<const model::PlantDynamics> dynamics, IntegratorOptions options)
+    : dynamics_(std::move(dynamics)), options_(options) {
+  if (!dynamics_) throw std::invalid_argument("plant stepper: no plant dynamics");
 }
 
 ExosystemSegment delayed(const ExosystemSegment& segment, double tau) {
@@ -25,8 +28,8 @@ Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const 
 Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
                                    const Eigen::Ref<const Eigen::VectorXd>& u, const std::vector<InputSwitch>& switches,
                                    const ExosystemSegment& segment) {
-  const auto n = model_.states();
-  const auto m = model_.inputs();
+  const auto n = dynamics_->states();
+  const auto m = dynamics_->inputs();
   const auto q = segment.W.rows();
   if (x0.size() != n) throw std::invalid_argument("plant step: x has the wrong size");
   if (u.size() != m) throw std::invalid_argument("plant step: u has the wrong size");
@@ -41,8 +44,8 @@ Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const 
         [this, n, q](double t, const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> zdot) {
           const auto x = z.head(n);
           const auto w = z.tail(q);
-          // ẋ = A0 x + F01 f01(x,t) + B0 (u_k + V w);  ẇ = W w
-          model_.derivative(t, x, u_, segment_.V * w, zdot.head(n));
+          // ẋ = f(t, x, u_k, V w);  ẇ = W w
+          dynamics_->derivative(t, x, u_, segment_.V * w, zdot.head(n));
           zdot.tail(q).noalias() = segment_.W * w;
         },
         options_);

@@ -27,6 +27,10 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
   std::vector<Eigen::Index> offset, size;
   std::vector<std::optional<estimation::FullOrderObserver>> full;
   Eigen::Index dim = n + q;
+  if (!s.plant.component.empty()) {
+    throw std::invalid_argument("reference: the plant is a user component (" + s.plant.component +
+                                "); the reference simulates model (1) only");
+  }
   for (const auto& o : s.observers) {
     if (o.kind == config::ObserverKind::Component) {
       throw std::invalid_argument("reference: observer '" + o.name + "' is a user component (" + o.component +

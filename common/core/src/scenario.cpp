@@ -136,9 +136,21 @@ void parse_nonlinearity(const MapReader& r, const char* F_key, const char* f_key
   }
 }
 
+std::string parse_component_ref(const ConfigNode& node);
+
 PlantSettings parse_plant(const ConfigNode& node) {
-  MapReader r(node, {"A0", "B0", "F01", "f01", "U1", "C0", "D0", "F02", "f02", "U2", "x0", "integrator"});
+  MapReader r(node, {"component", "params", "A0", "B0", "F01", "f01", "U1", "C0", "D0", "F02", "f02", "U2", "x0", "integrator"});
   PlantSettings p;
+  p.where = node.where();
+  if (const auto* comp = r.optional("component")) {
+    p.component = parse_component_ref(*comp);
+    if (p.component.rfind("python:", 0) == 0) comp->fail("a Python plant is not supported; write it in C++ (docs/sdk.md)");
+  }
+  if (const auto* prm = r.optional("params")) {
+    if (p.component.empty()) prm->fail("params apply to a plant with component:; model (1) takes its keys directly");
+    if (!prm->is_map() && !prm->is_null()) prm->fail("params must be a map, found " + prm->brief());
+    p.params = *prm;
+  }
   auto& m = p.model;
   const auto& a0 = r.required("A0");
   m.A0 = as_matrix(a0);
@@ -202,8 +214,6 @@ design::DesignOptions parse_design(const ConfigNode& node) {
   r.finish();
   return o;
 }
-
-std::string parse_component_ref(const ConfigNode& node);
 
 ObserverSettings parse_observer(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
@@ -824,6 +834,13 @@ void write_scenario(const Scenario& s, std::ostream& out) {
 
   const auto& m = s.plant.model;
   e << YAML::Key << "plant" << YAML::Value << YAML::BeginMap;
+  if (!s.plant.component.empty()) {
+    kv(e, "component", s.plant.component);
+    if (s.plant.params) {
+      e << YAML::Key << "params" << YAML::Value;
+      emit_node(e, *s.plant.params);
+    }
+  }
   kvm(e, "A0", m.A0);
   kvm(e, "B0", m.B0);
   if (m.F01.cols() > 0) {

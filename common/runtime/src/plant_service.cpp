@@ -10,10 +10,11 @@
 namespace dobcsim::services {
 using namespace runtime;
 
-PlantService::PlantService(const config::Scenario& scenario, Endpoint& endpoint, ComponentOptions options)
+PlantService::PlantService(const config::Scenario& scenario, std::shared_ptr<const model::PlantDynamics> dynamics,
+                           Endpoint& endpoint, ComponentOptions options)
     : Component("plant", Role::Plant, endpoint, options),
       time_(scenario.time),
-      stepper_(scenario.plant.model, scenario.plant.integrator),
+      stepper_(std::move(dynamics), scenario.plant.integrator),
       realtime_(scenario.run.mode == config::RunMode::Realtime),
       blend_steps_(static_cast<std::uint64_t>(std::llround(scenario.run.bumpless_time / scenario.time.step))),
       divergence_limit_(scenario.run.divergence_limit),
@@ -37,7 +38,7 @@ std::optional<std::string> PlantService::owner() const {
 }
 
 void PlantService::handle(const Delivery& delivery) {
-  const auto m = stepper_.model().inputs();
+  const auto m = stepper_.dynamics().inputs();
   if (const auto* c = std::get_if<ControlCommand>(&delivery.message)) {
     writer_owner_[delivery.writer] = c->controller;
     if (realtime_ && missed_ && c->stamp.step + 1 == k_ && c->controller == applied_owner_) {
@@ -165,13 +166,13 @@ bool PlantService::publish_output() {
   const Eigen::VectorXd d_k = seen_shifted_ ? Eigen::VectorXd(seen_.V * seen_.w) : Eigen::VectorXd(seg->d.col(j));
   last_output_.stamp = {k_, time_.time_of(k_)};
   last_output_.x = x_;
-  last_output_.y = stepper_.model().output(last_output_.stamp.t, x_, d_k);
+  last_output_.y = stepper_.dynamics().output(last_output_.stamp.t, x_, d_k);
   last_output_.u_applied = u_prev_;
   last_output_.u_source = u_prev_source_;
   publish(last_output_);
   published_at_ = Clock::now();
   // [x_k, y_k, u_{k−1} applied, u_{k−1} commanded, d_k, w_k]; u_{k−1} does not exist at k = 0 and is written as 0
-  const auto m = stepper_.model().inputs();
+  const auto m = stepper_.dynamics().inputs();
   const auto& o = last_output_;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
   Eigen::VectorXd row(o.x.size() + o.y.size() + 2 * m + d_k.size() + seen_.w.size());
@@ -194,7 +195,7 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
     ++stats_.deadline_misses;
     missed_ = true;
     missed_published_at_ = published_at_;
-    u = u_prev_.size() ? u_prev_ : Eigen::VectorXd::Zero(stepper_.model().inputs());
+    u = u_prev_.size() ? u_prev_ : Eigen::VectorXd::Zero(stepper_.dynamics().inputs());
     u_prev_source_ = applied_owner_ + " (held)";
   } else {
     latencies_ms_.push_back(std::chrono::duration<double, std::milli>(now - published_at_).count());

@@ -29,7 +29,13 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
   auto* scenario_opt = app.add_option("-s,--scenario", scenario_file, "Scenario file (YAML), usually the resolved one the runner wrote")
                            ->check(CLI::ExistingFile);
   CLI::Option* name_opt = nullptr;
-  if (named) name_opt = app.add_option("-n,--name", name, "Which of the scenario's " + std::string(runtime::role_name(role)) + "s to run");
+  if (named) {
+    name_opt = app.add_option("-n,--name", name, "Which of the scenario's " + std::string(runtime::role_name(role)) + "s to run");
+  } else {
+    app.add_option("-n,--name", name, "Its name (always '" + name + "'; accepted so every component takes the same options)")
+        ->check(CLI::IsMember({name}));
+  }
+  const bool checkable = role != runtime::Role::Disturbance;
   app.add_option("-d,--domain", dds.domain, "DDS domain id (0..232); every component of a run uses the same one")
       ->check(CLI::Range(0, 232));
   app.add_option("--run-id", dds.run_id, "The run to join (the runner prints its id; default: $DOBCSIM_RUN_ID)");
@@ -41,7 +47,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
                                        "discovery (no multicast, no server; docs/hosts.md)");
   app.add_option("--pki", dds.pki_dir, "DDS Security: the run's PKI folder (dobcsim-run --secure writes <out>/pki; "
                                        "docs/security.md). The component authenticates as its role and name");
-  if (named) {
+  if (checkable) {
     const std::string r(runtime::role_name(role));
     app.add_flag("--check", check, "Load the scenario, build the named " + r + " (checking its params) and exit: 0 if it "
                                    "is runnable, 64 with the error otherwise. Joins no DDS domain");
@@ -56,6 +62,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
       };
       if (role == runtime::Role::Controller) std::for_each(catalog.controllers.begin(), catalog.controllers.end(), print);
       if (role == runtime::Role::Observer) std::for_each(catalog.observers.begin(), catalog.observers.end(), print);
+      if (role == runtime::Role::Plant) std::for_each(catalog.plants.begin(), catalog.plants.end(), print);
       return runtime::kExitDone;
     }
     if (scenario_opt->count() == 0) throw CLI::RequiredError("--scenario");
@@ -70,6 +77,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
     if (check) {
       if (role == runtime::Role::Controller) sdk::make_control_law(catalog.controllers, scenario, scenario.controller(name));
       if (role == runtime::Role::Observer) sdk::make_observer(catalog.observers, scenario, scenario.observer(name));
+      if (role == runtime::Role::Plant) sdk::make_plant(catalog.plants, scenario);
       return runtime::kExitDone;
     }
     dds.run_id = runtime::run_id_or_env(dds.run_id);
@@ -109,6 +117,12 @@ int observer_main(int argc, char** argv, std::vector<ObserverComponent> componen
   services::Catalog catalog;
   catalog.observers = std::move(components);
   return component_main(argc, argv, runtime::Role::Observer, description, catalog);
+}
+
+int plant_main(int argc, char** argv, std::vector<PlantComponent> components, const std::string& description) {
+  services::Catalog catalog;
+  catalog.plants = std::move(components);
+  return component_main(argc, argv, runtime::Role::Plant, description, catalog);
 }
 
 int service_main(int argc, char** argv, runtime::Role role, const std::string& description) {

@@ -47,9 +47,12 @@ struct TimeSettings {
 };
 
 struct PlantSettings {
-  model::PlantModel model;
+  model::PlantModel model;            ///< model (1): the plant that runs, or, with a component, the nominal model
   Eigen::VectorXd x0;
   sim::IntegratorOptions integrator;
+  std::string component;              ///< a plant of one's own (sdk/plant.h): its executable; "" is model (1)
+  std::optional<ConfigNode> params;   ///< its `params:` (checked by the component's own schema)
+  SourceLocation where;               ///< of the plant section
 };
 
 struct DisturbanceSettings {

@@ -1,13 +1,15 @@
 #pragma once
-// Sampled-data plant: advances model (1) over one sample interval [t_k, t_{k+1}] with the control u_k held
-// (zero-order hold) and the disturbance d(t) = V w(t) evaluated continuously inside the interval.
+// Sampled-data plant: advances ẋ = f(t, x, u, d) (model::PlantDynamics; model (1) by default) over one sample
+// interval [t_k, t_{k+1}] with the control u_k held (zero-order hold) and the disturbance d(t) = V w(t) evaluated
+// continuously inside the interval.
 //
 // CVODE integrates the augmented state z = [x; w]:
-//   ẋ = A0 x + F01 f01(x, t) + B0 (u_k + V w)
+//   ẋ = f(t, x, u_k, V w)      (model (1): A0 x + F01 f01(x, t) + B0 (u_k + V w))
 //   ẇ = W w
 // re-initialised at t_k with w(t_k) = w_k from the exosystem segment (W, V, w_k) that the disturbance
 // generator published for step k. So the plant sees the continuous disturbance, not a held sample, and
 // knows nothing of the exosystem beyond the segment it is given.
+#include "dobcsim/model/plant_dynamics.h"
 #include "dobcsim/model/plant_model.h"
 #include "dobcsim/sim/cvode_integrator.h"
 
@@ -37,8 +39,10 @@ struct InputSwitch {
 class PlantStepper {
  public:
   PlantStepper(model::PlantModel model, IntegratorOptions options);
+  /// A plant of one's own (the plant SDK). Throws std::invalid_argument if `dynamics` is null.
+  PlantStepper(std::shared_ptr<const model::PlantDynamics> dynamics, IntegratorOptions options);
 
-  const model::PlantModel& model() const { return model_; }
+  const model::PlantDynamics& dynamics() const { return *dynamics_; }
 
   /// x(t1) from x(t0) = x0 under u held on [t0, t1] and the segment's disturbance. Throws
   /// std::invalid_argument on a size mismatch and std::runtime_error if CVODE fails.
@@ -56,7 +60,7 @@ class PlantStepper {
   long rhs_evaluations() const { return integrator_ ? integrator_->rhs_evaluations() : 0; }
 
  private:
-  model::PlantModel model_;
+  std::shared_ptr<const model::PlantDynamics> dynamics_;
   IntegratorOptions options_;
   // Inputs of the interval being integrated; read by the RHS.
   Eigen::VectorXd u_;

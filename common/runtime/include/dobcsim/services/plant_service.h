@@ -1,5 +1,6 @@
 #pragma once
-// Plant service: model (1) integrated sample by sample; the clock of the loop.
+// Plant service: the plant (model (1), or a user's model::PlantDynamics) integrated sample by sample; the clock of
+// the loop.
 //
 //   Inputs:  dobcsim/control      u_k from the controllers (all of them: ownership is decided here)
 //            dobcsim/disturbance  batches of exosystem segments (W, V, w_k), ahead of time
@@ -31,6 +32,7 @@
 
 #include <chrono>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -40,7 +42,9 @@ namespace dobcsim::services {
 
 class PlantService final : public runtime::Component {
  public:
-  PlantService(const config::Scenario& scenario, runtime::Endpoint& endpoint, runtime::ComponentOptions options);
+  /// `dynamics`: the plant that runs (sdk::make_plant; model (1) unless the scenario names a component).
+  PlantService(const config::Scenario& scenario, std::shared_ptr<const model::PlantDynamics> dynamics,
+               runtime::Endpoint& endpoint, runtime::ComponentOptions options);
 
   /// The controller the plant obeys now, if any.
   std::optional<std::string> owner() const;

@@ -6,6 +6,7 @@
 #include "dobcsim/runtime/wiring.h"
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/sdk/observer.h"
+#include "dobcsim/sdk/plant.h"
 
 #include <memory>
 #include <string>
@@ -35,6 +36,7 @@ PlannedComponent find_component(const config::Scenario& scenario, runtime::Role 
 struct Catalog {
   std::vector<sdk::ControllerComponent> controllers = sdk::builtin_controllers();
   std::vector<sdk::ObserverComponent> observers = sdk::builtin_observers();
+  std::vector<sdk::PlantComponent> plants = sdk::builtin_plants();
 };
 
 /// The service for `component`. Throws config::ConfigError if the catalog lacks the controller's law or component,

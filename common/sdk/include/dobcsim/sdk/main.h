@@ -6,7 +6,7 @@
 //   int main(int argc, char** argv) { return dobcsim::sdk::observer_main(argc, argv, {my_observer()}, "what it is"); }
 //
 // Options (every component): --scenario FILE --name NAME --domain N --run-id ID [--qos FILE] [--dds-profile P];
-// controllers and observers also: --check (load the scenario, build the named controller's law, check its params, exit) and
+// controllers, observers and plants also: --check (load the scenario, build the named controller's law, check its params, exit) and
 // --params (print each provided component's declared parameters as a Markdown table). `--help` lists them.
 //
 // Exit codes: 0 done (or --check passed); 1 failed at run time (the status topic says why); 2 stopped by Abort or
@@ -14,6 +14,7 @@
 #include "dobcsim/runtime/messages.h"
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/sdk/observer.h"
+#include "dobcsim/sdk/plant.h"
 
 #include <string>
 #include <vector>
@@ -26,7 +27,10 @@ int controller_main(int argc, char** argv, std::vector<ControllerComponent> comp
 /// The main of an executable that provides the observers `components` (dobcsim-observer: builtin_observers()).
 int observer_main(int argc, char** argv, std::vector<ObserverComponent> components, const std::string& description);
 
-/// The main of the built-in plant and disturbance generator executables.
+/// The main of an executable that provides the plants `components` (dobcsim-plant: builtin_plants()).
+int plant_main(int argc, char** argv, std::vector<PlantComponent> components, const std::string& description);
+
+/// The main of the built-in disturbance generator executable.
 int service_main(int argc, char** argv, runtime::Role role, const std::string& description);
 
 }  // namespace dobcsim::sdk
