@@ -277,9 +277,12 @@ int main(int argc, char** argv) {
   CLI::App app{"dobcsim-run: run scenarios as separate processes over Fast DDS (or in one process), record every step, "
                "compute the metrics and plot.\n\nExample: dobcsim-run scenarios/a4d/robust.yaml scenarios/a4d/dobc.yaml --out out/a4d"};
   Options o;
-  app.add_option("scenarios", o.scenarios, "Scenario files (YAML); several are run one after the other and compared")
-      ->required()
-      ->check(CLI::ExistingFile);
+  auto* scenarios_opt = app.add_option("scenarios", o.scenarios, "Scenario files (YAML); several are run one after the other "
+                                                                 "and compared")
+                           ->check(CLI::ExistingFile);
+  bool key_reference = false;
+  app.add_flag("--scenario-keys", key_reference, "Print the reference of the declared scenario sections (plant.integrator, "
+                                                 "metrics, run) as Markdown, as docs/scenarios.md holds it, and exit");
   app.add_option("-o,--out", o.out, "Output folder (default: ./dobcsim-out). With several scenarios each run gets <out>/<name>; "
                                     "with one, <out> itself when given");
   app.add_option("-d,--domain", o.dds.domain, "DDS domain id (0..232), unique per concurrent run")->check(CLI::Range(0, 232));
@@ -328,6 +331,11 @@ int main(int argc, char** argv) {
       ->each([](const std::string& f) { parse_fault(f); });
   try {
     app.parse(argc, argv);
+    if (key_reference) {
+      std::fputs(config::scenario_key_reference().c_str(), stdout);
+      return 0;
+    }
+    if (scenarios_opt->count() == 0) throw CLI::RequiredError("scenarios");
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : services::kRunBadInput;
   }

@@ -6,6 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <sstream>
+
 namespace dobcsim {
 namespace {
 namespace fs = std::filesystem;
@@ -91,6 +94,60 @@ TEST_F(Swap, SigkillOfTheActiveControllerWithAStandbyLosesNoStep) {
   const auto run_json = json(dir_ / "sb/run.json");
   EXPECT_EQ(run_json["plant_loop"]["owner_switches"], 1);
   EXPECT_GT(double(run_json["plant_loop"]["last_takeover_ms"]), 0.0);
+}
+
+// A standby observer (the same observer (13) as a second process, `observer: [dob, dob2]`): SIGKILL the one in use
+// and the controller takes the standby's estimate of the same step. Both compute the same bits, so the loop (x, u) is
+// that of the undisturbed run; dob's cells are empty from where it stopped; without a standby the run fails.
+TEST_F(Swap, SigkillOfTheObserverInUseWithAStandbyKeepsTheLoopsBytes) {
+  const std::string base = "include: " + testing::a4d("dobc.yaml") +
+                           "\nname: obs\ntime: {duration: 4}\nmetrics: {window_start: 1, estimate_window: 1}\n"
+                           "observers:\n  dob2: {kind: disturbance, L: [[0, 0.1255, 0.0008, 0], [0, 0.6470, -0.0019, 0]]}\n";
+  const auto s = scenario("obs.yaml", base + "controllers:\n  dobc: {observer: [dob, dob2]}\n");
+  const auto r = run({s, "--out", (dir_ / "killed").string(), "--domain", "121", "-q", "--no-plots", "--fault", "kill:dob@1500"},
+                     "killed.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fell over to their standby observers"), std::string::npos) << r.output;
+  const auto clean = run({s, "--out", (dir_ / "clean").string(), "--domain", "121", "-q", "--no-plots"}, "clean.log");
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+  const auto rows = [](const fs::path& p) {
+    std::vector<std::string> out;
+    std::istringstream in(testing::read_file(p));
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  const auto a = rows(dir_ / "killed/recording.csv"), b = rows(dir_ / "clean/recording.csv");
+  ASSERT_EQ(a.size(), 4001u);
+  ASSERT_EQ(b.size(), 4001u);
+  // Columns: step, t, x1..x4, y1..y4, u1, ucmd1, controller, d1, w1, w2, dob.dhat1, dob.what1, dob.what2, dob2...
+  const auto cells = [](const std::string& row) {
+    std::vector<std::string> out;
+    std::stringstream in(row);
+    for (std::string c; std::getline(in, c, ',');) out.push_back(c);
+    if (!row.empty() && row.back() == ',') out.push_back("");
+    return out;
+  };
+  const auto header = cells(a[0]);
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(col("dob2.dhat1"), header.size());
+  std::size_t first_empty = 0;
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    const auto ca = cells(a[k]), cb = cells(b[k]);
+    for (const char* c : {"x1", "x2", "x3", "x4", "u1", "dob2.dhat1"}) ASSERT_EQ(ca[col(c)], cb[col(c)]) << c << " at row " << k;
+    if (first_empty == 0 && ca[col("dob.dhat1")].empty()) first_empty = k;
+    if (first_empty != 0) EXPECT_EQ(ca[col("dob.dhat1")], "") << "row " << k << ": dob ended before it";
+  }
+  EXPECT_GE(first_empty, 1500u) << "dob was killed once 1500 steps were recorded";
+  const auto runj = json(dir_ / "killed/run.json");
+  EXPECT_NE(runj.dump().find("fell over"), std::string::npos) << runj.dump(1);
+
+  const auto lone = scenario("lone.yaml", base);  // dobc reads dob only
+  const auto f = run({lone, "--out", (dir_ / "lone").string(), "--domain", "121", "-q", "--no-plots", "--fault", "kill:dob@1500"},
+                     "lone.log");
+  EXPECT_NE(f.exit_code, 0) << f.output;
+  EXPECT_NE(f.output.find("observer 'dob'"), std::string::npos) << f.output;
 }
 
 TEST_F(Swap, WithoutAStandbyTheRunnerStopsWithAVerdict) {

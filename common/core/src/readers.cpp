@@ -86,6 +86,10 @@ MapReader::MapReader(const ConfigNode& node, std::initializer_list<std::string_v
   for (auto a : allowed) allowed_.emplace_back(a);
 }
 
+MapReader::MapReader(const ConfigNode& node, std::vector<std::string> allowed) : node_(node), allowed_(std::move(allowed)) {
+  if (!node.is_map()) node.fail("expected a map of keys, found " + node.brief());
+}
+
 const ConfigNode& MapReader::required(const std::string& key) const {
   const ConfigNode* n = node_.find(key);
   if (n == nullptr) {

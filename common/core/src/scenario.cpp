@@ -1,5 +1,7 @@
 #include "dobcsim/config/scenario.h"
 
+#include "section.h"
+
 #include "dobcsim/config/readers.h"
 #include "network_config.h"
 
@@ -18,6 +20,56 @@
 
 namespace dobcsim::config {
 namespace {
+
+// The flat sections, declared once (section.h): parsing, the resolved scenario and the docs' key reference.
+const Section<RunSettings>& run_section() {
+  static const Section<RunSettings> section = [] {
+    Section<RunSettings> r("run", "how the loop is run and supervised; only `mode` and `bumpless_time` change results");
+    r.choice("mode", &RunSettings::mode, {{"lockstep", RunMode::Lockstep}, {"realtime", RunMode::Realtime}},
+             "lockstep: deterministic; realtime: the plant is paced by the wall clock at 1/h")
+        .number("bumpless_time", &RunSettings::bumpless_time, "s",
+                "after the plant changes controller, the jump in u is blended out over this time (0: abrupt)",
+                Bound::at_least(0.0), Bound::T())
+        .number("start_timeout", &RunSettings::start_timeout, "s", "wall clock for every component to start and match",
+                Bound::above(0.0), Bound::at_most(3600.0))
+        .number("stall_timeout", &RunSettings::stall_timeout, "s", "wall clock without a recorded step before the run is stopped",
+                Bound::above(0.0), Bound::at_most(3600.0))
+        .number("resend_period", &RunSettings::resend_period, "s",
+                "wall clock before a waiting component re-sends its latest sample", Bound::at_least(1e-4), Bound::at_most(10.0))
+        .number("divergence_limit", &RunSettings::divergence_limit, "state units",
+                "the run stops, failed, \"the loop diverged …\", once some \\|x_i\\| exceeds this", Bound::above(0.0),
+                Bound::at_most(1e300))
+        .choice("security", &RunSettings::security, {{"on", true}, {"off", false}},
+                "DDS Security: a CA per run, least-privilege grants (docs/security.md)");
+    return r;
+  }();
+  return section;
+}
+
+const Section<MetricsSettings>& metrics_section() {
+  static const Section<MetricsSettings> section = [] {
+    Section<MetricsSettings> r("metrics", "the windows of metrics.json");
+    r.number("window_start", &MetricsSettings::window_start, "s", "peak and RMS of each state and input over [window_start, T]",
+             Bound::at_least(0.0), Bound::T())
+        .number("estimate_window", &MetricsSettings::estimate_window, "s", "max \\|d − d̂\\| over [T − estimate_window, T]",
+                Bound::above(0.0), Bound::T());
+    return r;
+  }();
+  return section;
+}
+
+const Section<sim::IntegratorOptions>& integrator_section() {
+  static const Section<sim::IntegratorOptions> section = [] {
+    Section<sim::IntegratorOptions> r("plant.integrator", "CVODE, which integrates the plant over each sample interval");
+    r.choice("method", &sim::IntegratorOptions::method, {{"bdf", sim::IntegrationMethod::Bdf}, {"adams", sim::IntegrationMethod::Adams}},
+             "bdf: BDF + dense Newton (stiff-safe); adams: Adams + fixed point (non-stiff, cheaper)")
+        .number("rtol", &sim::IntegratorOptions::rtol, "1", "relative tolerance", Bound::above(0.0), Bound::at_most(0.1))
+        .number("atol", &sim::IntegratorOptions::atol, "state units", "absolute tolerance", Bound::above(0.0), Bound::at_most(1.0))
+        .integer("max_steps", &sim::IntegratorOptions::max_steps, "internal steps allowed per sample interval", 1, 100000000);
+    return r;
+  }();
+  return section;
+}
 
 std::string format_eigenvalues(const Eigen::VectorXcd& eigs) {
   std::string out;
@@ -167,16 +219,7 @@ PlantSettings parse_plant(const ConfigNode& node) {
   if (const auto* d = r.optional("D0")) m.D0 = as_matrix(*d, p_out, inputs);
   parse_nonlinearity(r, "F02", "f02", "U2", p_out, n, m.F02, m.f02, m.U2);
   p.x0 = as_vector(r.required("x0"), n);
-  if (const auto* integ = r.optional("integrator")) {
-    MapReader ir(*integ, {"method", "rtol", "atol", "max_steps"});
-    if (const auto* meth = ir.optional("method")) {
-      p.integrator.method = as_choice(*meth, {"bdf", "adams"}) == "bdf" ? sim::IntegrationMethod::Bdf : sim::IntegrationMethod::Adams;
-    }
-    if (const auto* v = ir.optional("rtol")) p.integrator.rtol = as_double_in(*v, 0.0, 0.1, true);
-    if (const auto* v = ir.optional("atol")) p.integrator.atol = as_double_in(*v, 0.0, 1.0, true);
-    if (const auto* v = ir.optional("max_steps")) p.integrator.max_steps = as_int(*v, 1, 100000000);
-    ir.finish();
-  }
+  if (const auto* integ = r.optional("integrator")) integrator_section().parse(*integ, p.integrator, 0.0);
   r.finish();
   try {
     m.validate();
@@ -398,6 +441,27 @@ std::string parse_observer_ref(const ConfigNode& o, const Scenario& s) {
   return name;
 }
 
+// observer: NAME, or [NAME, STANDBY, ...]: standbys run from the start, each named once.
+void parse_observer_refs(const ConfigNode& o, const Scenario& s, ControllerSettings& c) {
+  if (!o.is_sequence()) {
+    c.observer = parse_observer_ref(o, s);
+    return;
+  }
+  if (o.items().empty()) o.fail("expected an observer's name or a list of them (the first in use, the rest its standbys)");
+  for (const auto& item : o.items()) {
+    const std::string name = parse_observer_ref(item, s);
+    if (name == c.observer || std::find(c.standby_observers.begin(), c.standby_observers.end(), name) != c.standby_observers.end()) {
+      item.fail("observer '" + name + "' is listed twice");
+    }
+    if (c.observer.empty()) {
+      c.observer = name;
+      continue;
+    }
+    if (s.observer(name).launch != Launch::Start) item.fail("a standby observer runs from the start (launch: start)");
+    c.standby_observers.push_back(name);
+  }
+}
+
 // component: NAME (an executable on the component path), a path to one, or python:FILE (a Python law).
 std::string parse_component_ref(const ConfigNode& node) {
   static const std::regex word("^[A-Za-z0-9_][A-Za-z0-9_.+-]{0,127}$");
@@ -447,7 +511,7 @@ ControllerSettings parse_controller(const std::string& name, const ConfigNode& n
     }
     c.law = ControllerLaw::Component;
     c.component = parse_component_ref(*comp);
-    if (const auto* o = r.optional("observer")) c.observer = parse_observer_ref(*o, s);
+    if (const auto* o = r.optional("observer")) parse_observer_refs(*o, s, c);
     if (const auto* p = r.optional("params")) {
       if (!p->is_map() && !p->is_null()) p->fail("params must be a map, found " + p->brief());
       c.params = *p;
@@ -512,7 +576,7 @@ ControllerSettings parse_controller(const std::string& name, const ConfigNode& n
     }
     if (c.law == ControllerLaw::Dobc) {
       if (const auto* o = r.optional("observer")) {
-        c.observer = parse_observer_ref(*o, s);
+        parse_observer_refs(*o, s, c);
       } else if (s.observers.size() == 1) {
         c.observer = s.observers.front().name;
       } else {
@@ -596,6 +660,29 @@ void kv(YAML::Emitter& e, const char* key, const T& value) {
   e << YAML::Key << key << YAML::Value << value;
 }
 void kvd(YAML::Emitter& e, const char* key, double value) { kv(e, key, format_double(value)); }
+// observer: NAME, or the list with its standbys.
+void emit_observers(YAML::Emitter& e, const ControllerSettings& c) {
+  if (c.observer.empty()) return;
+  if (c.standby_observers.empty()) {
+    kv(e, "observer", c.observer);
+    return;
+  }
+  e << YAML::Key << "observer" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const auto& o : c.observers()) e << o;
+  e << YAML::EndSeq;
+}
+
+// A declared section as a map of all its keys.
+template <class S>
+void emit_section(YAML::Emitter& e, const Section<S>& section, const S& values) {
+  e << YAML::BeginMap;
+  for (const auto& [key, value] : section.emit(values)) {
+    if (const auto* d = std::get_if<double>(&value)) kvd(e, key.c_str(), *d);
+    if (const auto* i = std::get_if<std::int64_t>(&value)) kv(e, key.c_str(), *i);
+    if (const auto* t = std::get_if<std::string>(&value)) kv(e, key.c_str(), *t);
+  }
+  e << YAML::EndMap;
+}
 void kvm(YAML::Emitter& e, const char* key, const Eigen::MatrixXd& m) {
   e << YAML::Key << key << YAML::Value;
   emit_matrix(e, m);
@@ -703,7 +790,18 @@ std::string to_string(ControllerLaw law) {
   return "?";
 }
 
+std::vector<std::string> ControllerSettings::observers() const {
+  std::vector<std::string> out;
+  if (!observer.empty()) out.push_back(observer);
+  out.insert(out.end(), standby_observers.begin(), standby_observers.end());
+  return out;
+}
+
 std::string ControllerSettings::kind_name() const { return law == ControllerLaw::Component ? component : to_string(law); }
+
+std::string scenario_key_reference() {
+  return integrator_section().markdown() + "\n" + metrics_section().markdown() + "\n" + run_section().markdown();
+}
 
 std::pair<std::uint64_t, std::uint64_t> Scenario::active_steps(const std::string& n) const {
   const std::uint64_t never = time.steps + 1;
@@ -775,23 +873,8 @@ Scenario parse_scenario(const ConfigNode& root, const std::string& source) {
     }
     s.controllers.push_back(parse_controller(name, node, s));
   }
-  if (const auto* m = top.optional("metrics")) {
-    MapReader r(*m, {"window_start", "estimate_window"});
-    if (const auto* v = r.optional("window_start")) s.metrics.window_start = as_double_in(*v, 0.0, s.time.duration);
-    if (const auto* v = r.optional("estimate_window")) s.metrics.estimate_window = as_double_in(*v, 0.0, s.time.duration, true);
-    r.finish();
-  }
-  if (const auto* run = top.optional("run")) {
-    MapReader r(*run, {"mode", "bumpless_time", "start_timeout", "stall_timeout", "resend_period", "divergence_limit", "security"});
-    if (const auto* v = r.optional("mode")) s.run.mode = as_choice(*v, {"lockstep", "realtime"}) == "lockstep" ? RunMode::Lockstep : RunMode::Realtime;
-    if (const auto* v = r.optional("bumpless_time")) s.run.bumpless_time = as_double_in(*v, 0.0, s.time.duration);
-    if (const auto* v = r.optional("start_timeout")) s.run.start_timeout = as_double_in(*v, 0.0, 3600.0, true);
-    if (const auto* v = r.optional("stall_timeout")) s.run.stall_timeout = as_double_in(*v, 0.0, 3600.0, true);
-    if (const auto* v = r.optional("resend_period")) s.run.resend_period = as_double_in(*v, 1e-4, 10.0);
-    if (const auto* v = r.optional("divergence_limit")) s.run.divergence_limit = as_double_in(*v, 0.0, 1e300, true);
-    if (const auto* v = r.optional("security")) s.run.security = as_choice(*v, {"on", "off"}) == "on";
-    r.finish();
-  }
+  if (const auto* m = top.optional("metrics")) metrics_section().parse(*m, s.metrics, s.time.duration);
+  if (const auto* run = top.optional("run")) run_section().parse(*run, s.run, s.time.duration);
   if (const auto* net = top.optional("network")) s.network = parse_network(*net, s.time.duration, s.run.mode == RunMode::Realtime);
   if (const auto* tl = top.optional("timeline")) s.timeline = parse_timeline(*tl, s);
   check_observer_lifetimes(s, ctl, top.optional("timeline"));
@@ -859,12 +942,9 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   }
   e << YAML::Key << "x0" << YAML::Value;
   emit_vector(e, s.plant.x0);
-  e << YAML::Key << "integrator" << YAML::Value << YAML::BeginMap;
-  kv(e, "method", std::string(s.plant.integrator.method == sim::IntegrationMethod::Bdf ? "bdf" : "adams"));
-  kvd(e, "rtol", s.plant.integrator.rtol);
-  kvd(e, "atol", s.plant.integrator.atol);
-  kv(e, "max_steps", s.plant.integrator.max_steps);
-  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::Key << "integrator" << YAML::Value;
+  emit_section(e, integrator_section(), s.plant.integrator);
+  e << YAML::EndMap;
 
   e << YAML::Key << "disturbance" << YAML::Value << YAML::BeginMap;
   kvm(e, "W", s.disturbance.W);
@@ -917,7 +997,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
     kv(e, "strength", c.strength);
     if (c.launch != Launch::Start) kv(e, "launch", std::string(c.launch == Launch::Timeline ? "timeline" : "manual"));
     if (c.law == ControllerLaw::Component) {
-      if (!c.observer.empty()) kv(e, "observer", c.observer);
+      emit_observers(e, c);
       if (c.params) {
         e << YAML::Key << "params" << YAML::Value;
         emit_node(e, *c.params);
@@ -929,16 +1009,14 @@ void write_scenario(const Scenario& s, std::ostream& out) {
       kvm(e, "E", c.robust->E);
     } else {
       kvm(e, "K", c.K);
-      if (!c.observer.empty()) kv(e, "observer", c.observer);
+      emit_observers(e, c);
     }
     e << YAML::EndMap;
   }
   e << YAML::EndMap;
 
-  e << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
-  kvd(e, "window_start", s.metrics.window_start);
-  kvd(e, "estimate_window", s.metrics.estimate_window);
-  e << YAML::EndMap;
+  e << YAML::Key << "metrics" << YAML::Value;
+  emit_section(e, metrics_section(), s.metrics);
   if (!s.timeline.empty()) {
     e << YAML::Key << "timeline" << YAML::Value << YAML::BeginSeq;
     for (const auto& ev : s.timeline) {
@@ -963,15 +1041,8 @@ void write_scenario(const Scenario& s, std::ostream& out) {
     }
     e << YAML::EndSeq;
   }
-  e << YAML::Key << "run" << YAML::Value << YAML::BeginMap;
-  kv(e, "mode", std::string(s.run.mode == RunMode::Lockstep ? "lockstep" : "realtime"));
-  kvd(e, "bumpless_time", s.run.bumpless_time);
-  kvd(e, "start_timeout", s.run.start_timeout);
-  kvd(e, "stall_timeout", s.run.stall_timeout);
-  kvd(e, "resend_period", s.run.resend_period);
-  kvd(e, "divergence_limit", s.run.divergence_limit);
-  kv(e, "security", std::string(s.run.security ? "on" : "off"));
-  e << YAML::EndMap;
+  e << YAML::Key << "run" << YAML::Value;
+  emit_section(e, run_section(), s.run);
   if (!s.network.empty()) emit_network(e, s.network);
 
   // What load_scenario computed; checked when this file is read back (check_derived).

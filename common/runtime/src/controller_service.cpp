@@ -1,6 +1,7 @@
 #include "dobcsim/services/controller_service.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 namespace dobcsim::services {
@@ -21,7 +22,7 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
       time_(scenario.time),
       law_(std::move(law)),
       needs_estimate_(scenario.controller(name).needs_estimate()),
-      observer_(scenario.controller(name).observer),
+      observers_(scenario.controller(name).observers()),
       strength_(scenario.controller(name).strength),
       n_(scenario.plant.model.states()),
       m_(scenario.plant.model.inputs()),
@@ -29,7 +30,7 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
   if (!law_) throw std::invalid_argument("controller '" + name + "' has no control law");
   set_strength(strength_);
   const auto kind = needs_estimate_ ? net::LinkKind::ObserverToController : net::LinkKind::PlantToController;
-  if (auto model = net::link_model(scenario.network, kind, needs_estimate_ ? observer_ : "plant", name)) {
+  if (auto model = net::link_model(scenario.network, kind, needs_estimate_ ? observers_.front() : "plant", name)) {
     link_.emplace(std::move(*model), scenario.time.step, net::LinkQueue::Receiver::SampleInstants);
   }
 }
@@ -38,21 +39,55 @@ void ControllerService::handle(const Delivery& delivery) {
   const auto n = n_;
   if (const auto* out = std::get_if<PlantOutput>(&delivery.message); out && !needs_estimate_) {
     require_size(out->x, n, "the state", "plant", out->stamp.step);
-    pending_[out->stamp.step] = {out->stamp, {out->x, Eigen::VectorXd()}};
+    slot(out->stamp)[0] = Sample{out->x, Eigen::VectorXd()};
   } else if (const auto* est = std::get_if<Estimate>(&delivery.message); est && needs_estimate_) {
-    if (est->observer != observer_) return;
+    const auto o = std::find(observers_.begin(), observers_.end(), est->observer);
+    if (o == observers_.end()) return;
     require_size(est->x_hat, n, "the state of the estimate", est->observer, est->stamp.step);
     require_size(est->d_hat, m_, "d̂", est->observer, est->stamp.step);
-    pending_[est->stamp.step] = {est->stamp, {est->x_hat, est->d_hat}};
+    slot(est->stamp)[static_cast<std::size_t>(o - observers_.begin())] = Sample{est->x_hat, est->d_hat};
   } else {
     return;
   }
   // The first sample received starts this controller; one from before its start step (a sample the plant re-sent
   // while holding for it to join) is not its to answer, so the start is the same in every run.
   if (!next_) next_ = std::max(pending_.begin()->first, first_step_);
+  drain();
+}
+
+void ControllerService::on_run_until(std::uint64_t, const RunCommand& command) {
+  if (observers_.size() < 2) return;  // no standby to fall over to
+  for (const auto& o : observers_) {
+    const bool member = std::any_of(command.members.begin(), command.members.end(),
+                                    [&](const auto& b) { return b.role == Role::Observer && b.name == o; });
+    if (member) admitted_.insert(o);
+    if (!member && admitted_.count(o) != 0 && ended_.insert(o).second) {
+      std::fprintf(stderr, "%s: observer '%s' ended; estimates from the next standby\n", name().c_str(), o.c_str());
+    }
+  }
+  if (next_) drain();
+}
+
+std::vector<std::optional<ControllerService::Sample>>& ControllerService::slot(const StepStamp& stamp) {
+  auto& entry = pending_[stamp.step];
+  entry.first = stamp;
+  entry.second.resize(std::max<std::size_t>(1, observers_.size()));
+  return entry.second;
+}
+
+void ControllerService::drain() {
   pending_.erase(pending_.begin(), pending_.lower_bound(*next_));
+  // The source of every step: the plant (0), or the first listed observer that has not ended.
+  std::size_t source = 0;
+  if (needs_estimate_) {
+    const auto live = std::find_if(observers_.begin(), observers_.end(), [&](const auto& o) { return ended_.count(o) == 0; });
+    if (live == observers_.end()) return;  // none left: the runner ends the run
+    source = static_cast<std::size_t>(live - observers_.begin());
+  }
   for (auto it = pending_.find(*next_); it != pending_.end() && *next_ < time_.steps; it = pending_.find(*next_)) {
-    receive(it->second.first, std::move(it->second.second));
+    auto& sample = it->second.second[source];
+    if (!sample) break;  // wait for it
+    receive(it->second.first, std::move(*sample));
     pending_.erase(it);
     ++*next_;
   }

@@ -154,7 +154,23 @@ void Recorder::take_plant(const RecordBatch& b) {
   }
 }
 
+void Recorder::observer_ended(const std::string& name) {
+  const auto it = std::find(observers_.begin(), observers_.end(), name);
+  if (it == observers_.end()) return;
+  const auto o = static_cast<std::size_t>(it - observers_.begin());
+  active_[o].second = std::min(active_[o].second, next_row_ + rows_.size());  // rows made from now on: not awaited
+  const Layout at{n_, p_, m_, q_};
+  for (auto& row : rows_) {
+    if (row.have[2 + o]) continue;
+    part(row.values, at.estimate(o), m_ + q_).setConstant(std::numeric_limits<double>::quiet_NaN());
+    row.have[2 + o] = 1;
+  }
+  ended_.insert(o);
+  write_ready_rows();
+}
+
 void Recorder::take_observer(const RecordBatch& b, std::size_t observer) {
+  if (ended_.count(observer) != 0) return;  // a late report of an observer that has ended
   // [d̂_k, ŵ_k, x̂_k], or [d̂_k, x̂_k] from an observer with no model of w (its ŵ cells are left empty)
   const bool has_w = b.values.cols() == m_ + q_ + n_;
   if (!has_w && b.values.cols() != m_ + n_) {

@@ -197,7 +197,34 @@ struct Runner::Impl {
       if (command_seq > 0) send(last_command.kind, last_command.until_step, "controller " + l.name + " ended");
       return;
     }
+    if (is_observer(l.name) && why.empty() && standby_covers(l.name)) {
+      notes.push_back(who(l.name) + " " + l.text + " during the run; its controllers fell over to their standby observers");
+      std::fprintf(stderr, "\n[%s] %s\n", s.name.c_str(), notes.back().c_str());
+      try {
+        recorder.observer_ended(l.name);  // its cells are empty from the first row it had not reported
+      } catch (const record::FileWriteError& e) {
+        csv_lost = true;
+        fault(std::string("could not keep the recording: ") + e.what());
+      }
+      if (command_seq > 0) send(last_command.kind, last_command.until_step, "observer " + l.name + " ended");
+      return;
+    }
     fault(who(l.name) + " " + l.text + why + (is_controller(l.name) ? " and no other controller is alive" : ""));
+  }
+
+  bool is_observer(const std::string& name) const {
+    return std::any_of(s.observers.begin(), s.observers.end(), [&](const auto& o) { return o.name == name; });
+  }
+  // Every controller still running that reads `observer` lists a standby observer that is still running.
+  bool standby_covers(const std::string& observer) const {
+    for (const auto& c : s.controllers) {
+      if (running.count(c.name) == 0) continue;
+      const auto list = c.observers();
+      if (std::find(list.begin(), list.end(), observer) == list.end()) continue;
+      const bool covered = std::any_of(list.begin(), list.end(), [&](const auto& o) { return o != observer && running.count(o) != 0; });
+      if (!covered) return false;
+    }
+    return true;
   }
 
   TopicDrops& own(Topic topic) {

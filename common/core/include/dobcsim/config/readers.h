@@ -22,6 +22,7 @@ namespace dobcsim::config {
 class MapReader {
  public:
   MapReader(const ConfigNode& node, std::initializer_list<std::string_view> allowed);
+  MapReader(const ConfigNode& node, std::vector<std::string> allowed);
   const ConfigNode& node() const { return node_; }
   const ConfigNode& required(const std::string& key) const;
   const ConfigNode* optional(const std::string& key) const;

@@ -109,6 +109,11 @@ struct ControllerSettings {
   SourceLocation where;              ///< of this controller's section, for errors found later (params)
   Eigen::MatrixXd K;         ///< m×n; for robust, the Petersen–Hollot K_r computed at load
   std::string observer;      ///< the observer whose d̂ a DOBC law uses
+  /// Hot standbys of that observer (`observer: [dob, dob2]`), in order: when the runner confirms that the observer in
+  /// use has died, the controller takes the next one's estimate of the same step (no step lost).
+  std::vector<std::string> standby_observers;
+  /// observer, then standby_observers.
+  std::vector<std::string> observers() const;
   int strength = 100;        ///< ownership strength: the live controller with the highest strength drives the plant
   Launch launch = Launch::Start;
   std::optional<control::RobustDesign> robust;      ///< law == Robust
@@ -174,6 +179,10 @@ struct Scenario {
   /// {N + 1, N + 1} if it never starts; for a manual controller, [0, N + 1) (it may be there at any step).
   std::pair<std::uint64_t, std::uint64_t> active_steps(const std::string& name) const;
 };
+
+/// The reference of the declared flat sections (plant.integrator, metrics, run) as Markdown tables: key, kind, unit,
+/// default, range, description. docs/scenarios.md holds it (checked by a test); `dobcsim-run --scenario-keys` prints it.
+std::string scenario_key_reference();
 
 /// Loads, merges includes, validates and resolves (computes the robust gains). Throws ConfigError.
 Scenario load_scenario(const std::string& path);

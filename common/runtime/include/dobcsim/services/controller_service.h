@@ -11,6 +11,11 @@
 // It starts at the first sample it receives (k₀), so it can join a running loop, answers in step order and
 // never skips a step.
 //
+// Standby observers (`observer: [dob, dob2]`): it takes step k's estimate from the first listed observer that has
+// not ended, and waits for that one's (not a faster standby's). An observer has ended when the runner's command no
+// longer lists it as a member after it was one (the runner confirms the death of a process it supervises); the
+// controller then takes the next observer's estimate of the same step, so no step is lost.
+//
 // Network (scenario `network:` links plant->controller or observer->controller, net/link.h): at t_k the law gets the
 // newest sample that has arrived, as if current, and again the same one when nothing new has arrived (hold); before
 // the first arrives the command is 0.
@@ -20,6 +25,7 @@
 #include "dobcsim/runtime/component.h"
 
 #include <map>
+#include <set>
 #include <memory>
 #include <optional>
 
@@ -33,7 +39,9 @@ class ControllerService final : public runtime::Component {
  private:
   using Sample = std::pair<Eigen::VectorXd, Eigen::VectorXd>;  // (x or x̂, d̂)
   void handle(const runtime::Delivery& delivery) override;
-  void on_run_until(std::uint64_t, const runtime::RunCommand&) override {}
+  void on_run_until(std::uint64_t, const runtime::RunCommand& command) override;
+  /// Answers every step whose sample is there, in order.
+  void drain();
   void on_resend() override;
   /// u_k from x and d̂ (d̂ ignored by state feedback).
   void answer(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
@@ -43,12 +51,16 @@ class ControllerService final : public runtime::Component {
   config::TimeSettings time_;
   std::unique_ptr<sdk::ControlLaw> law_;
   bool needs_estimate_;
-  std::string observer_;
+  std::vector<std::string> observers_;  // in use first, then its standbys
+  std::set<std::string> admitted_;      // observers the runner has listed as members
+  std::set<std::string> ended_;         // … and no longer lists
   std::int32_t strength_;
   Eigen::Index n_, m_;  // states, inputs
   std::uint64_t first_step_;  // its first sample: 0, or its timeline start (Scenario::active_steps)
   std::optional<std::uint64_t> next_;
-  std::map<std::uint64_t, std::pair<runtime::StepStamp, Sample>> pending_;
+  /// By step: its stamp and the sample of each source (the plant, or each of observers_, by index).
+  std::map<std::uint64_t, std::pair<runtime::StepStamp, std::vector<std::optional<Sample>>>> pending_;
+  std::vector<std::optional<Sample>>& slot(const runtime::StepStamp& stamp);
   std::optional<net::LinkQueue> link_;     // the link of its input, when modelled
   std::map<std::uint64_t, Sample> in_flight_;
   std::optional<Sample> held_;             // the newest sample that arrived

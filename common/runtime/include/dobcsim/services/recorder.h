@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ class Recorder {
   /// Takes RecordBatch messages (others are ignored). Throws std::runtime_error on a conflicting duplicate or a
   /// batch whose width does not fit the scenario, record::FileWriteError if the CSV cannot be written.
   void on_message(const runtime::Message& message);
+
+  /// The observer `name` has ended (crashed, a standby took over): the rows it has not reported get empty cells for
+  /// it, its later reports are ignored, and the rows that were waiting only for it are written.
+  void observer_ended(const std::string& name);
 
   /// Rows joined so far (and, with a CSV, written to it: a failed write leaves the rows before it).
   std::uint64_t rows_written() const { return written_; }
@@ -56,7 +61,8 @@ class Recorder {
   Eigen::Index n_, p_, m_, q_;
   Eigen::Index width_;  ///< numbers in a row
   std::vector<std::string> observers_;
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> active_;  ///< each observer's steps [first, end) (Scenario::active_steps)
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> active_;
+  std::set<std::size_t> ended_;  ///< observers that have ended (observer_ended)  ///< each observer's steps [first, end) (Scenario::active_steps)
   record::PartialFile* csv_;
   std::uint64_t next_row_ = 0;
   std::uint64_t written_ = 0;
