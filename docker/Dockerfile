@@ -42,12 +42,13 @@ RUN cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMA
 FROM build AS test
 ARG JOBS=""
 # Unit, in-process and multi-process tests (Fast DDS on the build container's own loopback); a failing test
-# fails the build.
+# fails the build. The load tests (Load.*: stress-ng on both cores, 2.5 min) are left to the native stage of
+# .ci/run, which runs them on the same code: here they would only repeat it.
 # examples/ are built against the SDK installed by the tests themselves (sdk.install).
 COPY examples examples
 RUN cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
- && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900
+ && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^Load[.]'
 
 FROM debian:bookworm AS runtime
 ENV PATH=/opt/dobcsim/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \

@@ -17,6 +17,7 @@ add_library(dobcsim_runtime
   src/service_factory.cpp
   src/recorder.cpp
   src/spawn.cpp
+  src/realtime.cpp
   src/launcher.cpp
   src/runner.cpp
 )

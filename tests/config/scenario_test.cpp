@@ -508,6 +508,8 @@ TEST_F(ScenarioFiles, DeclaredSectionsParseTheirRangesAndRefuseUnknownKeys) {
   EXPECT_NE(msg.find("is not one of: lockstep, realtime"), std::string::npos) << msg;
   msg = error_of(base + "metrics: {estimate_window: 0}\n");
   EXPECT_NE(msg.find("metrics.estimate_window"), std::string::npos) << msg;
+  msg = error_of(base + "run: {priority: 100}\n");
+  EXPECT_NE(msg.find("run.priority"), std::string::npos) << msg;
 }
 
 }  // namespace

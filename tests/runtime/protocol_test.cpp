@@ -1,4 +1,5 @@
 // The lockstep protocol, one service at a time, driven from a test endpoint on an in-memory bus.
+#include "dobcsim/runtime/realtime.h"
 #include "dobcsim/services/disturbance_service.h"
 #include "dobcsim/services/plant_service.h"
 #include "dobcsim/services/service_factory.h"
@@ -244,6 +245,18 @@ TEST(ObserverProtocol, StartsAtTheFirstSampleItSeesAndIgnoresStaleOnes) {
   const auto e8 = h.next<Estimate>();
   ASSERT_TRUE(e8);
   EXPECT_EQ(e8->stamp.step, 8u);
+}
+
+// Real-time setup: nothing asked, nothing done; an impossible request is refused with the reason, never fatal.
+TEST(Realtime, NothingAskedIsNothingDoneAndARefusalSaysWhy) {
+  const auto none = enter_realtime(0, false);
+  EXPECT_FALSE(none.fifo);
+  EXPECT_FALSE(none.locked);
+  EXPECT_TRUE(none.text.empty());
+  const auto bad = enter_realtime(1000, false);  // beyond SCHED_FIFO's 1..99: refused by the kernel (EINVAL)
+  EXPECT_FALSE(bad.fifo);
+  EXPECT_NE(bad.text.find("SCHED_FIFO priority 1000 refused (Invalid argument): running with the default scheduler"),
+            std::string::npos) << bad.text;
 }
 
 }  // namespace

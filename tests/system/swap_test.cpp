@@ -202,6 +202,23 @@ TEST_F(Swap, AShortRealTimeRunCompletesAndReportsItsLatency) {
   EXPECT_GT(double(j["wall_seconds"]), 1.9);
 }
 
+// run.priority and run.lock_memory: every component process tries SCHED_FIFO and mlockall before it makes its
+// participant, and says what it got. As root it gets both; without the privilege it says what was refused and why,
+// and runs on (a container without CAP_SYS_NICE): either way the run completes and each component's log says which.
+TEST_F(Swap, ARealTimeRunWithSchedFifoAndLockedMemorySaysWhatItGot) {
+  const auto s = scenario("fifo.yaml", "include: " + testing::a4d("dobc.yaml") +
+                                           "\ntime: {duration: 1}\nmetrics: {window_start: 0.5, estimate_window: 0.5}\n"
+                                           "run: {mode: realtime, priority: 10, lock_memory: on}\n");
+  const auto r = run({s, "--out", (dir_ / "fifo").string(), "--domain", "122", "--no-plots", "-q"}, "fifo.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* c : {"plant", "disturbance", "dob", "dobc"}) {
+    const auto log = testing::read_file(dir_ / "fifo/logs" / (std::string(c) + ".log"));
+    const bool granted = log.find("real time: SCHED_FIFO priority 10; memory locked") != std::string::npos;
+    const bool refused = log.find("refused (") != std::string::npos;
+    EXPECT_TRUE(granted || refused) << c << ": " << log;
+  }
+}
+
 }  // namespace
 }  // namespace dobcsim
 

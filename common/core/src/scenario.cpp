@@ -40,7 +40,12 @@ const Section<RunSettings>& run_section() {
                 "the run stops, failed, \"the loop diverged …\", once some \\|x_i\\| exceeds this", Bound::above(0.0),
                 Bound::at_most(1e300))
         .choice("security", &RunSettings::security, {{"on", true}, {"off", false}},
-                "DDS Security: a CA per run, least-privilege grants (docs/security.md)");
+                "DDS Security: a CA per run, least-privilege grants (docs/security.md)")
+        .integer("priority", &RunSettings::priority,
+                 "realtime: SCHED_FIFO priority of every component (0: the default scheduler; refused → a note, not an error)",
+                 0, 99)
+        .choice("lock_memory", &RunSettings::lock_memory, {{"on", true}, {"off", false}},
+                "realtime: mlockall every component's memory (no page faults on the step path)");
     return r;
   }();
   return section;

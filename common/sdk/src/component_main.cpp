@@ -3,6 +3,7 @@
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/dds/dds_endpoint.h"
 #include "dobcsim/dds/pki.h"
+#include "dobcsim/runtime/realtime.h"
 #include "dobcsim/runtime/run_id.h"
 #include "dobcsim/sdk/stop_signals.h"
 #include "dobcsim/services/service_factory.h"
@@ -84,6 +85,10 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
     runtime::require_valid_run_id(dds.run_id);
     if (scenario.run.security && dds.pki_dir.empty()) {
       throw std::invalid_argument("the run is secure (run.security: on): pass --pki with the run's PKI folder (<out>/pki)");
+    }
+    if (scenario.run.mode == config::RunMode::Realtime) {  // before the participant: its threads inherit the policy
+      const auto rt = runtime::enter_realtime(static_cast<int>(scenario.run.priority), scenario.run.lock_memory);
+      if (!rt.text.empty()) std::fprintf(stderr, "%s: real time: %s\n", prog.c_str(), rt.text.c_str());
     }
     dds.identity = dds::identity_of(role, planned.name);
     dds.defer_data = true;  // no data topic is matched until the runner admits this process (docs/protocol.md)

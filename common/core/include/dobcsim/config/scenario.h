@@ -143,6 +143,9 @@ struct RunSettings {
   /// DDS Security (docs/security.md): every participant authenticates with a certificate of the run's own CA and
   /// holds only its role's grants; data are encrypted. Distributed runs only (in one process nothing is on a network).
   bool security = false;
+  /// Real time only: SCHED_FIFO priority of every component process (0: the default scheduler), and mlockall.
+  std::int64_t priority = 0;
+  bool lock_memory = false;
 };
 
 /// A scripted event at a step boundary (docs/scenarios.md): the runner holds the plant before sample `step`,

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Real time: the A4D DOBC loop paced at 1/h by the wall clock, four processes over Fast DDS, with and without
+# SCHED_FIFO + mlockall (run.priority, run.lock_memory). Prints, per case, the step latency (x_k published → u_k
+# arrived) p50 / p99 / max and the deadline misses, from run.json. A benchmark, not a test: the figures depend on
+# the machine and what else runs on it.
+# Usage: bench/realtime.sh [BIN_DIR] [SECONDS]     (default build/bin, 60)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+bin=${1:-$root/build/bin}
+seconds=${2:-60}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# case NAME STEP PRIORITY LOCK [STRESS]: one run of `seconds` s at step STEP s.
+case_run() {
+  local name=$1 step=$2 prio=$3 lock=$4 stress=${5:-}
+  cat >"$work/$name.yaml" <<YAML
+include: $root/scenarios/a4d/dobc.yaml
+name: $name
+time: {step: $step, duration: $seconds}
+metrics: {window_start: 1, estimate_window: 1}
+run: {mode: realtime, priority: $prio, lock_memory: $lock}
+YAML
+  local spid=""
+  if [[ -n $stress ]]; then
+    stress-ng --cpu 1 --timeout $((seconds + 30))s >/dev/null 2>&1 &
+    spid=$!
+  fi
+  "$bin/dobcsim-run" "$work/$name.yaml" --out "$work/$name" --domain 195 --no-plots -q >"$work/$name.log" 2>&1 || true
+  [[ -n $spid ]] && { kill "$spid" 2>/dev/null || true; wait "$spid" 2>/dev/null || true; }
+  python3 - "$work/$name/run.json" "$name" "$step" "$seconds" "$(grep -rho 'real time: .*' "$work/$name/logs" 2>/dev/null | head -1)" <<'PY'
+import json, sys
+path, name, step, seconds, rt = sys.argv[1:]
+try:
+    j = json.load(open(path))
+except Exception as e:
+    print(f"| {name} | (no run.json: {e}) |"); sys.exit(0)
+def find(o):
+    if isinstance(o, dict):
+        if "latency_ms" in o and "deadline_misses" in o: return o
+        for v in o.values():
+            r = find(v)
+            if r: return r
+    return None
+s = find(j)
+steps = round(float(seconds) / float(step))
+l = s["latency_ms"]
+print(f"| {name} | {1/float(step):.0f} Hz | {l['p50']:.3f} / {l['p99']:.3f} / {l['max']:.2f} ms | "
+      f"{s['deadline_misses']} ({100*s['deadline_misses']/steps:.2f} %) | {rt or 'default scheduler'} |")
+PY
+}
+
+echo "| case | rate | latency p50 / p99 / max | deadline misses | scheduling |"
+echo "|---|---|---|---|---|"
+case_run plain-1k 0.001 0 off
+case_run fifo-1k 0.001 80 on
+case_run fifo-2k 0.0005 80 on
+case_run fifo-4k 0.00025 80 on
+case_run plain-1k-stress 0.001 0 off stress
+case_run fifo-1k-stress 0.001 80 on stress
