@@ -46,6 +46,8 @@ ARG JOBS=""
 # .ci/run, which runs them on the same code: here they would only repeat it.
 # examples/ are built against the SDK installed by the tests themselves (sdk.install).
 COPY examples examples
+# docs/scenarios.md holds the generated key reference a test compares with the declarations.
+COPY docs docs
 RUN cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
  && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^Load[.]'

@@ -46,7 +46,10 @@ struct Runner::Impl {
   std::map<std::string, Seen> seen;
   std::map<std::string, RunCommand::Binding> bound;  // admitted member → the participant it was admitted as
   std::vector<RunCommand::Binding> refused;          // participants that claimed a member's name
-  std::set<std::string> retired;                     // participants of members that have exited (late statuses)
+  /// Participants of members that have exited, with their bindings: a late status is ignored, but their last samples
+  /// are still theirs (an observer stopped by the timeline sends its last record rows as it exits, and the runner may
+  /// see the exit before those rows).
+  std::map<std::string, RunCommand::Binding> retired;
   std::vector<TopicDrops> own_drops;                 // what the runner itself dropped
   std::map<std::string, std::string> exited;  // name → how
   std::set<std::string> expected_exit;        // stopped or killed by the timeline
@@ -181,7 +184,7 @@ struct Runner::Impl {
     exited[l.name] = l.text;
     running.erase(l.name);
     if (const auto b = bound.find(l.name); b != bound.end()) {  // a later start of the same component binds anew
-      retired.insert(b->second.identity);
+      retired[b->second.identity] = b->second;
       bound.erase(b);
     }
     if (phase == Phase::Finishing && l.code == 0) return;
@@ -348,12 +351,15 @@ struct Runner::Impl {
     return "?";
   }
   bool bound_writer(const std::string& participant, Topic topic) const {
+    const auto writes = [&](const RunCommand::Binding& b) {
+      const auto w = endpoint_spec(b.role, b.name).writes;
+      return std::find(w.begin(), w.end(), topic) != w.end();
+    };
     for (const auto& [name, b] : bound) {
-      if (b.identity != participant) continue;
-      const auto writes = endpoint_spec(b.role, name).writes;
-      return std::find(writes.begin(), writes.end(), topic) != writes.end();
+      if (b.identity == participant) return writes(b);
     }
-    return false;
+    const auto r = retired.find(participant);
+    return r != retired.end() && writes(r->second);
   }
 
   std::vector<EndpointSpec> specs() const {
