@@ -36,7 +36,7 @@ class Section {
   Section(std::string name, std::string description) : name_(std::move(name)), description_(std::move(description)) {}
 
   Section& number(std::string key, double S::*field, std::string unit, std::string description, Bound lo, Bound hi) {
-    Key k{key, "number", std::move(unit), std::move(description), lo.text() + (lo.open ? " < v ≤ " : " ≤ v ≤ ") + hi.text()};
+    Key k{key, "number", std::move(unit), std::move(description), lo.text() + (lo.open ? " < v ≤ " : " ≤ v ≤ ") + hi.text(), {}, {}};
     k.parse = [field, lo, hi](const ConfigNode& n, S& s, double T) {
       s.*field = as_double_in(n, lo.duration ? T : lo.value, hi.duration ? T : hi.value, lo.open);
     };
@@ -44,7 +44,7 @@ class Section {
     return add(std::move(k));
   }
   Section& integer(std::string key, std::int64_t S::*field, std::string description, std::int64_t lo, std::int64_t hi) {
-    Key k{key, "integer", "", std::move(description), std::to_string(lo) + " ≤ v ≤ " + std::to_string(hi)};
+    Key k{key, "integer", "", std::move(description), std::to_string(lo) + " ≤ v ≤ " + std::to_string(hi), {}, {}};
     k.parse = [field, lo, hi](const ConfigNode& n, S& s, double) { s.*field = as_int(n, lo, hi); };
     k.emit = [field](const S& s) -> Value { return s.*field; };
     return add(std::move(k));
@@ -57,7 +57,7 @@ class Section {
       range += (range.empty() ? "" : " \\| ") + n;
       list += (list.empty() ? "" : ", ") + n;
     }
-    Key k{key, "choice", "", std::move(description), std::move(range)};
+    Key k{key, "choice", "", std::move(description), std::move(range), {}, {}};
     k.parse = [field, names, list](const ConfigNode& n, S& s, double) {
       const std::string v = as_string(n);
       for (const auto& [text, value] : names) {
