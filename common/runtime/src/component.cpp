@@ -279,6 +279,9 @@ int Component::end() {
     }
   }
   try {
+    // The last record rows and status must reach the runner before the participant goes: a component stopped
+    // mid-run (an observer leaving on the timeline) sends its last rows here, and the recorder waits for them.
+    endpoint_.flush(Topic::Record, std::chrono::milliseconds(500));
     endpoint_.flush(Topic::Status, std::chrono::milliseconds(500));
   } catch (...) {
   }
