@@ -83,14 +83,14 @@ set(DOBCSIM_STAGE ${PROJECT_BINARY_DIR}/sdk-stage)
 set(DOBCSIM_EXAMPLES_BIN ${PROJECT_BINARY_DIR}/examples)
 add_test(NAME sdk.install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${DOBCSIM_STAGE})
 set_tests_properties(sdk.install PROPERTIES FIXTURES_SETUP sdk_stage LABELS system)
-foreach(example saturated_dobc eso dc_motor)
+foreach(example saturated_dobc eso dc_motor gust)
   add_test(NAME sdk.example.${example}.build
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}/examples/${example} -DBINARY=${DOBCSIM_EXAMPLES_BIN}/${example}
                    -DPREFIX=${DOBCSIM_STAGE} -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/build_example.cmake)
   set_tests_properties(sdk.example.${example}.build PROPERTIES FIXTURES_REQUIRED sdk_stage FIXTURES_SETUP sdk_examples
                        LABELS system TIMEOUT 600)
 endforeach()
-add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/python_law_test.cpp)
+add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/gust_test.cpp sdk/python_law_test.cpp)
 target_link_libraries(sdk_tests PRIVATE dobcsim::runtime nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(sdk_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                              DOBCSIM_EXAMPLES_BIN="${DOBCSIM_EXAMPLES_BIN}")

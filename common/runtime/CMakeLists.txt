@@ -14,6 +14,7 @@ add_library(dobcsim_runtime
   src/controllers.cpp
   src/observers.cpp
   src/plants.cpp
+  src/disturbances.cpp
   src/service_factory.cpp
   src/recorder.cpp
   src/spawn.cpp

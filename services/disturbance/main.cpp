@@ -1,7 +1,7 @@
-// dobcsim-disturbance: thin main; the service logic is services::DisturbanceService in dobcsim::runtime.
+// dobcsim-disturbance: the exosystem (2), on the same disturbance SDK as a user's source.
 #include "dobcsim/sdk/main.h"
 
 int main(int argc, char** argv) {
-  return dobcsim::sdk::service_main(argc, argv, dobcsim::runtime::Role::Disturbance,
-                                    "dobcsim disturbance generator: the exosystem (2), published on dobcsim/disturbance ahead of the plant");
+  return dobcsim::sdk::disturbance_main(argc, argv, dobcsim::sdk::builtin_disturbances(),
+                                        "dobcsim disturbance generator: the exosystem (2), published on dobcsim/disturbance ahead of the plant");
 }

@@ -1,5 +1,6 @@
 // The lockstep protocol, one service at a time, driven from a test endpoint on an in-memory bus.
 #include "dobcsim/runtime/realtime.h"
+#include "dobcsim/sdk/disturbance.h"
 #include "dobcsim/services/disturbance_service.h"
 #include "dobcsim/services/plant_service.h"
 #include "dobcsim/services/service_factory.h"
@@ -18,20 +19,34 @@ using namespace std::chrono_literals;
 class ServiceHarness {
  public:
   ServiceHarness(const config::Scenario& s, Role role, const std::string& name, std::vector<Topic> driver_writes,
-                 std::vector<Topic> driver_reads)
+                 std::vector<Topic> driver_reads, std::chrono::milliseconds drain_timeout = 3000ms)
       : scenario_(s) {
     driver_ = bus_.connect(EndpointSpec{"driver", std::move(driver_writes), std::move(driver_reads)});
     const auto planned = services::find_component(s, role, name);
     endpoint_ = bus_.connect(planned.endpoint());
     ComponentOptions opts;
     opts.resend_period = std::chrono::duration<double>(0.02);
+    opts.drain_timeout = drain_timeout;
     service_ = services::make_service(scenario_, planned, *endpoint_, opts);
-    thread_ = std::thread([this] { exit_code_ = service_->run(); });
+    thread_ = std::thread([this] {
+      exit_code_ = service_->run();
+      message_ = service_->state_message();
+    });
   }
   ~ServiceHarness() {
-    service_->request_stop();
-    thread_.join();
+    if (thread_.joinable()) {
+      service_->request_stop();
+      service_->request_stop();  // the second ends it at once, caught up or not
+      thread_.join();
+    }
   }
+  void request_stop() { service_->request_stop(); }
+  /// Waits for the service to end; its exit code.
+  int join() {
+    thread_.join();
+    return exit_code_;
+  }
+  const std::string& final_message() const { return message_; }
   void send(const Message& m) { driver_->publish(m); }
   /// Another participant on the bus, not admitted by any run command.
   Endpoint& stranger() {
@@ -77,6 +92,7 @@ class ServiceHarness {
   std::unique_ptr<Component> service_;
   std::thread thread_;
   int exit_code_ = -1;
+  std::string message_;
 };
 
 RunCommand run_until(std::uint64_t seq, std::uint64_t until, std::vector<RunCommand::Member> members) {
@@ -101,14 +117,22 @@ ControlCommand command(std::uint64_t k, const std::string& who, double u) {
 class PlantProtocol : public ::testing::Test {
  protected:
   config::Scenario s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 0.01);
-  InMemoryBus unused_bus_;
-  std::unique_ptr<Endpoint> unused_ = unused_bus_.connect(EndpointSpec{"unused", {}, {}});
-  services::DisturbanceService gen_for_segments{s, *unused_, {}};  // only its pure batch() is used
+  // The built-in exosystem's segment of sample k alone, as a one-sample batch (the source is a pure function of k).
+  Disturbance segment(std::uint64_t k) const {
+    const auto seg = sdk::make_disturbance(sdk::builtin_disturbances(), s)->segment(k, s.time.time_of(k));
+    Disturbance d;
+    d.stamp = {k, s.time.time_of(k)};
+    d.W = seg.W;
+    d.V = seg.V;
+    d.w = seg.w;
+    d.d = seg.V * seg.w;
+    return d;
+  }
 };
 
 TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) {
   ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand}, {Topic::PlantOutput});
-  h.send(gen_for_segments.batch(0, 1));
+  h.send(segment(0));
   EXPECT_FALSE(h.next<PlantOutput>(100ms)) << "published before the runner released it";
   ASSERT_TRUE(h.next<PlantOutput>(0ms) == std::nullopt);
   h.send(run_until(1, 2, {{"weak", 10}, {"strong", 20}}));
@@ -117,7 +141,7 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
   EXPECT_EQ(out0->stamp.step, 0u);
   EXPECT_EQ(out0->x, s.plant.x0);
   EXPECT_EQ(out0->u_applied.size(), 0);
-  h.send(gen_for_segments.batch(1, 1));
+  h.send(segment(1));
   h.send(command(0, "weak", 1.0));
   h.send(command(0, "stranger", 2.0));  // not in the list of controllers: ignored
   EXPECT_FALSE(h.output_after(0, 100ms)) << "stepped without the owner's command";
@@ -128,7 +152,7 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
   EXPECT_EQ(out1->u_source, "strong");
   EXPECT_EQ(out1->u_applied[0], 3.0);
   // Held at RunUntil(2): step 1's command integrates, but sample 2 is not published until released.
-  h.send(gen_for_segments.batch(2, 1));
+  h.send(segment(2));
   h.send(command(1, "strong", 0.0));
   EXPECT_FALSE(h.output_after(1, 150ms)) << "published past the hold";
   h.send(run_until(2, 100, {{"weak", 10}, {"strong", 20}}));
@@ -140,10 +164,10 @@ TEST_F(PlantProtocol, WaitsForRunUntilAndTheSegmentThenObeysTheStrongestMember) 
 TEST_F(PlantProtocol, SamplesFromAParticipantThatWasNotAdmittedAreDroppedAndCounted) {
   ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand},
                    {Topic::PlantOutput, Topic::Status});
-  h.send(gen_for_segments.batch(0, 1));
+  h.send(segment(0));
   h.send(run_until(1, 100, {{"c", 1}}));
   ASSERT_TRUE(h.next<PlantOutput>());
-  h.send(gen_for_segments.batch(1, 1));
+  h.send(segment(1));
   // A participant the runner never admitted claims to be controller "c", with a valid and a malformed command.
   h.stranger().publish(command(0, "c", 1000.0));
   ControlCommand two = command(0, "c", 1.0);
@@ -167,7 +191,7 @@ TEST_F(PlantProtocol, SamplesFromAParticipantThatWasNotAdmittedAreDroppedAndCoun
 
 TEST_F(PlantProtocol, ReSendsItsLatestSampleWhileWaiting) {
   ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand}, {Topic::PlantOutput});
-  h.send(gen_for_segments.batch(0, 1));
+  h.send(segment(0));
   h.send(run_until(1, 100, {{"c", 1}}));
   const auto first = h.next<PlantOutput>();
   ASSERT_TRUE(first);
@@ -180,7 +204,7 @@ TEST_F(PlantProtocol, ReSendsItsLatestSampleWhileWaiting) {
 TEST_F(PlantProtocol, WrongSizedCommandFailsThePlantWithAMessage) {
   ServiceHarness h(s, Role::Plant, "plant", {Topic::Control, Topic::Disturbance, Topic::RunCommand},
                    {Topic::PlantOutput, Topic::Status});
-  h.send(gen_for_segments.batch(0, 1));
+  h.send(segment(0));
   h.send(run_until(1, 100, {{"c", 1}}));
   ControlCommand bad = command(0, "c", 1.0);
   bad.u = Eigen::VectorXd::Zero(3);
@@ -245,6 +269,82 @@ TEST(ObserverProtocol, StartsAtTheFirstSampleItSeesAndIgnoresStaleOnes) {
   const auto e8 = h.next<Estimate>();
   ASSERT_TRUE(e8);
   EXPECT_EQ(e8->stamp.step, 8u);
+}
+
+// A source of one's own (sdk/disturbance.h): held values for k < 3, a harmonic segment from k = 3, and a segment of
+// the wrong size at k = 7.
+class Scripted final : public sdk::DisturbanceSource {
+ public:
+  sdk::DisturbanceSegment segment(std::uint64_t k, double) override {
+    if (k < 3) return sdk::held(Eigen::VectorXd::Constant(1, static_cast<double>(k)), 2);
+    sdk::DisturbanceSegment s{Eigen::MatrixXd{{0, 1}, {-1, 0}}, Eigen::MatrixXd{{25, 0}}, Eigen::Vector2d(1, 0)};
+    if (k == 7) s.w = Eigen::Vector3d(1, 0, 0);
+    return s;
+  }
+};
+
+TEST(DisturbanceSource, BatchesEndWhereTheModelChangesAndABadSegmentNamesItsSample) {
+  const auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 0.01);
+  InMemoryBus bus;
+  auto ep = bus.connect(endpoint_spec(Role::Disturbance, "disturbance"));
+  services::DisturbanceService gen(s, std::make_unique<Scripted>(), *ep, {});
+  const auto first = gen.next_batch();
+  EXPECT_EQ(first.stamp.step, 0u);
+  ASSERT_EQ(first.count(), 3u);  // k = 3 has another W: the batch ends before it
+  EXPECT_EQ(first.W, Eigen::MatrixXd::Zero(2, 2));
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    EXPECT_EQ(first.d(0, k), static_cast<double>(k));  // d = V w = [1 0] [d_k; 0]
+    EXPECT_EQ(first.w(1, k), 0.0);
+  }
+  try {
+    gen.next_batch();  // 3..6, then 7 is read ahead
+    FAIL() << "a segment of the wrong size passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "the disturbance segment's w at sample 7 is 3×1, expected 2×1 (q = the scenario's disturbance.W "
+                           "size, m = the plant's inputs)");
+  }
+  EXPECT_THROW(sdk::held(Eigen::VectorXd::Zero(3), 2), std::invalid_argument);
+}
+
+PlantOutput output_at(const config::Scenario& s, std::uint64_t k) {
+  PlantOutput p;
+  p.stamp = {k, 0.001 * static_cast<double>(k)};
+  p.x = s.plant.x0;
+  p.y = s.plant.model.C0 * s.plant.x0;
+  p.u_applied = Eigen::VectorXd::Zero(1);
+  return p;
+}
+
+// A stop at a hold (the timeline's, SIGTERM) lets a lagging observer finish the steps before the hold: its record
+// has no hole. It then ends (kExitAborted, it was stopped) without answering anything at or after the hold.
+TEST(ObserverProtocol, AStopRequestFinishesTheStepsBeforeTheHoldFirst) {
+  const auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
+  ServiceHarness h(s, Role::Observer, "dob", {Topic::PlantOutput, Topic::RunCommand}, {Topic::Estimate});
+  h.send(run_until(1, 5, {}));  // the plant holds before sample 5
+  for (std::uint64_t k : {0u, 1u}) h.send(output_at(s, k));
+  for (std::uint64_t k : {0u, 1u}) {
+    const auto e = h.next<Estimate>();
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->stamp.step, k);
+  }
+  h.request_stop();  // samples 2–4 are still on their way
+  for (std::uint64_t k : {2u, 3u, 4u, 5u}) h.send(output_at(s, k));
+  std::uint64_t last = 0;
+  for (auto e = h.next<Estimate>(1000ms); e; e = h.next<Estimate>(200ms)) last = std::max(last, e->stamp.step);
+  EXPECT_EQ(last, 4u) << "the steps before the hold are answered, none after";
+  EXPECT_EQ(h.join(), kExitAborted);
+  EXPECT_EQ(h.final_message(), "stop requested");
+}
+
+TEST(ObserverProtocol, AStopRequestGivesUpWaitingAfterTheDrainTimeoutAndSaysSo) {
+  const auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
+  ServiceHarness h(s, Role::Observer, "dob", {Topic::PlantOutput, Topic::RunCommand}, {Topic::Estimate}, 100ms);
+  h.send(run_until(1, 5, {}));
+  h.send(output_at(s, 0));
+  ASSERT_TRUE(h.next<Estimate>());
+  h.request_stop();  // samples 1–4 never come
+  EXPECT_EQ(h.join(), kExitAborted);
+  EXPECT_EQ(h.final_message(), "stop requested (gave up waiting for the steps before 5)");
 }
 
 // Real-time setup: nothing asked, nothing done; an impossible request is refused with the reason, never fatal.

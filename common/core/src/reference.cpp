@@ -31,6 +31,10 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
     throw std::invalid_argument("reference: the plant is a user component (" + s.plant.component +
                                 "); the reference simulates model (1) only");
   }
+  if (!s.disturbance.component.empty()) {
+    throw std::invalid_argument("reference: the disturbance is a user component (" + s.disturbance.component +
+                                "); the reference simulates the exosystem (2) only");
+  }
   for (const auto& o : s.observers) {
     if (o.kind == config::ObserverKind::Component) {
       throw std::invalid_argument("reference: observer '" + o.name + "' is a user component (" + o.component +

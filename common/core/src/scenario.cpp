@@ -235,8 +235,18 @@ PlantSettings parse_plant(const ConfigNode& node) {
 }
 
 DisturbanceSettings parse_disturbance(const ConfigNode& node, Eigen::Index inputs) {
-  MapReader r(node, {"W", "V", "w0", "lookahead", "batch"});
+  MapReader r(node, {"component", "params", "W", "V", "w0", "lookahead", "batch"});
   DisturbanceSettings d;
+  d.where = node.where();
+  if (const auto* comp = r.optional("component")) {
+    d.component = parse_component_ref(*comp);
+    if (d.component.rfind("python:", 0) == 0) comp->fail("a Python disturbance is not supported; write it in C++ (docs/sdk.md)");
+  }
+  if (const auto* prm = r.optional("params")) {
+    if (d.component.empty()) prm->fail("params apply to a disturbance with component:; the exosystem takes W, V, w0 directly");
+    if (!prm->is_map() && !prm->is_null()) prm->fail("params must be a map, found " + prm->brief());
+    d.params = *prm;
+  }
   const auto& w_node = r.required("W");
   d.W = as_matrix(w_node);
   if (d.W.rows() != d.W.cols() || d.W.rows() == 0) w_node.fail("must be square and non-empty");
@@ -421,6 +431,10 @@ std::vector<TimelineEvent> parse_timeline(const ConfigNode& node, const Scenario
     if (const auto* d = r.optional("disturbance")) {
       ++kinds;
       e.kind = TimelineEvent::Kind::Disturbance;
+      if (!s.disturbance.component.empty()) {
+        d->fail("the timeline changes the built-in exosystem; disturbance component '" + s.disturbance.component +
+                "' makes its own changes (its params)");
+      }
       MapReader dr(*d, {"W", "V", "w0"});
       e.W = as_matrix(dr.required("W"));
       require_shape(dr.required("W"), e.W, q, q, "the exosystem keeps its size through a run (the recording's columns)");
@@ -952,6 +966,13 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   e << YAML::EndMap;
 
   e << YAML::Key << "disturbance" << YAML::Value << YAML::BeginMap;
+  if (!s.disturbance.component.empty()) {
+    kv(e, "component", s.disturbance.component);
+    if (s.disturbance.params) {
+      e << YAML::Key << "params" << YAML::Value;
+      emit_node(e, *s.disturbance.params);
+    }
+  }
   kvm(e, "W", s.disturbance.W);
   kvm(e, "V", s.disturbance.V);
   e << YAML::Key << "w0" << YAML::Value;

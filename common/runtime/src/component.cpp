@@ -132,7 +132,10 @@ void Component::dispatch(const Event& event) {
       on_command(*cmd);
       if (finished_) return;
       switch (cmd->kind) {
-        case RunCommandKind::RunUntil: on_run_until(cmd->until_step, *cmd); break;
+        case RunCommandKind::RunUntil:
+          until_ = cmd->until_step;
+          on_run_until(cmd->until_step, *cmd);
+          break;
         case RunCommandKind::Stop:
           finished_ = true;
           exit_code_ = kExitDone;
@@ -171,11 +174,22 @@ void Component::dispatch(const Event& event) {
     on_writer_liveliness(*w);
   } else if (const auto* l = std::get_if<LocalEvent>(&event)) {
     if (l->kind == LocalEvent::Kind::StopRequested) {
-      finished_ = true;
-      exit_code_ = kExitAborted;
-      state_message_ = l->text;
+      if (draining_ || !have_members_ || until_ == 0 || caught_up(until_)) {
+        stop_now(l->text);
+      } else {  // finish the steps before the hold first (see request_stop)
+        draining_ = true;
+        drain_until_ = until_;
+        drain_reason_ = l->text;
+        drain_deadline_ = Clock::now() + options_.drain_timeout;
+      }
     }
   }
+}
+
+void Component::stop_now(std::string why) {
+  finished_ = true;
+  exit_code_ = kExitAborted;
+  state_message_ = std::move(why);
 }
 
 void Component::fail(const std::string& why) {
@@ -208,6 +222,7 @@ Component::Clock::time_point Component::next_deadline() const {
   auto deadline = has_output_ ? std::min(next_status_, last_input_ + resend_after_) : next_status_;
   if (asserts_) deadline = std::min(deadline, next_liveliness_);
   if (!record_text_.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
+  if (draining_) deadline = std::min(deadline, drain_deadline_);
   return std::min(deadline, wakeup_time());
 }
 
@@ -216,6 +231,11 @@ void Component::step(const Event* event) {
     if (event != nullptr) dispatch(*event);
     if (finished_) return;
     const auto now = Clock::now();
+    if (draining_ && (caught_up(drain_until_) || now >= drain_deadline_)) {
+      stop_now(caught_up(drain_until_) ? drain_reason_
+                                       : drain_reason_ + " (gave up waiting for the steps before " + std::to_string(drain_until_) + ")");
+      return;
+    }
     if (event != nullptr) {
       const auto* d = std::get_if<Delivery>(event);
       if (d != nullptr && !std::holds_alternative<RunCommand>(d->message)) {

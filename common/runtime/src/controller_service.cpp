@@ -26,7 +26,8 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
       strength_(scenario.controller(name).strength),
       n_(scenario.plant.model.states()),
       m_(scenario.plant.model.inputs()),
-      first_step_(std::min(scenario.active_steps(name).first, scenario.time.steps)) {
+      first_step_(std::min(scenario.active_steps(name).first, scenario.time.steps)),
+      end_step_(scenario.active_steps(name).second) {
   if (!law_) throw std::invalid_argument("controller '" + name + "' has no control law");
   set_strength(strength_);
   const auto kind = needs_estimate_ ? net::LinkKind::ObserverToController : net::LinkKind::PlantToController;

@@ -1,62 +1,78 @@
 #include "dobcsim/services/disturbance_service.h"
 
-#include <algorithm>
+#include <stdexcept>
 
 namespace dobcsim::services {
 using namespace runtime;
 
-DisturbanceService::DisturbanceService(const config::Scenario& scenario, Endpoint& endpoint, ComponentOptions options)
+namespace {
+void require_shape(const Eigen::MatrixXd& a, Eigen::Index rows, Eigen::Index cols, const char* what, std::uint64_t k) {
+  if (a.rows() != rows || a.cols() != cols) {
+    throw std::invalid_argument(std::string("the disturbance segment's ") + what + " at sample " + std::to_string(k) + " is " +
+                                std::to_string(a.rows()) + "×" + std::to_string(a.cols()) + ", expected " + std::to_string(rows) +
+                                "×" + std::to_string(cols) + " (q = the scenario's disturbance.W size, m = the plant's inputs)");
+  }
+  if (!a.allFinite()) {
+    throw std::invalid_argument(std::string("the disturbance segment's ") + what + " at sample " + std::to_string(k) +
+                                " is not finite");
+  }
+}
+bool same(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return a.rows() == b.rows() && a.cols() == b.cols() && a == b; }
+}  // namespace
+
+DisturbanceService::DisturbanceService(const config::Scenario& scenario, std::unique_ptr<sdk::DisturbanceSource> source,
+                                       Endpoint& endpoint, ComponentOptions options)
     : Component("disturbance", Role::Disturbance, endpoint, options),
       time_(scenario.time),
+      source_(std::move(source)),
+      m_(scenario.plant.model.inputs()),
+      q_(scenario.disturbance.W.rows()),
       lookahead_(static_cast<std::uint64_t>(scenario.disturbance.lookahead)),
       batch_(static_cast<std::uint64_t>(scenario.disturbance.batch)) {
-  pieces_.push_back({0, model::Exosystem(scenario.disturbance.W, scenario.disturbance.V), scenario.disturbance.w0});
-  for (const auto& e : scenario.timeline) {
-    if (e.kind != config::TimelineEvent::Kind::Disturbance) continue;
-    const auto& prev = pieces_.back();
-    // w at the change: given, or the previous exosystem carried on to t_event
-    Eigen::VectorXd w = e.w0 ? *e.w0 : prev.exo.state_after(time_.time_of(e.step) - time_.time_of(prev.from), prev.w);
-    pieces_.push_back({e.step, model::Exosystem(e.W, e.V), std::move(w)});
+  if (!source_) throw std::invalid_argument("the disturbance generator has no source");
+}
+
+sdk::DisturbanceSegment DisturbanceService::checked_segment(std::uint64_t k) {
+  auto s = source_->segment(k, time_.time_of(k));
+  require_shape(s.W, q_, q_, "W", k);
+  require_shape(s.V, m_, q_, "V", k);
+  require_shape(s.w, q_, 1, "w", k);
+  return s;
+}
+
+Disturbance DisturbanceService::next_batch() {
+  const std::uint64_t first = next_, last = time_.steps + 1;  // samples 0..N
+  if (first >= last) throw std::logic_error("the disturbance has no sample after " + std::to_string(time_.steps));
+  sdk::DisturbanceSegment head = ahead_ ? std::move(*ahead_) : checked_segment(first);
+  ahead_.reset();
+  std::vector<Eigen::VectorXd> ws{std::move(head.w)};
+  for (++next_; ws.size() < batch_ && next_ < last; ++next_) {
+    auto s = checked_segment(next_);
+    if (!same(s.W, head.W) || !same(s.V, head.V)) {  // a change of model starts the next batch
+      ahead_ = std::move(s);
+      break;
+    }
+    ws.push_back(std::move(s.w));
   }
-}
-
-const DisturbanceService::Piece& DisturbanceService::piece_of(std::uint64_t k) const {
-  auto it = std::upper_bound(pieces_.begin(), pieces_.end(), k, [](std::uint64_t step, const Piece& p) { return step < p.from; });
-  return *std::prev(it);
-}
-
-std::uint64_t DisturbanceService::batch_start(std::uint64_t k) const {
-  const auto from = piece_of(k).from;
-  return from + (k - from) - (k - from) % batch_;
-}
-
-std::uint64_t DisturbanceService::batch_end(std::uint64_t first) const {
-  std::uint64_t end = std::min(first + batch_, time_.steps + 1);
-  for (const auto& p : pieces_) {
-    if (p.from > first && p.from < end) end = p.from;
-  }
-  return end;
-}
-
-Disturbance DisturbanceService::batch(std::uint64_t first, std::uint64_t count) const {
-  const Piece& p = piece_of(first);
   Disturbance d;
   d.stamp = {first, time_.time_of(first)};
-  d.w.resize(p.exo.states(), static_cast<Eigen::Index>(count));
-  d.d.resize(p.exo.outputs(), static_cast<Eigen::Index>(count));
-  for (std::uint64_t j = 0; j < count; ++j) {
+  d.w.resize(q_, static_cast<Eigen::Index>(ws.size()));
+  d.d.resize(m_, static_cast<Eigen::Index>(ws.size()));
+  for (std::size_t j = 0; j < ws.size(); ++j) {
     const auto c = static_cast<Eigen::Index>(j);
-    d.w.col(c) = p.exo.state_after(time_.time_of(first + j) - time_.time_of(p.from), p.w);  // w_k = e^{W (t_k − t_i)} w_i
-    d.d.col(c) = p.exo.output(d.w.col(c));                                                  // d_k = V w_k
+    d.w.col(c) = ws[j];
+    d.d.col(c) = head.V * ws[j];  // d_k = V_k w_k
   }
-  d.W = p.exo.W();
-  d.V = p.exo.V();
+  d.W = std::move(head.W);
+  d.V = std::move(head.V);
   return d;
 }
 
 void DisturbanceService::handle(const Delivery& delivery) {
   if (const auto* st = std::get_if<Status>(&delivery.message); st && st->role == Role::Plant) {
     plant_step_ = std::max(plant_step_, st->step);
+    // Batches wholly before the plant's sample are no longer needed.
+    while (!sent_.empty() && sent_.begin()->first + sent_.begin()->second.count() <= plant_step_) sent_.erase(sent_.begin());
     publish_ahead();
   }
 }
@@ -68,12 +84,11 @@ void DisturbanceService::on_run_until(std::uint64_t, const RunCommand&) {
 }
 
 void DisturbanceService::on_resend() {
-  // The plant has published sample plant_step_ (or nothing yet) and needs segment plant_step_ + 1 next (or
+  // The plant has published sample plant_step_ (or nothing yet) and needs sample plant_step_ + 1 next (or
   // plant_step_ itself): re-send the batches holding them. Harmless if it already has them.
-  const auto a = batch_start(plant_step_), b = batch_start(std::min(plant_step_ + 1, time_.steps));
-  for (const auto first : {a, b}) {
-    if (first < next_) publish(batch(first, batch_end(first) - first));
-    if (a == b) break;
+  for (const auto& [first, batch] : sent_) {
+    if (first > plant_step_ + 1) break;
+    if (first + batch.count() > plant_step_) publish(batch);
   }
 }
 
@@ -81,10 +96,11 @@ void DisturbanceService::publish_ahead() {
   if (!started_) return;
   const auto last = time_.steps + 1;  // samples 0..N
   while (next_ < last && next_ < plant_step_ + lookahead_) {
-    const auto end = batch_end(next_);
-    publish(batch(next_, end - next_));
-    set_step(end - 1);
-    next_ = end;
+    auto d = next_batch();
+    publish(d);
+    set_step(next_ - 1);
+    const auto first = d.stamp.step;
+    sent_.emplace(first, std::move(d));
   }
   if (next_ >= last) set_state(ComponentState::Done, "all segments published");
 }

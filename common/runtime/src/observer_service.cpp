@@ -33,7 +33,8 @@ ObserverService::ObserverService(const config::Scenario& scenario, const std::st
       m_(scenario.plant.model.inputs()),
       p_(scenario.plant.model.outputs()),
       q_(scenario.disturbance.W.rows()),
-      first_step_(scenario.active_steps(name).first) {
+      first_step_(scenario.active_steps(name).first),
+      end_step_(scenario.active_steps(name).second) {
   if (!observer_) throw std::invalid_argument("observer '" + name + "' has no observer object");
   if (auto model = net::link_model(scenario.network, net::LinkKind::PlantToObserver, "plant", name)) {
     on_missing_ = model->spec().on_missing;

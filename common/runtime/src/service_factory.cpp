@@ -13,7 +13,7 @@ using runtime::Role;
 std::vector<PlannedComponent> plan_components(const config::Scenario& s) {
   std::vector<PlannedComponent> out;
   out.push_back({Role::Plant, "plant", false, 0, s.plant.component});
-  out.push_back({Role::Disturbance, "disturbance", false, 0, {}});
+  out.push_back({Role::Disturbance, "disturbance", false, 0, s.disturbance.component});
   for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0, o.component});
   for (const auto& c : s.controllers) out.push_back({Role::Controller, c.name, c.needs_estimate(), c.strength, c.component});
   return out;
@@ -45,7 +45,8 @@ std::unique_ptr<runtime::Component> make_service(const config::Scenario& s, cons
                                                  const Catalog& catalog) {
   switch (c.role) {
     case Role::Plant: return std::make_unique<PlantService>(s, sdk::make_plant(catalog.plants, s), endpoint, options);
-    case Role::Disturbance: return std::make_unique<DisturbanceService>(s, endpoint, options);
+    case Role::Disturbance:
+      return std::make_unique<DisturbanceService>(s, sdk::make_disturbance(catalog.disturbances, s), endpoint, options);
     case Role::Observer:
       return std::make_unique<ObserverService>(s, c.name, sdk::make_observer(catalog.observers, s, s.observer(c.name)),
                                                endpoint, options);

@@ -36,7 +36,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
     app.add_option("-n,--name", name, "Its name (always '" + name + "'; accepted so every component takes the same options)")
         ->check(CLI::IsMember({name}));
   }
-  const bool checkable = role != runtime::Role::Disturbance;
+  const bool checkable = true;
   app.add_option("-d,--domain", dds.domain, "DDS domain id (0..232); every component of a run uses the same one")
       ->check(CLI::Range(0, 232));
   app.add_option("--run-id", dds.run_id, "The run to join (the runner prints its id; default: $DOBCSIM_RUN_ID)");
@@ -64,6 +64,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
       if (role == runtime::Role::Controller) std::for_each(catalog.controllers.begin(), catalog.controllers.end(), print);
       if (role == runtime::Role::Observer) std::for_each(catalog.observers.begin(), catalog.observers.end(), print);
       if (role == runtime::Role::Plant) std::for_each(catalog.plants.begin(), catalog.plants.end(), print);
+      if (role == runtime::Role::Disturbance) std::for_each(catalog.disturbances.begin(), catalog.disturbances.end(), print);
       return runtime::kExitDone;
     }
     if (scenario_opt->count() == 0) throw CLI::RequiredError("--scenario");
@@ -79,6 +80,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
       if (role == runtime::Role::Controller) sdk::make_control_law(catalog.controllers, scenario, scenario.controller(name));
       if (role == runtime::Role::Observer) sdk::make_observer(catalog.observers, scenario, scenario.observer(name));
       if (role == runtime::Role::Plant) sdk::make_plant(catalog.plants, scenario);
+      if (role == runtime::Role::Disturbance) sdk::make_disturbance(catalog.disturbances, scenario);
       return runtime::kExitDone;
     }
     dds.run_id = runtime::run_id_or_env(dds.run_id);
@@ -130,8 +132,10 @@ int plant_main(int argc, char** argv, std::vector<PlantComponent> components, co
   return component_main(argc, argv, runtime::Role::Plant, description, catalog);
 }
 
-int service_main(int argc, char** argv, runtime::Role role, const std::string& description) {
-  return component_main(argc, argv, role, description, services::Catalog{});
+int disturbance_main(int argc, char** argv, std::vector<DisturbanceComponent> components, const std::string& description) {
+  services::Catalog catalog;
+  catalog.disturbances = std::move(components);
+  return component_main(argc, argv, runtime::Role::Disturbance, description, catalog);
 }
 
 }  // namespace dobcsim::sdk

@@ -56,9 +56,12 @@ struct PlantSettings {
 };
 
 struct DisturbanceSettings {
-  Eigen::MatrixXd W;
+  Eigen::MatrixXd W;   ///< the exosystem (2): what runs, or with a component the model the observers are designed with
   Eigen::MatrixXd V;
   Eigen::VectorXd w0;  ///< w(0)
+  std::string component;              ///< a source of one's own (sdk/disturbance.h): its executable; "" is (2)
+  std::optional<ConfigNode> params;   ///< its `params:` (checked by the component's own schema)
+  SourceLocation where;               ///< of the disturbance section
   int lookahead = 25000;  ///< samples the generator may publish ahead of the plant (it learns the plant's progress
                           ///< from its 5 Hz heartbeat, so this must cover well over 0.2 s of steps: in-process
                           ///< runs make 50,000 steps/s; 25,000 doubles of d for one input are 200 kB)

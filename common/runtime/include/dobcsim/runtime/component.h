@@ -37,6 +37,7 @@ struct ComponentOptions {
   std::chrono::milliseconds record_latency{50};    ///< a partial batch is sent after this long
   std::chrono::duration<double> resend_period{0.05};  ///< first re-send; doubles up to 1 s while nothing arrives
   std::chrono::milliseconds liveliness_period{50};     ///< MANUAL_BY_TOPIC assertion of the control writer (lease 200 ms)
+  std::chrono::milliseconds drain_timeout{3000};       ///< a stop request waits at most this long for caught_up()
 };
 
 /// Process exit codes of the services.
@@ -63,10 +64,15 @@ class Component {
   bool finished() const { return finished_; }
   /// The last status and the record flushed; returns the ExitCode.
   int end();
-  /// Thread-safe and async-signal-safe-adjacent (it only pushes an event): ends run() with kExitAborted.
+  /// Thread-safe and async-signal-safe-adjacent (it only pushes an event): ends run() with kExitAborted, once the
+  /// component has done its work for every step before the run's current hold (caught_up), or after drain_timeout.
+  /// A component stopped at a hold (a timeline stop) so leaves no hole in the record however far it lagged; a
+  /// second request ends it at once.
   void request_stop();
 
   const std::string& name() const { return name_; }
+  /// What its state says (why it stopped or failed, once run() has returned).
+  const std::string& state_message() const { return state_message_; }
   ComponentState state() const { return state_; }
   std::uint64_t step() const { return step_; }
 
@@ -85,6 +91,8 @@ class Component {
   /// A wall-clock wake-up the component wants (real-time pacing): on_wakeup() runs at or after this time.
   virtual std::chrono::steady_clock::time_point wakeup_time() const { return std::chrono::steady_clock::time_point::max(); }
   virtual void on_wakeup() {}
+  /// Its work for every step before `until_step` (the run's hold) is done: a stop request waits for this.
+  virtual bool caught_up(std::uint64_t /*until_step*/) const { return true; }
 
   void publish(const Message& message);
   void publish(Message&& message);  ///< a message made to be sent (a temporary) is handed over, not copied
@@ -104,6 +112,7 @@ class Component {
   void dispatch(const Event& event);
   void step(const Event* event);  ///< one turn of the loop: the event (if any), then the timers
   void fail(const std::string& why);
+  void stop_now(std::string why);
   void flush_record();
   void on_command(const RunCommand& command);
   /// The member bound to `participant` may write `topic`.
@@ -127,6 +136,11 @@ class Component {
   std::chrono::steady_clock::time_point record_since_;
   bool finished_ = false;
   bool failed_ = false;
+  std::uint64_t until_ = 0;                 // of the last RunUntil
+  bool draining_ = false;                   // stop requested: finishing the steps before drain_until_
+  std::uint64_t drain_until_ = 0;
+  std::string drain_reason_;
+  Clock::time_point drain_deadline_ = Clock::time_point::max();
   int exit_code_ = kExitDone;
   // Loop timers (wall clock; never used for results).
   Clock::duration resend_first_{}, resend_max_{}, resend_after_{};

@@ -24,6 +24,7 @@
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/runtime/component.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <memory>
@@ -43,6 +44,12 @@ class ControllerService final : public runtime::Component {
   /// Answers every step whose sample is there, in order.
   void drain();
   void on_resend() override;
+  // Its commands for steps first_step_ … until_step − 1 are out (at most to the end of its lifetime; the last
+  // command is for step time.steps − 1).
+  bool caught_up(std::uint64_t until_step) const override {
+    const auto last = std::min({until_step, end_step_, time_.steps});
+    return next_ ? *next_ >= last : first_step_ >= last;
+  }
   /// u_k from x and d̂ (d̂ ignored by state feedback).
   void answer(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
   /// Step k's sample, in order: through the link (if any) to answer().
@@ -57,6 +64,7 @@ class ControllerService final : public runtime::Component {
   std::int32_t strength_;
   Eigen::Index n_, m_;  // states, inputs
   std::uint64_t first_step_;  // its first sample: 0, or its timeline start (Scenario::active_steps)
+  std::uint64_t end_step_;    // one past its last sample: its timeline stop, or N + 1
   std::optional<std::uint64_t> next_;
   /// By step: its stamp and the sample of each source (the plant, or each of observers_, by index).
   std::map<std::uint64_t, std::pair<runtime::StepStamp, std::vector<std::optional<Sample>>>> pending_;

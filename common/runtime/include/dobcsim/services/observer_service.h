@@ -18,6 +18,7 @@
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/sdk/observer.h"
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <optional>
@@ -33,6 +34,11 @@ class ObserverService final : public runtime::Component {
   void handle(const runtime::Delivery& delivery) override;
   void on_run_until(std::uint64_t, const runtime::RunCommand&) override {}
   void on_resend() override;
+  // Its estimates for steps first_step_ … until_step − 1 are out (at most to the end of its lifetime).
+  bool caught_up(std::uint64_t until_step) const override {
+    const auto last = std::min(until_step, end_step_);
+    return next_ ? *next_ >= last : first_step_ >= last;
+  }
   /// Sample k, in order: through the link (if any) to update() or predict(), then publish and record.
   void receive(const runtime::PlantOutput& out);
   /// The estimate at `seen`'s stamp from the sample `seen` (sample k itself, or the newest that arrived).
@@ -46,6 +52,7 @@ class ObserverService final : public runtime::Component {
   std::unique_ptr<sdk::Observer> observer_;
   Eigen::Index n_, m_, p_, q_;
   std::uint64_t first_step_;           // its first sample: 0, or its timeline start (Scenario::active_steps)
+  std::uint64_t end_step_;             // one past its last sample: its timeline stop, or N + 1
   std::optional<std::uint64_t> next_;  // next sample to process
   bool running_ = false;
   bool started_ = false;               // the observer has had its first sample

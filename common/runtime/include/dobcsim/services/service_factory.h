@@ -6,6 +6,7 @@
 #include "dobcsim/runtime/wiring.h"
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/sdk/observer.h"
+#include "dobcsim/sdk/disturbance.h"
 #include "dobcsim/sdk/plant.h"
 
 #include <memory>
@@ -37,6 +38,7 @@ struct Catalog {
   std::vector<sdk::ControllerComponent> controllers = sdk::builtin_controllers();
   std::vector<sdk::ObserverComponent> observers = sdk::builtin_observers();
   std::vector<sdk::PlantComponent> plants = sdk::builtin_plants();
+  std::vector<sdk::DisturbanceComponent> disturbances = sdk::builtin_disturbances();
 };
 
 /// The service for `component`. Throws config::ConfigError if the catalog lacks the controller's law or component,
