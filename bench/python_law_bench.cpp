@@ -1,9 +1,12 @@
 // The cost per step of a control law written in Python (examples/python_law/saturated_dobc.py through
-// dobcsim-py-controller's adapter) against the same law built in (C++), on the A4D DOBC data: one update, as
-// the controller service calls it. Run: build/bin/dobcsim-bench-python (the ratio is Python / C++ time).
+// dobcsim-py-controller's adapter) against the same law built in (C++), and of the paper's observer (13) in Python
+// (examples/python_observer/dob.py through dobcsim-py-observer's adapter) against the built-in one, on the A4D
+// DOBC data: one update, as the services call them. Run: build/bin/dobcsim-bench-python (the ratio is Python / C++).
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/sdk/controller.h"
+#include "dobcsim/sdk/observer.h"
 #include "python_law.h"
+#include "python_observer.h"
 
 #include <benchmark/benchmark.h>
 #include <pybind11/embed.h>
@@ -41,6 +44,30 @@ void PythonDobcLaw(benchmark::State& state) {
   run_law(state, {python::load_python_controller(c.component.substr(std::string("python:").size()))}, s, "py");
 }
 BENCHMARK(PythonDobcLaw);
+
+void run_observer(benchmark::State& state, const std::vector<sdk::ObserverComponent>& catalog, const config::Scenario& s,
+                  const std::string& name) {
+  auto observer = sdk::make_observer(catalog, s, s.observer(name));
+  const Eigen::VectorXd x = s.plant.x0, y = s.plant.model.C0 * s.plant.x0, u = Eigen::VectorXd::Constant(1, 0.3);
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    auto v = observer->update({k, s.time.time_of(k), x, y, u});
+    benchmark::DoNotOptimize(v);
+    ++k;
+  }
+}
+
+void BuiltinObserver13(benchmark::State& state) {
+  run_observer(state, sdk::builtin_observers(), scenario("scenarios/a4d/dobc.yaml"), "dob");
+}
+BENCHMARK(BuiltinObserver13);
+
+void PythonObserver13(benchmark::State& state) {
+  const auto& s = scenario("examples/python_observer/a4d_python_observer.yaml");
+  const auto& o = s.observer("pydob");
+  run_observer(state, {python::load_python_observer(o.component.substr(std::string("python:").size()))}, s, "pydob");
+}
+BENCHMARK(PythonObserver13);
 }  // namespace
 
 int main(int argc, char** argv) {

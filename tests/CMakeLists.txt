@@ -90,7 +90,7 @@ foreach(example saturated_dobc eso dc_motor gust)
   set_tests_properties(sdk.example.${example}.build PROPERTIES FIXTURES_REQUIRED sdk_stage FIXTURES_SETUP sdk_examples
                        LABELS system TIMEOUT 600)
 endforeach()
-add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/gust_test.cpp sdk/python_law_test.cpp)
+add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/gust_test.cpp sdk/python_law_test.cpp sdk/python_observer_test.cpp)
 target_link_libraries(sdk_tests PRIVATE dobcsim::runtime nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(sdk_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                              DOBCSIM_EXAMPLES_BIN="${DOBCSIM_EXAMPLES_BIN}")
@@ -99,5 +99,5 @@ gtest_discover_tests(sdk_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 LABELS system FIXTURES_REQUIRED sdk_examples)
 add_dependencies(sdk_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller)
 if(TARGET dobcsim-py-controller)
-  add_dependencies(sdk_tests dobcsim-py-controller)
+  add_dependencies(sdk_tests dobcsim-py-controller dobcsim-py-observer)
 endif()

@@ -290,7 +290,6 @@ ObserverSettings parse_observer(const std::string& name, const ConfigNode& node,
     }
     o.kind = ObserverKind::Component;
     o.component = parse_component_ref(*comp);
-    if (o.component.rfind("python:", 0) == 0) comp->fail("a Python observer is not supported yet; write it in C++ (docs/sdk.md)");
     if (const auto* p = r.optional("params")) {
       if (!p->is_map() && !p->is_null()) p->fail("params must be a map, found " + p->brief());
       o.params = *p;
@@ -481,7 +480,7 @@ void parse_observer_refs(const ConfigNode& o, const Scenario& s, ControllerSetti
   }
 }
 
-// component: NAME (an executable on the component path), a path to one, or python:FILE (a Python law).
+// component: NAME (an executable on the component path), a path to one, or python:FILE (a Python law or observer).
 std::string parse_component_ref(const ConfigNode& node) {
   static const std::regex word("^[A-Za-z0-9_][A-Za-z0-9_.+-]{0,127}$");
   static const std::string python = "python:";
@@ -489,7 +488,7 @@ std::string parse_component_ref(const ConfigNode& node) {
   const bool is_python = given.rfind(python, 0) == 0;
   const std::string v = is_python ? given.substr(python.size()) : given;
   if (is_python) {
-    if (v.size() < 4 || v.substr(v.size() - 3) != ".py") node.fail("expected python:FILE.py (a Python file that defines class Law), found '" + given + "'");
+    if (v.size() < 4 || v.substr(v.size() - 3) != ".py") node.fail("expected python:FILE.py (a Python file that defines class Law or Observer), found '" + given + "'");
     const std::filesystem::path base = node.where().file ? std::filesystem::path(*node.where().file).parent_path() : std::filesystem::path();
     const auto file = std::filesystem::path(v).is_absolute() ? std::filesystem::path(v) : std::filesystem::absolute(base / v).lexically_normal();
     std::error_code ec;

@@ -51,9 +51,10 @@ std::vector<std::string> component_args(const PlannedComponent& c) {
 fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, const std::vector<fs::path>& search) {
   if (c.component.empty()) return bin_dir / executable_name(c.role);
   if (is_python(c.component)) {
-    const fs::path exe = bin_dir / "dobcsim-py-controller";
+    const std::string role(runtime::role_name(c.role));
+    const fs::path exe = bin_dir / ("dobcsim-py-" + role);  // dobcsim-py-controller, dobcsim-py-observer
     if (::access(exe.c_str(), X_OK) != 0) {
-      throw std::runtime_error("controller '" + c.name + "' is a Python law, and " + exe.string() + " was not built " +
+      throw std::runtime_error(role + " '" + c.name + "' is written in Python, and " + exe.string() + " was not built " +
                                "(install pybind11-dev and python3-dev: scripts/install-deps.sh, then rebuild)");
     }
     return exe;

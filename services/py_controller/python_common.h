@@ -1,0 +1,36 @@
+#pragma once
+// What the Python components share (dobcsim-py-controller, dobcsim-py-observer): numpy ↔ Eigen, the script's
+// PARAMS as a schema, params as a dict, importing the script, the loop's context, and the whole main. The
+// interpreter must be running (py::scoped_interpreter) on the thread that calls these.
+#include "dobcsim/config/scenario.h"
+#include "dobcsim/runtime/messages.h"
+#include "dobcsim/sdk/params.h"
+
+#include <pybind11/embed.h>
+#include <pybind11/numpy.h>
+
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <string>
+
+namespace dobcsim::python {
+namespace py = pybind11;
+
+/// A vector (1-D array) or a matrix (2-D array, row by row).
+py::array_t<double> to_numpy(const Eigen::MatrixXd& m, bool vector);
+/// A 1-D array of `size` numbers (a Python list or tuple is taken too); `what` names it in the error.
+Eigen::VectorXd to_vector(const py::handle& value, Eigen::Index size, const std::string& what);
+/// The script's PARAMS as a schema: {"name": {"kind": ..., "unit", "description", "default", "min", "max", "rows", "cols"}}.
+sdk::ParamSchema schema_of(const py::module_& script);
+py::dict params_dict(const sdk::ParamSchema& schema, const sdk::Params& params);
+/// Imports `script` (its folder first on sys.path); throws std::runtime_error if it cannot, or if it defines no `cls`.
+py::module_ import_script(const std::filesystem::path& script, const char* cls);
+/// {"name", "h", "n", "m", "p", "q", "A0", "B0", "C0", "D0", "F01", "W", "V", "f01"}: the nominal model (1), its known
+/// nonlinearity as a function f01(x, t) → array, and the scenario's exosystem model (2).
+py::dict loop_context(const config::Scenario& scenario, const std::string& name);
+
+/// The main of dobcsim-py-<role>: --script FILE is its own option, the rest is controller_main's or observer_main's.
+int python_main(int argc, char** argv, runtime::Role role);
+
+}  // namespace dobcsim::python
