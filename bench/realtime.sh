@@ -4,6 +4,7 @@
 # arrived) p50 / p99 / max and the deadline misses, from run.json. A benchmark, not a test: the figures depend on
 # the machine and what else runs on it.
 # Usage: bench/realtime.sh [BIN_DIR] [SECONDS]     (default build/bin, 60)
+#        CASES="fifo-1k fifo-1k-pinned" bench/realtime.sh   runs only the cases named
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${1:-$root/build/bin}
@@ -11,9 +12,19 @@ seconds=${2:-60}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# case NAME STEP PRIORITY LOCK [STRESS]: one run of `seconds` s at step STEP s.
+# Pinned cases: the plant (which paces the loop) alone on the last CPU, the other components on the first
+# (scenario key cpu:), and a stress-ng load, if any, on the first too.
+cpus=$(nproc)
+first=0 last=$((cpus - 1))
+pinned="plant: {cpu: $last}
+disturbance: {cpu: $first}
+observers: {dob: {cpu: $first}}
+controllers: {dobc: {cpu: $first}}"
+
+# case NAME STEP PRIORITY LOCK [STRESS] [PIN]: one run of `seconds` s at step STEP s.
 case_run() {
-  local name=$1 step=$2 prio=$3 lock=$4 stress=${5:-}
+  local name=$1 step=$2 prio=$3 lock=$4 stress=${5:-} pin=${6:-}
+  if [[ -n ${CASES:-} && " $CASES " != *" $name "* ]]; then return 0; fi
   cat >"$work/$name.yaml" <<YAML
 include: $root/scenarios/a4d/dobc.yaml
 name: $name
@@ -21,9 +32,14 @@ time: {step: $step, duration: $seconds}
 metrics: {window_start: 1, estimate_window: 1}
 run: {mode: realtime, priority: $prio, lock_memory: $lock}
 YAML
+  [[ -n $pin ]] && echo "$pinned" >>"$work/$name.yaml"
   local spid=""
   if [[ -n $stress ]]; then
-    stress-ng --cpu 1 --timeout $((seconds + 30))s >/dev/null 2>&1 &
+    if [[ -n $pin ]]; then
+      taskset -c "$first" stress-ng --cpu 1 --timeout $((seconds + 30))s >/dev/null 2>&1 &
+    else
+      stress-ng --cpu 1 --timeout $((seconds + 30))s >/dev/null 2>&1 &
+    fi
     spid=$!
   fi
   "$bin/dobcsim-run" "$work/$name.yaml" --out "$work/$name" --domain 195 --no-plots -q >"$work/$name.log" 2>&1 || true
@@ -58,3 +74,6 @@ case_run fifo-2k 0.0005 80 on
 case_run fifo-4k 0.00025 80 on
 case_run plain-1k-stress 0.001 0 off stress
 case_run fifo-1k-stress 0.001 80 on stress
+case_run fifo-1k-pinned 0.001 80 on "" pin
+case_run fifo-2k-pinned 0.0005 80 on "" pin
+case_run fifo-1k-pinned-stress 0.001 80 on stress pin

@@ -249,6 +249,13 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
     discovery = std::make_unique<DiscoveryServer>(o.start_discovery_server, dir / "logs" / "discovery-server.log");
     o.dds.discovery_server = o.start_discovery_server;
   }
+  for (const auto& c : services::plan_components(s)) {
+    if (c.cpu >= 0 && (o.in_process || o.external)) {
+      std::fprintf(stderr, "[%s] note: %s's cpu: %d does not apply %s\n", s.name.c_str(), c.name.c_str(), c.cpu,
+                   o.in_process ? "in process (every component runs on the runner's thread)"
+                                : "with --external (whoever starts the component pins it, e.g. taskset -c N)");
+    }
+  }
   if (o.external) {
     auto ep = dds::make_dds_endpoint(runtime::endpoint_spec(runtime::Role::Runner, "runner"), o.dds);
     const auto armed = arm(signals, *ep);

@@ -474,6 +474,41 @@ TEST_F(ScenarioFiles, AUserObserverTakesOnlyItsParamsAndRoundTrips) {
   EXPECT_NE(msg.find("'L' belongs to the built-in observers"), std::string::npos) << msg;
 }
 
+// cpu: N in every component's section: read, written into the resolved scenario, read back the same; a CPU that is
+// not an integer in 0..1023 is refused where it is written (whether this machine has it is the runner's check).
+TEST_F(ScenarioFiles, EveryComponentTakesACpuThatRoundTripsAndIsRangeChecked) {
+  const std::string text = "include: a4d.yaml\nname: t\nplant: {cpu: 1}\ndisturbance: {cpu: 0}\nobservers:\n  dob: {cpu: 1}\n"
+                           "  eso: {component: linear-eso, cpu: 0}\ncontrollers:\n  a: {law: dobc, K: [[2.3165, 9.9455, 4.0004, "
+                           "13.8525]], observer: dob, cpu: 0}\n  b: {law: state_feedback, K: [[2.3165, 9.9455, 4.0004, 13.8525]]}\n";
+  const auto s = load_scenario(write("ok.yaml", text));
+  EXPECT_EQ(s.plant.cpu, 1);
+  EXPECT_EQ(s.disturbance.cpu, 0);
+  EXPECT_EQ(s.observer("dob").cpu, 1);
+  EXPECT_EQ(s.observer("eso").cpu, 0);
+  EXPECT_EQ(s.controller("a").cpu, 0);
+  EXPECT_EQ(s.controller("b").cpu, -1) << "absent: not pinned";
+  std::ostringstream resolved;
+  write_scenario(s, resolved);
+  const auto again = load_scenario(write("r.yaml", resolved.str()));
+  EXPECT_EQ(again.plant.cpu, 1);
+  EXPECT_EQ(again.disturbance.cpu, 0);
+  EXPECT_EQ(again.observer("dob").cpu, 1);
+  EXPECT_EQ(again.observer("eso").cpu, 0);
+  EXPECT_EQ(again.controller("a").cpu, 0);
+  EXPECT_EQ(again.controller("b").cpu, -1);
+  std::ostringstream twice;
+  write_scenario(again, twice);
+  EXPECT_EQ(twice.str(), resolved.str());
+  for (const char* bad : {"-1", "1024", "0.5", "one"}) {
+    const auto msg = error_of(std::string("include: a4d.yaml\nplant:\n  cpu: ") + bad + "\n" + kDobcTail);
+    EXPECT_NE(msg.find("s.yaml:3:"), std::string::npos) << bad << ": " << msg;
+    EXPECT_NE(msg.find("expected an integer"), std::string::npos) << bad << ": " << msg;
+    if (bad[0] == '-' || bad[0] == '1') {
+      EXPECT_NE(msg.find("[0, 1023]"), std::string::npos) << bad << ": " << msg;
+    }
+  }
+}
+
 // The key reference in docs/scenarios.md is the one the declarations give (section.h): parse, emit and docs come
 // from one place and cannot drift. Regenerate the block with `build/bin/dobcsim-run --scenario-keys`.
 TEST(ScenarioKeys, TheDocsHoldTheReferenceTheDeclarationsGive) {

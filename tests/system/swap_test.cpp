@@ -137,7 +137,9 @@ TEST_F(Swap, SigkillOfTheObserverInUseWithAStandbyKeepsTheLoopsBytes) {
     const auto ca = cells(a[k]), cb = cells(b[k]);
     for (const char* c : {"x1", "x2", "x3", "x4", "u1", "dob2.dhat1"}) ASSERT_EQ(ca[col(c)], cb[col(c)]) << c << " at row " << k;
     if (first_empty == 0 && ca[col("dob.dhat1")].empty()) first_empty = k;
-    if (first_empty != 0) EXPECT_EQ(ca[col("dob.dhat1")], "") << "row " << k << ": dob ended before it";
+    if (first_empty != 0) {
+      EXPECT_EQ(ca[col("dob.dhat1")], "") << "row " << k << ": dob ended before it";
+    }
   }
   EXPECT_GE(first_empty, 1500u) << "dob was killed once 1500 steps were recorded";
   const auto runj = json(dir_ / "killed/run.json");

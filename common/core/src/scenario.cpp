@@ -195,10 +195,18 @@ void parse_nonlinearity(const MapReader& r, const char* F_key, const char* f_key
 
 std::string parse_component_ref(const ConfigNode& node);
 
+// `cpu: N` of a component's section: the CPU the runner pins its process to (whether this machine has it is
+// checked by the runner, which may run elsewhere than where the scenario was written); absent: -1, not pinned.
+std::int32_t parse_cpu(MapReader& r) {
+  const auto* c = r.optional("cpu");
+  return c != nullptr ? static_cast<std::int32_t>(as_int(*c, 0, kMaxCpu)) : -1;
+}
+
 PlantSettings parse_plant(const ConfigNode& node) {
-  MapReader r(node, {"component", "params", "A0", "B0", "F01", "f01", "U1", "C0", "D0", "F02", "f02", "U2", "x0", "integrator"});
+  MapReader r(node, {"component", "params", "A0", "B0", "F01", "f01", "U1", "C0", "D0", "F02", "f02", "U2", "x0", "integrator", "cpu"});
   PlantSettings p;
   p.where = node.where();
+  p.cpu = parse_cpu(r);
   if (const auto* comp = r.optional("component")) {
     p.component = parse_component_ref(*comp);
     if (p.component.rfind("python:", 0) == 0) comp->fail("a Python plant is not supported; write it in C++ (docs/sdk.md)");
@@ -235,9 +243,10 @@ PlantSettings parse_plant(const ConfigNode& node) {
 }
 
 DisturbanceSettings parse_disturbance(const ConfigNode& node, Eigen::Index inputs) {
-  MapReader r(node, {"component", "params", "W", "V", "w0", "lookahead", "batch"});
+  MapReader r(node, {"component", "params", "W", "V", "w0", "lookahead", "batch", "cpu"});
   DisturbanceSettings d;
   d.where = node.where();
+  d.cpu = parse_cpu(r);
   if (const auto* comp = r.optional("component")) {
     d.component = parse_component_ref(*comp);
     if (d.component.rfind("python:", 0) == 0) comp->fail("a Python disturbance is not supported; write it in C++ (docs/sdk.md)");
@@ -275,10 +284,11 @@ design::DesignOptions parse_design(const ConfigNode& node) {
 
 ObserverSettings parse_observer(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
-  MapReader r(node, {"kind", "component", "params", "launch", "L", "design", "w_hat0", "x_hat0", "discretization"});
+  MapReader r(node, {"kind", "component", "params", "launch", "L", "design", "w_hat0", "x_hat0", "discretization", "cpu"});
   ObserverSettings o;
   o.name = name;
   o.where = node.where();
+  o.cpu = parse_cpu(r);
   if (const auto* l = r.optional("launch")) {
     o.launch = as_choice(*l, {"start", "timeline"}) == "start" ? Launch::Start : Launch::Timeline;
   }
@@ -508,10 +518,11 @@ std::string parse_component_ref(const ConfigNode& node) {
 
 ControllerSettings parse_controller(const std::string& name, const ConfigNode& node, const Scenario& s) {
   check_name(node, name);
-  MapReader r(node, {"law", "component", "params", "K", "design", "observer", "strength", "launch", "epsilon", "Q", "D", "E"});
+  MapReader r(node, {"law", "component", "params", "K", "design", "observer", "strength", "launch", "epsilon", "Q", "D", "E", "cpu"});
   ControllerSettings c;
   c.name = name;
   c.where = node.where();
+  c.cpu = parse_cpu(r);
   const auto& plant = s.plant.model;
   const auto n = plant.states();
   const auto m = plant.inputs();
@@ -678,6 +689,9 @@ void kv(YAML::Emitter& e, const char* key, const T& value) {
   e << YAML::Key << key << YAML::Value << value;
 }
 void kvd(YAML::Emitter& e, const char* key, double value) { kv(e, key, format_double(value)); }
+void emit_cpu(YAML::Emitter& e, std::int32_t cpu) {
+  if (cpu >= 0) kv(e, "cpu", cpu);
+}
 // observer: NAME, or the list with its standbys.
 void emit_observers(YAML::Emitter& e, const ControllerSettings& c) {
   if (c.observer.empty()) return;
@@ -962,6 +976,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   emit_vector(e, s.plant.x0);
   e << YAML::Key << "integrator" << YAML::Value;
   emit_section(e, integrator_section(), s.plant.integrator);
+  emit_cpu(e, s.plant.cpu);
   e << YAML::EndMap;
 
   e << YAML::Key << "disturbance" << YAML::Value << YAML::BeginMap;
@@ -978,6 +993,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
   emit_vector(e, s.disturbance.w0);
   kv(e, "lookahead", s.disturbance.lookahead);
   kv(e, "batch", s.disturbance.batch);
+  emit_cpu(e, s.disturbance.cpu);
   e << YAML::EndMap;
 
   if (!s.observers.empty()) {
@@ -986,6 +1002,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
       const bool full = o.kind == ObserverKind::FullOrder;
       e << YAML::Key << o.name << YAML::Value << YAML::BeginMap;
       if (o.launch != Launch::Start) kv(e, "launch", std::string("timeline"));
+      emit_cpu(e, o.cpu);
       if (o.kind == ObserverKind::Component) {
         kv(e, "component", o.component);
         if (o.params) {
@@ -1021,6 +1038,7 @@ void write_scenario(const Scenario& s, std::ostream& out) {
     }
     kv(e, "strength", c.strength);
     if (c.launch != Launch::Start) kv(e, "launch", std::string(c.launch == Launch::Timeline ? "timeline" : "manual"));
+    emit_cpu(e, c.cpu);
     if (c.law == ControllerLaw::Component) {
       emit_observers(e, c);
       if (c.params) {

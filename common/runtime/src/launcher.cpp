@@ -79,6 +79,14 @@ fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, cons
 ProcessLauncher::ProcessLauncher(ProcessOptions options, const std::vector<PlannedComponent>& components,
                                  runtime::Inbox& events)
     : options_(std::move(options)), events_(events) {
+  const auto cpus = runtime::allowed_cpus();
+  for (const auto& c : components) {  // the scenario may have been written on another machine: checked here
+    if (c.cpu >= 0 && std::find(cpus.begin(), cpus.end(), c.cpu) == cpus.end()) {
+      throw std::runtime_error("cannot start the run: " + std::string(runtime::role_name(c.role)) + " '" + c.name + "' has cpu: " +
+                               std::to_string(c.cpu) + ", but the runner may use CPUs " + runtime::cpu_list(cpus) +
+                               " only (sched_getaffinity); give one of those, or drop the key");
+    }
+  }
   std::string missing;
   for (const auto& c : components) {
     if (!c.component.empty()) {
@@ -118,7 +126,7 @@ void ProcessLauncher::start(const PlannedComponent& c) {
   if (!options_.discovery_server.empty()) args.insert(args.end(), {"--discovery-server", options_.discovery_server});
   if (!options_.peers.empty()) args.insert(args.end(), {"--peers", options_.peers});
   const fs::path log = options_.log_dir / (c.name + ".log");
-  const pid_t pid = runtime::spawn(args, log, SIGKILL);  // dies with the runner, even if stopped
+  const pid_t pid = runtime::spawn(args, log, SIGKILL, c.cpu);  // dies with the runner, even if stopped
   auto child = std::make_unique<Child>();
   child->pid = pid;
   Child* raw = child.get();

@@ -12,10 +12,10 @@ using runtime::Role;
 
 std::vector<PlannedComponent> plan_components(const config::Scenario& s) {
   std::vector<PlannedComponent> out;
-  out.push_back({Role::Plant, "plant", false, 0, s.plant.component});
-  out.push_back({Role::Disturbance, "disturbance", false, 0, s.disturbance.component});
-  for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0, o.component});
-  for (const auto& c : s.controllers) out.push_back({Role::Controller, c.name, c.needs_estimate(), c.strength, c.component});
+  out.push_back({Role::Plant, "plant", false, 0, s.plant.component, s.plant.cpu});
+  out.push_back({Role::Disturbance, "disturbance", false, 0, s.disturbance.component, s.disturbance.cpu});
+  for (const auto& o : s.observers) out.push_back({Role::Observer, o.name, false, 0, o.component, o.cpu});
+  for (const auto& c : s.controllers) out.push_back({Role::Controller, c.name, c.needs_estimate(), c.strength, c.component, c.cpu});
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "dobcsim/runtime/spawn.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -31,7 +32,14 @@ std::string resolve(const std::string& program) {
 }
 }  // namespace
 
-pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal) {
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal, int cpu) {
+  if (cpu >= CPU_SETSIZE) throw std::invalid_argument("spawn: CPU " + std::to_string(cpu) + " is beyond CPU_SETSIZE");
+  cpu_set_t pin;
+  CPU_ZERO(&pin);
+  if (cpu >= 0) CPU_SET(cpu, &pin);
+  // Formatted before fork: the child of a threaded process may only make async-signal-safe calls.
+  const std::string pin_failed = "spawn: cannot pin " + (args.empty() ? std::string("the child") : args[0]) + " to CPU " +
+                                 std::to_string(cpu) + " (sched_setaffinity): ";
   std::vector<std::string> copy = args;
   if (!copy.empty()) copy[0] = resolve(copy[0]);
   std::vector<char*> argv;
@@ -54,10 +62,39 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
     }
     const int null = ::open("/dev/null", O_RDONLY);
     if (null >= 0) ::dup2(null, STDIN_FILENO);
+    if (cpu >= 0 && ::sched_setaffinity(0, sizeof pin, &pin) != 0) {
+      const char* why = ::strerrordesc_np(errno);
+      [[maybe_unused]] auto a = ::write(STDERR_FILENO, pin_failed.data(), pin_failed.size());
+      [[maybe_unused]] auto b = ::write(STDERR_FILENO, why, std::strlen(why));
+      [[maybe_unused]] auto c = ::write(STDERR_FILENO, "\n", 1);
+      ::_exit(127);
+    }
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
   return pid;
+}
+
+std::vector<int> allowed_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> out;
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return out;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &set)) out.push_back(c);
+  }
+  return out;
+}
+
+std::string cpu_list(const std::vector<int>& cpus) {
+  std::string out;
+  for (std::size_t i = 0; i < cpus.size();) {
+    std::size_t j = i;
+    while (j + 1 < cpus.size() && cpus[j + 1] == cpus[j] + 1) ++j;
+    out += (out.empty() ? "" : ",") + std::to_string(cpus[i]) + (j > i ? "-" + std::to_string(cpus[j]) : std::string());
+    i = j + 1;
+  }
+  return out;
 }
 
 int spawn_and_wait(const std::vector<std::string>& args, const std::filesystem::path& log) {

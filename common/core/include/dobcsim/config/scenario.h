@@ -11,6 +11,7 @@
 //   observers:   name → {kind: disturbance, L, w_hat0, discretization}
 //   controllers: name → {law: dobc | robust | state_feedback, K | (epsilon, Q, D, E), observer, strength}
 //                or {component: NAME, observer, strength, params: {...}} (a user component, docs/sdk.md)
+//                every component section also takes cpu: N (its process pinned to CPU N by the runner)
 //   metrics:     window_start [s], estimate_window [s]
 //   run:         start_timeout, stall_timeout, resend_period [s] (wall-clock supervision only)
 //   network:     seed, links: kind → {delay, loss, on_missing} (net/link.h, docs/networked.md)
@@ -46,6 +47,9 @@ struct TimeSettings {
   double time_of(std::uint64_t k) const { return static_cast<double>(k) * step; }  ///< t_k = k h
 };
 
+/// The highest CPU a component's `cpu:` may name (CPU_SETSIZE − 1).
+inline constexpr std::int32_t kMaxCpu = 1023;
+
 struct PlantSettings {
   model::PlantModel model;            ///< model (1): the plant that runs, or, with a component, the nominal model
   Eigen::VectorXd x0;
@@ -53,6 +57,7 @@ struct PlantSettings {
   std::string component;              ///< a plant of one's own (sdk/plant.h): its executable; "" is model (1)
   std::optional<ConfigNode> params;   ///< its `params:` (checked by the component's own schema)
   SourceLocation where;               ///< of the plant section
+  std::int32_t cpu = -1;              ///< `cpu:` the runner pins this component's process to that CPU (sched_setaffinity); -1: not pinned
 };
 
 struct DisturbanceSettings {
@@ -62,6 +67,7 @@ struct DisturbanceSettings {
   std::string component;              ///< a source of one's own (sdk/disturbance.h): its executable; "" is (2)
   std::optional<ConfigNode> params;   ///< its `params:` (checked by the component's own schema)
   SourceLocation where;               ///< of the disturbance section
+  std::int32_t cpu = -1;              ///< `cpu:` the runner pins this component's process to that CPU (sched_setaffinity); -1: not pinned
   int lookahead = 25000;  ///< samples the generator may publish ahead of the plant (it learns the plant's progress
                           ///< from its 5 Hz heartbeat, so this must cover well over 0.2 s of steps: in-process
                           ///< runs make 50,000 steps/s; 25,000 doubles of d for one input are 200 kB)
@@ -95,6 +101,7 @@ struct ObserverSettings {
   std::optional<ConfigNode> params;   ///< kind == Component: its `params:` (checked by the component's own schema)
   SourceLocation where;               ///< of this observer's section, for errors found later (params)
   Launch launch = Launch::Start;      ///< start or timeline (it joins at its event's step; stop: it leaves)
+  std::int32_t cpu = -1;              ///< `cpu:` the runner pins this component's process to that CPU (sched_setaffinity); -1: not pinned
   /// What the observer runs: the kind's name (disturbance, full_order), or the component's.
   std::string kind_name() const;
 };
@@ -119,6 +126,7 @@ struct ControllerSettings {
   std::vector<std::string> observers() const;
   int strength = 100;        ///< ownership strength: the live controller with the highest strength drives the plant
   Launch launch = Launch::Start;
+  std::int32_t cpu = -1;              ///< `cpu:` the runner pins this component's process to that CPU (sched_setaffinity); -1: not pinned
   std::optional<control::RobustDesign> robust;      ///< law == Robust
   std::optional<control::RobustGainResult> robust_result;
   std::optional<DesignedGain> designed;  ///< set when K came from `design:` (LMI (16))

@@ -14,9 +14,17 @@
 
 namespace dobcsim::runtime {
 
-/// fork + execv(args[0], args); an args[0] without '/' is looked up on $PATH first. Returns the child's pid; throws std::runtime_error if fork fails. A child that
-/// cannot exec exits with 127.
-pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal = SIGTERM);
+/// fork + execv(args[0], args); an args[0] without '/' is looked up on $PATH first. Returns the child's pid; throws
+/// std::runtime_error if fork fails. A child that cannot exec exits with 127. `cpu` ≥ 0 pins the child to that CPU
+/// (sched_setaffinity before exec, so the program and every thread it makes run there); a child that cannot be
+/// pinned says why in its log and exits with 127.
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal = SIGTERM, int cpu = -1);
+
+/// The CPUs this process may run on (sched_getaffinity), ascending.
+std::vector<int> allowed_cpus();
+
+/// "0-1", "0,2-3": a CPU list as Linux writes one (/proc/self/status Cpus_allowed_list).
+std::string cpu_list(const std::vector<int>& cpus);
 
 /// spawn(), then waits for the child to end (retrying on EINTR). Returns its wait status (see describe_wait_status).
 int spawn_and_wait(const std::vector<std::string>& args, const std::filesystem::path& log);

@@ -22,6 +22,7 @@ struct PlannedComponent {
   bool needs_estimate = false;
   std::int32_t strength = 0;
   std::string component;  ///< a user component's executable (name on the component path, or absolute path); "" built in
+  std::int32_t cpu = -1;  ///< the scenario's `cpu:`: the launcher pins the process to it; -1 not pinned
   runtime::EndpointSpec endpoint() const { return runtime::endpoint_spec(role, name, needs_estimate); }
 };
 
