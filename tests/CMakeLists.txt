@@ -48,9 +48,19 @@ target_link_libraries(dobcsim-rogue PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
-          system/nothing_lost_test.cpp system/security_test.cpp
+          system/nothing_lost_test.cpp
   LIBS dobcsim::runtime dobcsim::dds nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
+# DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that
+# neither the reliable protocol nor the components' re-sends brought to the observer for 10 s; Fast DDS 2.9's secure
+# path, cause not found: docs/security.md). Alone, it has not stalled.
+add_executable(security_tests system/security_test.cpp)
+target_link_libraries(security_tests PRIVATE dobcsim::runtime dobcsim::dds nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(security_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+dobcsim_set_warnings(security_tests)
+gtest_discover_tests(security_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS system RUN_SERIAL TRUE)
+add_dependencies(security_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller
+                 dobcsim-rogue dobcsim-pki)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller dobcsim-design
                  dobcsim-rogue dobcsim-pki)
 
