@@ -308,8 +308,12 @@ class DdsEndpoint final : public runtime::Endpoint {
     const auto it = writers_.find(topic);
     if (it == writers_.end()) return;
     const auto ms = timeout.count();
-    it->second.writer->wait_for_acknowledgments(
+    const auto rc = it->second.writer->wait_for_acknowledgments(
         eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
+    if (rc != ReturnCode_t::RETCODE_OK) {  // said, so that a reader left waiting for these samples can be explained
+      std::fprintf(stderr, "%s: %s: not every reader acknowledged the last samples within %lld ms\n", spec_.name.c_str(),
+                   std::string(runtime::topic_name(topic)).c_str(), static_cast<long long>(ms));
+    }
   }
 
   std::string identity() const override {

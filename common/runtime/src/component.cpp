@@ -301,8 +301,10 @@ int Component::end() {
   try {
     // The last record rows and status must reach the runner before the participant goes: a component stopped
     // mid-run (an observer leaving on the timeline) sends its last rows here, and the recorder waits for them.
-    endpoint_.flush(Topic::Record, std::chrono::milliseconds(500));
-    endpoint_.flush(Topic::Status, std::chrono::milliseconds(500));
+    // Under load an acknowledgment can take well over 0.5 s (the container CI lost an observer's last batch so);
+    // the wait ends as soon as the runner has acknowledged, so only a loaded or missing runner makes it long.
+    endpoint_.flush(Topic::Record, std::chrono::milliseconds(5000));
+    endpoint_.flush(Topic::Status, std::chrono::milliseconds(1000));
   } catch (...) {
   }
   return exit_code_;
