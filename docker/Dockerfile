@@ -44,16 +44,13 @@ ARG JOBS=""
 # Unit, in-process and multi-process tests (Fast DDS on the build container's own loopback); a failing test
 # fails the build. The load tests (Load.*: stress-ng on both cores, 2.5 min) are left to the native stage of
 # .ci/run, which runs them on the same code: here they would only repeat it.
-# Quarantined here, run natively: EsoExample.ItJoinsTakesOver… (an observer stopped by the timeline) has failed in
-# this stage in every CI run since it was added (the recorder never gets the stopped observer's last rows: 2984,
-# 2985, 2996 onwards) and never natively, also under stress-ng; cause open (docs/live-swap.md, issue 10's note).
 # examples/ are built against the SDK installed by the tests themselves (sdk.install).
 COPY examples examples
 # docs/scenarios.md holds the generated key reference a test compares with the declarations.
 COPY docs docs
 RUN cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
- && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^(Load[.]|EsoExample[.]ItJoinsTakesOver)'
+ && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^Load[.]'
 
 FROM debian:bookworm AS runtime
 ENV PATH=/opt/dobcsim/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \

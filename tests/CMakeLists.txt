@@ -29,6 +29,10 @@ dobcsim_add_gtest(runtime_tests
           runtime/supervision_test.cpp runtime/spawn_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
+dobcsim_add_gtest(sdk_unit_tests
+  SOURCES sdk/stop_signals_test.cpp
+  LIBS dobcsim::sdk LABELS unit)
+
 dobcsim_add_gtest(sweep_tests
   SOURCES sweep/spec_test.cpp
   LIBS dobcsim::sweep LABELS unit)

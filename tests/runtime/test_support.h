@@ -60,13 +60,41 @@ inline std::size_t column(const std::vector<std::string>& header, const std::str
   return static_cast<std::size_t>(it - header.begin());
 }
 
-/// A fresh, empty temporary folder named after the running test.
+/// Removes the folders fresh_dir made for a test when it passes (a failed test's are kept to look at).
+class FreshDirs : public ::testing::EmptyTestEventListener {
+ public:
+  static FreshDirs& instance() {
+    static FreshDirs* const dirs = [] {
+      auto* d = new FreshDirs;
+      ::testing::UnitTest::GetInstance()->listeners().Append(d);  // gtest owns it
+      return d;
+    }();
+    return *dirs;
+  }
+  void add(std::filesystem::path dir) { dirs_.push_back(std::move(dir)); }
+  void OnTestEnd(const ::testing::TestInfo& info) override {
+    if (info.result() != nullptr && info.result()->Passed()) {
+      for (const auto& d : dirs_) {
+        std::error_code ec;
+        std::filesystem::remove_all(d, ec);
+      }
+    }
+    dirs_.clear();
+  }
+
+ private:
+  std::vector<std::filesystem::path> dirs_;
+};
+
+/// A fresh, empty temporary folder named after the running test; removed at its end if it passed.
 inline std::filesystem::path fresh_dir(const std::string& tag) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto dir = std::filesystem::temp_directory_path() /
-             ("dobcsim-" + tag + "-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" + info->name());
+  std::string leaf = "dobcsim-" + tag + "-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" + info->name();
+  std::replace(leaf.begin(), leaf.end(), '/', '_');  // a parameterized test's names hold '/'
+  auto dir = std::filesystem::temp_directory_path() / leaf;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  FreshDirs::instance().add(dir);
   return dir;
 }
 

@@ -52,6 +52,8 @@ void Component::flush_record() {
       Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
           record_rows_.data(), static_cast<Eigen::Index>(record_text_.size()), record_width_),
       record_text_});
+  record_sent_ += record_text_.size();
+  record_last_step_ = record_stamp_.step + record_text_.size() - 1;
   record_rows_.clear();
   record_text_.clear();
 }
@@ -306,6 +308,11 @@ int Component::end() {
     endpoint_.flush(Topic::Record, std::chrono::milliseconds(5000));
     endpoint_.flush(Topic::Status, std::chrono::milliseconds(1000));
   } catch (...) {
+  }
+  if (exit_code_ == kExitAborted) {  // stopped (a timeline stop, a signal, the runner's abort): say where it ended
+    std::fprintf(stderr, "%s: %s; at step %llu, record rows sent: %s\n", name_.c_str(), state_message_.c_str(),
+                 static_cast<unsigned long long>(step_),
+                 record_sent_ == 0 ? "none" : ("to step " + std::to_string(record_last_step_)).c_str());
   }
   return exit_code_;
 }

@@ -53,6 +53,7 @@ struct Runner::Impl {
   std::vector<TopicDrops> own_drops;                 // what the runner itself dropped
   std::map<std::string, std::string> exited;  // name → how
   std::set<std::string> expected_exit;        // stopped or killed by the timeline
+  std::set<std::string> killed;               // of those, the ones killed (SIGKILL): any other exit is noted
   std::set<std::string> joining;              // started (or appeared) and not yet a member
   std::size_t next_event = 0;
   record::PartialFile csv;  // recording.csv.partial until the end of the run
@@ -188,7 +189,14 @@ struct Runner::Impl {
       bound.erase(b);
     }
     if (phase == Phase::Finishing && l.code == 0) return;
-    if (expected_exit.count(l.name) != 0) return;  // the timeline stopped or killed it
+    if (expected_exit.count(l.name) != 0) {  // the timeline stopped or killed it: said if it ended otherwise
+      const bool as_asked = killed.count(l.name) != 0 ? l.code == 128 + SIGKILL : (l.code == kExitDone || l.code == kExitAborted);
+      if (!as_asked) {
+        notes.push_back(who(l.name) + " was " + (killed.count(l.name) != 0 ? "killed" : "stopped") + " by the timeline and " + l.text);
+        std::fprintf(stderr, "\n[%s] %s\n", s.name.c_str(), notes.back().c_str());
+      }
+      return;
+    }
     const auto it = seen.find(l.name);
     const std::string why = it != seen.end() && it->second.status.state == ComponentState::Failed ? ": " + it->second.status.message
                                                                                                  : std::string();
@@ -443,6 +451,7 @@ struct Runner::Impl {
         launcher.start(c);
       } else {
         expected_exit.insert(e.target);
+        if (e.kind == K::Kill) killed.insert(e.target);
         launcher.signal(e.target, e.kind == K::Kill ? SIGKILL : SIGTERM);
         std::erase_if(members, [&](const auto& m) { return m.name == e.target; });
         running.erase(e.target);

@@ -52,6 +52,9 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
     // Child: die with the parent, write to the log, then become the program.
     ::prctl(PR_SET_PDEATHSIG, death_signal);
     if (::getppid() != parent) ::_exit(127);
+    // The parent's stop handler (sdk::StopSignals) writes to the parent's pipe: not this process's until exec.
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);

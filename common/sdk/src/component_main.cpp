@@ -19,7 +19,7 @@ namespace {
 
 int component_main(int argc, char** argv, runtime::Role role, const std::string& description,
                    const services::Catalog& catalog) {
-  StopSignals signals(argc > 0 ? argv[0] : "dobcsim component");  // first: block SIGINT/SIGTERM before any thread exists
+  StopSignals signals(argc > 0 ? argv[0] : "dobcsim component");  // first: a signal while loading ends it with a message
   CLI::App app{description};
   std::string scenario_file;
   std::string name = role == runtime::Role::Plant ? "plant" : "disturbance";

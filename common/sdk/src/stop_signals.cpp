@@ -1,25 +1,62 @@
 #include "dobcsim/sdk/stop_signals.h"
 
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
+#include <stdexcept>
 #include <utility>
 
 namespace dobcsim::sdk {
 
+namespace {
+// The write end of the process's one StopSignals pipe (-1: none). A signal handler may only touch a lock-free
+// atomic and call async-signal-safe functions (write).
+std::atomic<int> g_write_fd{-1};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int sig) {
+  const int saved = errno;
+  const int fd = g_write_fd.load();
+  if (fd >= 0) {
+    const auto byte = static_cast<unsigned char>(sig);
+    (void)!::write(fd, &byte, 1);  // a full pipe (hundreds of signals unread) drops the extra ones: one is enough
+  }
+  errno = saved;
+}
+
+constexpr int kSignals[] = {SIGINT, SIGTERM};
+constexpr unsigned char kQuit = 0;  // not a signal number: the destructor's wake-up
+}  // namespace
+
 StopSignals::StopSignals(std::string program) : program_(std::move(program)) {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  thread_ = std::thread([this, set] {
-    const timespec tick{0, 100'000'000};
-    while (!quit_) {
-      const int sig = sigtimedwait(&set, nullptr, &tick);
-      if (sig <= 0) continue;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("StopSignals: pipe2 failed");
+  ::fcntl(fds[1], F_SETFL, O_NONBLOCK);  // the handler never blocks
+  int expected = -1;
+  if (!g_write_fd.compare_exchange_strong(expected, fds[1])) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw std::logic_error("StopSignals: a process has one (construct it once, in main)");
+  }
+  read_fd_ = fds[0];
+  write_fd_ = fds[1];
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  for (std::size_t i = 0; i < 2; ++i) ::sigaction(kSignals[i], &sa, &previous_[i]);
+  thread_ = std::thread([this] {
+    for (;;) {
+      unsigned char byte = kQuit;
+      const auto n = ::read(read_fd_, &byte, 1);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0 || byte == kQuit) return;
+      const int sig = byte;
       std::lock_guard lock(mutex_);
       if (handler_) {
         handler_(sig);
@@ -34,8 +71,13 @@ StopSignals::StopSignals(std::string program) : program_(std::move(program)) {
 }
 
 StopSignals::~StopSignals() {
-  quit_ = true;
+  for (std::size_t i = 0; i < 2; ++i) ::sigaction(kSignals[i], &previous_[i], nullptr);
+  const unsigned char quit = kQuit;
+  (void)!::write(write_fd_, &quit, 1);
   thread_.join();
+  g_write_fd.store(-1);
+  ::close(write_fd_);
+  ::close(read_fd_);
 }
 
 StopSignals::Armed StopSignals::on_signal(std::function<void(int)> handler) {

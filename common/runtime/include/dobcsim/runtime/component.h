@@ -130,6 +130,8 @@ class Component {
   std::uint64_t last_command_seq_ = 0;
   bool has_output_ = false;
   StepStamp record_stamp_;                // of the first row not sent yet
+  std::uint64_t record_sent_ = 0;         // rows sent so far (a stopped component says where its record ends)
+  std::uint64_t record_last_step_ = 0;    // the step of the last row sent
   std::vector<std::string> record_text_;  // a text per row
   std::vector<double> record_rows_;       // row-major, record_width_ per row
   Eigen::Index record_width_ = 0;

@@ -1,13 +1,19 @@
 #pragma once
-// SIGINT/SIGTERM handling without async-signal-unsafe work: the signals are blocked in every thread (construct
-// this first in main, before any thread exists) and a dedicated thread waits for them with sigtimedwait and
-// calls the handler in normal thread context.
+// SIGINT/SIGTERM handling without async-signal-unsafe work: a signal handler (sigaction, SA_RESTART) writes the
+// signal's number to a pipe, whichever thread the kernel delivers it to, and a dedicated thread reads the pipe and
+// calls the handler in normal thread context. One per process (a second construction throws).
+// Not a blocked-signal set read with sigwait: a library may start threads before main (OpenBLAS, which Debian's
+// libblas3/liblapack3 alternatives select when it is installed, does, with SIGTERM unblocked), and the kernel then
+// delivers a process-directed SIGTERM to such a thread, whose default action kills the process: a component
+// stopped by the timeline died so, without its last record rows, in the container CI.
 //
 // The handler is armed for the lifetime of the Armed object on_signal() returns: declare that object after
 // whatever the handler touches, so it is disarmed (waiting for a handler that is running) before those die.
 // A signal while no handler is armed (the scenario still loading, a design being solved, a user component's
 // --check running, between two runs) ends the process at once: "<program>: stopped by signal N (…)", exit 128 + N.
 // Children started with runtime::spawn or the runner's checks die with it (PR_SET_PDEATHSIG).
+#include <signal.h>
+
 #include <atomic>
 #include <functional>
 #include <mutex>
@@ -43,7 +49,8 @@ class StopSignals {
 
  private:
   void disarm();
-  std::atomic<bool> quit_{false};
+  int read_fd_ = -1, write_fd_ = -1;  // the pipe from the signal handler to thread_
+  struct sigaction previous_[2] {};   // SIGINT's and SIGTERM's dispositions before, restored by the destructor
   std::mutex mutex_;  // guards handler_ and pending_, and is held while the handler runs
   std::function<void(int)> handler_;
   std::string program_;
