@@ -1,30 +1,41 @@
 #!/usr/bin/env bash
-# The unit and integration layers (core, config, runtime and sweep tests: the numerical core, the services on
-# the in-memory bus, the runner's supervision; no Fast DDS) built and run under a sanitizer, in their own build
-# folder: `address` = AddressSanitizer + UndefinedBehaviorSanitizer (build-asan). Any report fails the test that
-# caused it. Not in .ci/run yet: its cold build is ~30 CPU-minutes (gcc with ASan on the Eigen-heavy core), about
-# 16 min on 2 idle cores, which the CI budget does not have room for beside the native and container stages.
-# ThreadSanitizer (DOBCSIM_SANITIZE=thread) is configurable but has not been run; this script does not offer it yet.
-# Usage: scripts/sanitize.sh address [extra ctest args]
+# The test suite built and run under a sanitizer, each in its own build folder (.ci/run runs both):
+#   address  AddressSanitizer + UndefinedBehaviorSanitizer, the whole suite (every label; the Load.* tests excepted,
+#            as in the container stage: they repeat the native stage's load runs): clang, build-asan. Every service
+#            the system tests start is instrumented, and the SDK examples are built against the instrumented package.
+#   thread   ThreadSanitizer, the unit and integration layers (the numerical core, the loader, the services on the
+#            in-memory bus with their threads, the runner's supervision, the signal handling): gcc, build-tsan.
+# Both at -O1 with line tables only (-g1): about half the compile time of -O2 -g, and reports still give file:line.
+# A report fails the test that caused it (halt_on_error). Leaks are not checked (LSan would report CSDP's and
+# yaml-cpp's process-lifetime allocations). Fast DDS 2.9 frees objects of its statistics module through a pointer
+# of another type (new-delete-type-mismatch, inside libfastrtps, which is not instrumented): that one check is off.
+# Usage: scripts/sanitize.sh address|thread [extra ctest args]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 kind=${1:-}
 case $kind in
-  address) flags=address,undefined dir=build-asan ;;
-  *) echo "usage: scripts/sanitize.sh address [ctest args]" >&2; exit 2 ;;
+  address) flags=address,undefined dir=build-asan compiler=clang++ deps=(--fuzz)
+           targets=(all) select=(-E '^Load[.]') ;;
+  thread) flags=thread dir=build-tsan compiler=g++ deps=()
+          targets=(core_tests config_tests runtime_tests sweep_tests sdk_unit_tests) select=(-L 'unit|integration') ;;
+  *) echo "usage: scripts/sanitize.sh address|thread [ctest args]" >&2; exit 2 ;;
 esac
 shift
-"$root/scripts/install-deps.sh"
+"$root/scripts/install-deps.sh" "${deps[@]}"
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   export CCACHE_BASEDIR="$root"
 fi
-cmake -S "$root" -B "$root/$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOBCSIM_SANITIZE=$flags \
-  -DDOBCSIM_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
-targets=(core_tests config_tests runtime_tests sweep_tests)
+start=$(date +%s)
+cmake -S "$root" -B "$root/$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$compiler" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DDOBCSIM_SANITIZE=$flags -DDOBCSIM_BUILD_BENCH=OFF \
+  "${launcher[@]}" >/dev/null
 cmake --build "$root/$dir" -j "$(nproc)" --target "${targets[@]}"
-# LSan: CSDP and yaml-cpp keep process-lifetime allocations; leaks are not what this stage checks.
-export ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:halt_on_error=1
+echo "sanitize $kind: built in $(( $(date +%s) - start )) s"
+export ASAN_OPTIONS=detect_leaks=0:new_delete_type_mismatch=0:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$root/$dir" -j 2 --output-on-failure --timeout 900 -L 'unit|integration' "$@"
+export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+start=$(date +%s)
+ctest --test-dir "$root/$dir" -j 2 --output-on-failure --timeout 900 "${select[@]}" "$@"
+echo "sanitize $kind: tests passed in $(( $(date +%s) - start )) s"

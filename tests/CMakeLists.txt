@@ -101,7 +101,8 @@ set_tests_properties(sdk.install PROPERTIES FIXTURES_SETUP sdk_stage LABELS syst
 foreach(example saturated_dobc eso dc_motor gust)
   add_test(NAME sdk.example.${example}.build
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}/examples/${example} -DBINARY=${DOBCSIM_EXAMPLES_BIN}/${example}
-                   -DPREFIX=${DOBCSIM_STAGE} -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/build_example.cmake)
+                   -DPREFIX=${DOBCSIM_STAGE} -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+                   -DSANITIZE=${DOBCSIM_SANITIZE} -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/build_example.cmake)
   set_tests_properties(sdk.example.${example}.build PROPERTIES FIXTURES_REQUIRED sdk_stage FIXTURES_SETUP sdk_examples
                        LABELS system TIMEOUT 600)
 endforeach()

@@ -20,7 +20,8 @@ namespace dobcsim::python {
 py::array_t<double> to_numpy(const Eigen::MatrixXd& m, bool vector) {
   if (vector) {
     py::array_t<double> a(static_cast<py::ssize_t>(m.size()));
-    std::memcpy(a.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
+    // An empty vector (an empty param) has no data pointer: memcpy must not see it (UBSan: nonnull argument).
+    if (m.size() > 0) std::memcpy(a.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
     return a;
   }
   py::array_t<double> a({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});

@@ -38,7 +38,8 @@ TEST(Pki, EachRoleIsGrantedExactlyTheTopicsItsEndpointUses) {
   ASSERT_EQ(by.count("controller.dobc"), 1u);
   ASSERT_EQ(by.count("observer.dob"), 1u);
   // Only controllers publish control, only the plant publishes its output, only the runner run commands.
-  for (const auto& [id, m] : by) {
+  for (const auto& [id, member] : by) {
+    const auto& m = member;  // a lambda may not capture a structured binding before C++20 (clang 14)
     auto publishes = [&](Topic t) { return std::find(m.publishes.begin(), m.publishes.end(), t) != m.publishes.end(); };
     EXPECT_EQ(publishes(Topic::Control), id.rfind("controller.", 0) == 0) << id;
     EXPECT_EQ(publishes(Topic::PlantOutput), id == "plant") << id;
