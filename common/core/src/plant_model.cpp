@@ -54,13 +54,31 @@ void PlantModel::validate() const {
   require_finite(U2, "U2");
 }
 
+namespace {
+constexpr Eigen::Index kScratch = 32;
+using Scratch = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kScratch, 1>;  // on the stack
+}  // namespace
+
 void PlantModel::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                             const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& d,
                             Eigen::Ref<Eigen::VectorXd> xdot) const {
-  // ẋ = A0 x + B0 (u + d) + F01 f01(x, t)
+  // ẋ = A0 x + B0 (u + d) + F01 f01(x, t). CVODE calls this tens of times per step: for plants of up to kScratch
+  // inputs and terms, u + d and f01 go to scratch vectors on the stack, and nothing is allocated.
   xdot.noalias() = A0 * x;
-  xdot.noalias() += B0 * (u + d);
-  if (!f01.empty()) xdot.noalias() += F01 * f01(t, x);
+  if (u.size() <= kScratch) {
+    Scratch ud = u + d;
+    xdot.noalias() += B0 * ud;
+  } else {
+    xdot.noalias() += B0 * (u + d);
+  }
+  if (f01.empty()) return;
+  if (f01.dimension() <= kScratch) {
+    Scratch f(f01.dimension());
+    f01.evaluate(t, x, f);
+    xdot.noalias() += F01 * f;
+  } else {
+    xdot.noalias() += F01 * f01(t, x);
+  }
 }
 
 Eigen::VectorXd PlantModel::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -38,14 +38,16 @@ Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const 
   }
   u_ = u;
   segment_ = segment;
+  d_.resize(m);
   if (!integrator_ || integrator_->dimension() != n + q) {
     integrator_ = std::make_unique<CvodeIntegrator>(
         n + q,
         [this, n, q](double t, const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> zdot) {
           const auto x = z.head(n);
           const auto w = z.tail(q);
-          // ẋ = f(t, x, u_k, V w);  ẇ = W w
-          dynamics_->derivative(t, x, u_, segment_.V * w, zdot.head(n));
+          // ẋ = f(t, x, u_k, V w);  ẇ = W w   (d_: preallocated, so the right-hand side allocates nothing)
+          d_.noalias() = segment_.V * w;
+          dynamics_->derivative(t, x, u_, d_, zdot.head(n));
           zdot.tail(q).noalias() = segment_.W * w;
         },
         options_);

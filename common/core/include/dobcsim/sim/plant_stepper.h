@@ -65,6 +65,7 @@ class PlantStepper {
   // Inputs of the interval being integrated; read by the RHS.
   Eigen::VectorXd u_;
   ExosystemSegment segment_;
+  Eigen::VectorXd d_;  // d = V w at the RHS's time (scratch)
   Eigen::VectorXd w_end_;
   std::unique_ptr<CvodeIntegrator> integrator_;  // recreated when the segment's size changes
 };
