@@ -448,6 +448,7 @@ struct Runner::Impl {
         const auto c = planned(e.target);
         running[c.name] = c;
         joining.insert(c.name);
+        killed.erase(c.name);  // a new process: how it ends is judged by its own stop or kill
         launcher.start(c);
       } else {
         expected_exit.insert(e.target);
