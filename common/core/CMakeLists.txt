@@ -14,6 +14,9 @@ add_library(dobcsim_core
   src/config_node.cpp
   src/readers.cpp
   src/scenario.cpp
+  src/sections_plant.cpp
+  src/sections_components.cpp
+  src/sections_run.cpp
   src/network_config.cpp
   src/link.cpp
   src/network_report.cpp

@@ -21,6 +21,7 @@ add_library(dobcsim_runtime
   src/realtime.cpp
   src/launcher.cpp
   src/runner.cpp
+  src/supervision.cpp
 )
 add_library(dobcsim::runtime ALIAS dobcsim_runtime)
 target_include_directories(dobcsim_runtime PUBLIC

@@ -288,8 +288,8 @@ int main(int argc, char** argv) {
                                                                  "and compared")
                            ->check(CLI::ExistingFile);
   bool key_reference = false;
-  app.add_flag("--scenario-keys", key_reference, "Print the reference of the declared scenario sections (plant.integrator, "
-                                                 "metrics, run) as Markdown, as docs/scenarios.md holds it, and exit");
+  app.add_flag("--scenario-keys", key_reference, "Print the reference of every scenario section and key (kind, unit, "
+                                                 "default, range) as Markdown, as docs/scenarios.md holds it, and exit");
   app.add_option("-o,--out", o.out, "Output folder (default: ./dobcsim-out). With several scenarios each run gets <out>/<name>; "
                                     "with one, <out> itself when given");
   app.add_option("-d,--domain", o.dds.domain, "DDS domain id (0..232), unique per concurrent run")->check(CLI::Range(0, 232));

@@ -9,7 +9,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 namespace dobcsim::config {
@@ -522,6 +524,98 @@ TEST(ScenarioKeys, TheDocsHoldTheReferenceTheDeclarationsGive) {
   ASSERT_NE(e, std::string::npos);
   EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), scenario_key_reference())
       << "docs/scenarios.md is out of date: replace the block with the output of dobcsim-run --scenario-keys";
+}
+
+// The reference's sections and their keys (the tables of scenario_key_reference()).
+std::map<std::string, std::set<std::string>> reference_keys() {
+  std::map<std::string, std::set<std::string>> out;
+  std::istringstream in(scenario_key_reference());
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.rfind('`', 0) == 0) section = line.substr(1, line.find('`', 1) - 1);
+    if (line.rfind("| `", 0) == 0) out[section].insert(line.substr(3, line.find('`', 3) - 3));
+  }
+  return out;
+}
+
+// Every key of `map` (a section of a resolved scenario) must be in the reference's table `section`; the
+// sections within it are visited in turn.
+void expect_declared(const ConfigNode& map, const std::string& section, const std::map<std::string, std::set<std::string>>& ref,
+                     std::set<std::string>& visited) {
+  ASSERT_TRUE(ref.count(section)) << "no table `" << section << "` in the reference";
+  ASSERT_TRUE(map.is_map()) << section;
+  visited.insert(section);
+  const auto each = [&](const ConfigNode& node, const std::string& child) {
+    if (node.is_sequence()) {
+      for (const auto& item : node.items()) expect_declared(item, child, ref, visited);
+    } else {
+      for (const auto& [name, entry] : node.entries()) expect_declared(entry, child, ref, visited);
+    }
+  };
+  for (const auto& [key, value] : map.entries()) {
+    EXPECT_TRUE(ref.at(section).count(key)) << "the resolved scenario writes " << section << "." << key
+                                            << ", which the reference does not list";
+    const std::string path = section + "." + key;
+    if (section == "(top level)" && (key == "time" || key == "plant" || key == "disturbance" || key == "metrics" ||
+                                     key == "run" || key == "network")) {
+      expect_declared(value, key, ref, visited);
+    } else if (path == "(top level).observers") {
+      each(value, "observers.NAME");
+    } else if (path == "(top level).controllers") {
+      each(value, "controllers.NAME");
+    } else if (path == "(top level).timeline") {
+      each(value, "timeline[]");
+    } else if (path == "plant.integrator") {
+      expect_declared(value, "plant.integrator", ref, visited);
+    } else if (path == "plant.f01" || path == "plant.f02") {
+      each(value, "plant.f01[], plant.f02[]");
+    } else if (path == "timeline[].disturbance") {
+      expect_declared(value, "timeline[].disturbance", ref, visited);
+    } else if (path == "network.links") {
+      each(value, "network.links.LINK");
+    }
+  }
+}
+
+// What the resolved scenario writes is what the reference declares, section by section, for every scenario and
+// example shipped (and one with a timeline disturbance and a modelled link): the writer cannot drift from the
+// declarations, and every declared section but `design` (whose result, the gain, is written instead) is written.
+TEST_F(ScenarioFiles, TheResolvedScenarioWritesOnlyDeclaredKeys) {
+  const auto ref = reference_keys();
+  ASSERT_GE(ref.size(), 15u);
+  std::vector<std::string> files;
+  for (const char* dir : {"scenarios", "examples"}) {
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(DOBCSIM_SOURCE_DIR) / dir)) {
+      if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+    }
+  }
+  files.push_back(write("extra.yaml", std::string("include: a4d.yaml\n") + kDobcTail + R"(
+timeline:
+  - {at: 10, disturbance: {W: [[0, 1], [-1, 0]], V: [[2, 0]], w0: [1, 0]}}
+network:
+  seed: 3
+  links:
+    plant->observer: {delay: {uniform: [0, 0.002]}, loss: 0.1, on_missing: predict}
+)"));
+  std::set<std::string> visited;
+  int loaded = 0;
+  for (const auto& f : files) {
+    Scenario s;
+    try {
+      s = load_scenario(f);
+    } catch (const ConfigError&) {
+      continue;  // a fragment for includes (time: missing …); the scenarios that load are tested elsewhere
+    }
+    ++loaded;
+    std::ostringstream out;
+    write_scenario(s, out);
+    SCOPED_TRACE(f);
+    expect_declared(ConfigNode::parse(out.str(), f), "(top level)", ref, visited);
+  }
+  EXPECT_GE(loaded, 25);
+  for (const auto& [section, keys] : ref) {
+    if (section != "design") EXPECT_TRUE(visited.count(section)) << "no resolved scenario wrote section `" << section << "`";
+  }
 }
 
 // Each declared key is parsed with its range, and an unknown key is refused with the declared ones.

@@ -1,6 +1,6 @@
-#include "network_config.h"
-
-#include "dobcsim/config/readers.h"
+// The scenario's `network:` section and its links, declared once (section.h): read with the scenario's error
+// discipline, written back in the canonical form the reader accepts.
+#include "scenario_sections.h"
 
 #include <string>
 
@@ -105,58 +105,91 @@ void emit_loss(YAML::Emitter& e, const LossModel& l) {
     << format_double(l.loss_bad) << YAML::EndMap << YAML::EndMap;
 }
 
+Section<net::NetworkSettings, sections::NetworkContext> declare_network() {
+  using sections::NetworkContext;
+  Section<net::NetworkSettings, NetworkContext> s("network", "modelled delay and loss per link (docs/networked.md); lockstep only");
+  s.key("seed", {"integer", "", "1", "0 ≤ v ≤ 2^62"}, "the links' realisations (counter-based: same seed, same recording)",
+        [](const ConfigNode& v, net::NetworkSettings& n, const NetworkContext&) {
+          n.seed = static_cast<std::uint64_t>(as_int(v, 0, std::int64_t{1} << 62));
+        },
+        [](YAML::Emitter& e, const net::NetworkSettings& n) { kv(e, "seed", n.seed); });
+  s.key("links", {"map", "", "every link perfect", "LINK → `network.links.LINK`"},
+        "LINK: plant->observer, plant->controller, observer->controller, controller->plant or disturbance->plant; a "
+        "link not listed delivers each sample at its own instant",
+        [](const ConfigNode& links, net::NetworkSettings& n, const NetworkContext& ctx) {
+          if (!links.is_map()) links.fail("expected a map of link → {delay, loss, on_missing}, found " + links.brief());
+          if (ctx.realtime && !links.entries().empty()) {
+            links.fail("modelled links need run.mode: lockstep; in real time the network is the real one");
+          }
+          for (const auto& kind : net::kLinkKinds) {  // stored in the order of kLinkKinds, whatever the file's order
+            const auto* link = links.find(std::string(net::to_string(kind)));
+            if (link == nullptr) continue;
+            net::LinkSpec spec;
+            sections::link().parse(*link, spec, sections::LinkContext{kind, ctx.max_delay});
+            n.links.emplace_back(kind, spec);
+          }
+          for (const auto& [name, link] : links.entries()) {
+            if (!net::link_kind_from(name)) {
+              link.fail("unknown link '" + name + "': expected plant->observer, plant->controller, observer->controller, "
+                        "controller->plant or disturbance->plant");
+            }
+          }
+        },
+        [](YAML::Emitter& e, const net::NetworkSettings& n) {
+          e << YAML::Key << "links" << YAML::Value << YAML::BeginMap;
+          for (const auto& [kind, spec] : n.links) {
+            e << YAML::Key << std::string(net::to_string(kind)) << YAML::Value;
+            sections::link().emit(e, spec);
+          }
+          e << YAML::EndMap;
+        });
+  return s;
+}
+
+Section<net::LinkSpec, sections::LinkContext> declare_link() {
+  using sections::LinkContext;
+  Section<net::LinkSpec, LinkContext> s("network.links.LINK", "one link's delay and loss, drawn per sample");
+  s.key("delay", {"number or distribution", "s", "0", "0 ≤ τ ≤ T; {uniform: [lo, hi]}, {normal: {mean, std, min, max}}, {empirical: [τ, ...]}"},
+        "the sample's transport delay; a sample is used at the first step boundary at or after its arrival",
+        [](const ConfigNode& v, net::LinkSpec& l, const LinkContext& ctx) { l.delay = parse_delay(v, ctx.max_delay); },
+        [](YAML::Emitter& e, const net::LinkSpec& l) {
+          e << YAML::Key << "delay" << YAML::Value;
+          emit_delay(e, l.delay);
+        });
+  s.key("loss", {"probability or model", "", "0", "0 ≤ p ≤ 1; {gilbert_elliott: {p, r, loss_good, loss_bad}}"},
+        "Bernoulli loss p, or a Gilbert–Elliott burst model",
+        [](const ConfigNode& v, net::LinkSpec& l, const LinkContext&) { l.loss = parse_loss(v); },
+        [](YAML::Emitter& e, const net::LinkSpec& l) {
+          e << YAML::Key << "loss" << YAML::Value;
+          emit_loss(e, l.loss);
+        });
+  s.key("on_missing", {"choice", "", "hold", "hold \\| predict"},
+        "when no sample has arrived: hold the newest; predict: the observer runs its model open loop (plant->observer only)",
+        [](const ConfigNode& v, net::LinkSpec& l, const LinkContext& ctx) {
+          l.on_missing = as_choice(v, {"hold", "predict"}) == "hold" ? net::OnMissing::Hold : net::OnMissing::Predict;
+          if (l.on_missing == net::OnMissing::Predict && ctx.kind != net::LinkKind::PlantToObserver) {
+            v.fail("predict (propagate the model open loop) is what an observer does: only on plant->observer");
+          }
+        },
+        [](YAML::Emitter& e, const net::LinkSpec& l) {
+          kv(e, "on_missing", std::string(l.on_missing == net::OnMissing::Hold ? "hold" : "predict"));
+        });
+  return s;
+}
+
 }  // namespace
 
-net::NetworkSettings parse_network(const ConfigNode& node, double max_delay, bool realtime) {
-  MapReader top(node, {"seed", "links"});
-  net::NetworkSettings n;
-  if (const auto* v = top.optional("seed")) n.seed = static_cast<std::uint64_t>(as_int(*v, 0, std::int64_t{1} << 62));
-  if (const auto* links = top.optional("links")) {
-    if (!links->is_map()) links->fail("expected a map of link → {delay, loss, on_missing}, found " + links->brief());
-    if (realtime && !links->entries().empty()) {
-      links->fail("modelled links need run.mode: lockstep; in real time the network is the real one");
-    }
-    for (const auto& kind_name : net::kLinkKinds) {  // stored in the order of kLinkKinds, whatever the file's order
-      const auto* link = links->find(std::string(net::to_string(kind_name)));
-      if (link == nullptr) continue;
-      MapReader r(*link, {"delay", "loss", "on_missing"});
-      net::LinkSpec spec;
-      if (const auto* v = r.optional("delay")) spec.delay = parse_delay(*v, max_delay);
-      if (const auto* v = r.optional("loss")) spec.loss = parse_loss(*v);
-      if (const auto* v = r.optional("on_missing")) {
-        spec.on_missing = as_choice(*v, {"hold", "predict"}) == "hold" ? net::OnMissing::Hold : net::OnMissing::Predict;
-        if (spec.on_missing == net::OnMissing::Predict && kind_name != net::LinkKind::PlantToObserver) {
-          v->fail("predict (propagate the model open loop) is what an observer does: only on plant->observer");
-        }
-      }
-      r.finish();
-      n.links.emplace_back(kind_name, spec);
-    }
-    for (const auto& [name, link] : links->entries()) {
-      if (!net::link_kind_from(name)) {
-        link.fail("unknown link '" + name + "': expected plant->observer, plant->controller, observer->controller, "
-                  "controller->plant or disturbance->plant");
-      }
-    }
-  }
-  top.finish();
-  return n;
+namespace sections {
+
+const Section<net::NetworkSettings, NetworkContext>& network() {
+  static const auto section = declare_network();
+  return section;
 }
 
-void emit_network(YAML::Emitter& e, const net::NetworkSettings& n) {
-  e << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "seed" << YAML::Value << n.seed;
-  e << YAML::Key << "links" << YAML::Value << YAML::BeginMap;
-  for (const auto& [kind, spec] : n.links) {
-    e << YAML::Key << std::string(net::to_string(kind)) << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "delay" << YAML::Value;
-    emit_delay(e, spec.delay);
-    e << YAML::Key << "loss" << YAML::Value;
-    emit_loss(e, spec.loss);
-    e << YAML::Key << "on_missing" << YAML::Value << (spec.on_missing == net::OnMissing::Hold ? "hold" : "predict");
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap << YAML::EndMap;
+const Section<net::LinkSpec, LinkContext>& link() {
+  static const auto section = declare_link();
+  return section;
 }
 
+}  // namespace sections
 }  // namespace dobcsim::config

@@ -1,22 +1,31 @@
 #pragma once
-// One declaration per key of a flat scenario section (run, metrics, plant.integrator): its name, kind, unit,
-// default (that of the settings struct), range and description. Parsing, writing the resolved scenario and the
-// key reference in docs/scenarios.md are all derived from it, so they cannot drift (a test compares the docs).
+// One declaration per scenario section: each key's name, kind, unit, default, range and description, together
+// with how it is read and written. Parsing (keys in declaration order, so a key may depend on those declared
+// before it), writing the resolved scenario (the same order) and the key reference in docs/scenarios.md are all
+// derived from it, so they cannot drift (ScenarioKeys.TheDocsHoldTheReferenceTheDeclarationsGive compares the docs).
 //
-//   Section<RunSettings> run("run", "...");
-//   run.number("bumpless_time", &RunSettings::bumpless_time, "s", "...", Bound::at_least(0), Bound::duration());
+//   Section<RunSettings> run("run", "...");                       // C, the context: here the run's duration T
+//   run.number("bumpless_time", &RunSettings::bumpless_time, "s", "...", Bound::at_least(0), Bound::T());
+//   Section<PlantSettings> plant("plant", "...");
+//   plant.key("B0", {"matrix", "", "", "n × m"}, "input matrix", parse, emit).required();
+//
+// A key's parse runs when the key is present, its `otherwise` when it is absent (a default computed from the keys
+// before it, or an error: `required()`); the section's check runs after every key, before unknown keys are refused.
 #include "dobcsim/config/readers.h"
+#include "yaml_out.h"
 
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
-#include <variant>
 #include <vector>
 
 namespace dobcsim::config {
 
-/// A bound of a number's range: a constant, or the run's duration T (known when the section is parsed).
+/// A bound of a number's range: a constant, or the run's duration T (the context of sections that know it).
 struct Bound {
   double value = 0.0;
   bool open = false;      ///< strict: value < v (lower) or v < value (upper)
@@ -28,103 +37,161 @@ struct Bound {
   std::string text() const { return duration ? std::string("T") : format_double(value); }
 };
 
-template <class S>
+/// What the reference says of a key: its kind ("number", "matrix", "section" …), unit, default and range as text.
+struct KeyDoc {
+  std::string kind, unit, default_text, range;
+};
+
+template <class S, class C = double>
 class Section {
  public:
-  using Value = std::variant<double, std::int64_t, std::string>;  // as written to the resolved scenario
+  using Parse = std::function<void(const ConfigNode& value, S& out, const C& ctx)>;
+  using Otherwise = std::function<void(const MapReader& section, S& out, const C& ctx)>;
+  using Emit = std::function<void(YAML::Emitter& e, const S& in)>;  ///< writes `key: value`, or nothing
+  using Check = std::function<void(const MapReader& section, S& out, const C& ctx)>;
 
   Section(std::string name, std::string description) : name_(std::move(name)), description_(std::move(description)) {}
 
+  /// A key of any kind.
+  Section& key(std::string name, KeyDoc doc, std::string description, Parse parse, Emit emit) {
+    Key k;
+    k.name = std::move(name);
+    k.doc = std::move(doc);
+    k.description = std::move(description);
+    k.parse = std::move(parse);
+    k.emit = std::move(emit);
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+  /// The last key must be given (its reference default reads "required").
+  Section& required() {
+    auto& k = last();
+    k.doc.default_text = "required";
+    k.default_of = nullptr;
+    k.otherwise = [name = k.name](const MapReader& r, S&, const C&) { r.required(name); };
+    return *this;
+  }
+  /// What happens when the last key is absent (a default computed from the keys before it, or an error).
+  Section& otherwise(Otherwise o) {
+    last().otherwise = std::move(o);
+    return *this;
+  }
+  /// Rules across keys, run after every key was read.
+  Section& check(Check c) {
+    checks_.push_back(std::move(c));
+    return *this;
+  }
+
+  // Plain keys of a field of S; their default is that of a default-constructed S.
   Section& number(std::string key, double S::*field, std::string unit, std::string description, Bound lo, Bound hi) {
-    Key k{key, "number", std::move(unit), std::move(description), lo.text() + (lo.open ? " < v ≤ " : " ≤ v ≤ ") + hi.text(), {}, {}};
-    k.parse = [field, lo, hi](const ConfigNode& n, S& s, double T) {
-      s.*field = as_double_in(n, lo.duration ? T : lo.value, hi.duration ? T : hi.value, lo.open);
-    };
-    k.emit = [field](const S& s) -> Value { return s.*field; };
-    return add(std::move(k));
+    return plain(std::move(key), {"number", std::move(unit), "", lo.text() + (lo.open ? " < v ≤ " : " ≤ v ≤ ") + hi.text()},
+                 std::move(description),
+                 [field, lo, hi](const ConfigNode& n, S& s, const C& ctx) {
+                   s.*field = as_double_in(n, bound(lo, ctx), bound(hi, ctx), lo.open);
+                 },
+                 [field](const S& s) { return format_double(s.*field); });
   }
   Section& integer(std::string key, std::int64_t S::*field, std::string description, std::int64_t lo, std::int64_t hi) {
-    Key k{key, "integer", "", std::move(description), std::to_string(lo) + " ≤ v ≤ " + std::to_string(hi), {}, {}};
-    k.parse = [field, lo, hi](const ConfigNode& n, S& s, double) { s.*field = as_int(n, lo, hi); };
-    k.emit = [field](const S& s) -> Value { return s.*field; };
-    return add(std::move(k));
+    return plain(std::move(key), {"integer", "", "", std::to_string(lo) + " ≤ v ≤ " + std::to_string(hi)}, std::move(description),
+                 [field, lo, hi](const ConfigNode& n, S& s, const C&) { s.*field = as_int(n, lo, hi); },
+                 [field](const S& s) { return std::to_string(s.*field); });
   }
   /// An enum (or bool) written as one of `names`.
   template <class E>
   Section& choice(std::string key, E S::*field, std::vector<std::pair<std::string, E>> names, std::string description) {
-    std::string range, list;
-    for (const auto& [n, v] : names) {
-      range += (range.empty() ? "" : " \\| ") + n;
-      list += (list.empty() ? "" : ", ") + n;
-    }
-    Key k{key, "choice", "", std::move(description), std::move(range), {}, {}};
-    k.parse = [field, names, list](const ConfigNode& n, S& s, double) {
-      const std::string v = as_string(n);
-      for (const auto& [text, value] : names) {
-        if (text == v) {
-          s.*field = value;
-          return;
-        }
-      }
-      n.fail("value " + n.brief() + " is not one of: " + list);
-    };
-    k.emit = [field, names](const S& s) -> Value {
-      for (const auto& [text, value] : names) {
-        if (value == s.*field) return text;
-      }
-      return std::string("?");
-    };
-    return add(std::move(k));
+    std::string range;
+    for (const auto& [n, v] : names) range += (range.empty() ? "" : " \\| ") + n;
+    return plain(std::move(key), {"choice", "", "", std::move(range)}, std::move(description),
+                 [field, names](const ConfigNode& n, S& s, const C&) { s.*field = choose(n, names); },
+                 [field, names](const S& s) { return name_of(names, s.*field); });
   }
 
+  /// One of `names` (the error lists them).
+  template <class E>
+  static E choose(const ConfigNode& n, const std::vector<std::pair<std::string, E>>& names) {
+    const std::string v = as_string(n);
+    std::string list;
+    for (const auto& [text, value] : names) {
+      if (text == v) return value;
+      list += (list.empty() ? "" : ", ") + text;
+    }
+    n.fail("value " + n.brief() + " is not one of: " + list);
+  }
+  template <class E>
+  static std::string name_of(const std::vector<std::pair<std::string, E>>& names, E value) {
+    for (const auto& [text, v] : names) {
+      if (v == value) return text;
+    }
+    throw std::logic_error("a value without a name");
+  }
+
+  const std::string& name() const { return name_; }
   std::vector<std::string> keys() const {
     std::vector<std::string> out;
     for (const auto& k : keys_) out.push_back(k.name);
     return out;
   }
-  /// The keys present in `node` (a map; unknown keys are errors naming the declared ones) into `out`.
-  void parse(const ConfigNode& node, S& out, double duration) const {
+  /// Reads the map `node` into `out`: each key in declaration order; unknown keys are errors naming the declared ones.
+  void parse(const ConfigNode& node, S& out, const C& ctx) const {
     MapReader r(node, keys());
     for (const auto& k : keys_) {
-      if (const auto* v = r.optional(k.name)) k.parse(*v, out, duration);
+      if (const auto* v = r.optional(k.name)) {
+        k.parse(*v, out, ctx);
+      } else if (k.otherwise) {
+        k.otherwise(r, out, ctx);
+      }
     }
+    for (const auto& c : checks_) c(r, out, ctx);
     r.finish();
   }
-  /// Every key with its value, in declaration order (the resolved scenario lists them all).
-  std::vector<std::pair<std::string, Value>> emit(const S& s) const {
-    std::vector<std::pair<std::string, Value>> out;
-    for (const auto& k : keys_) out.emplace_back(k.name, k.emit(s));
-    return out;
+  /// The section as a map, its keys in declaration order.
+  void emit(YAML::Emitter& e, const S& s) const {
+    e << YAML::BeginMap;
+    for (const auto& k : keys_) k.emit(e, s);
+    e << YAML::EndMap;
   }
-  /// The reference: a Markdown table of key, kind, unit, default (of a default-constructed S), range, description.
+  /// The reference: a Markdown table of key, kind, unit, default, range, description.
   std::string markdown() const {
-    const S defaults{};
     std::string out = "`" + name_ + "`: " + description_ + "\n\n| key | kind | unit | default | range | description |\n"
                       "|---|---|---|---|---|---|\n";
     for (const auto& k : keys_) {
-      const Value v = k.emit(defaults);
-      std::string text;
-      if (const auto* d = std::get_if<double>(&v)) text = format_double(*d);
-      if (const auto* i = std::get_if<std::int64_t>(&v)) text = std::to_string(*i);
-      if (const auto* c = std::get_if<std::string>(&v)) text = *c;
-      out += "| `" + k.name + "` | " + k.kind + " | " + (k.unit.empty() ? "" : k.unit) + " | " + text + " | " + k.range +
-             " | " + k.description + " |\n";
+      const std::string def = k.default_of ? k.default_of() : k.doc.default_text;
+      out += "| `" + k.name + "` | " + k.doc.kind + " | " + k.doc.unit + " | " + def + " | " + k.doc.range + " | " +
+             k.description + " |\n";
     }
     return out;
   }
 
  private:
   struct Key {
-    std::string name, kind, unit, description, range;
-    std::function<void(const ConfigNode&, S&, double)> parse;
-    std::function<Value(const S&)> emit;
+    std::string name, description;
+    KeyDoc doc;
+    Parse parse;
+    Otherwise otherwise;
+    Emit emit;
+    std::function<std::string()> default_of;  ///< plain keys: the default of a default-constructed S
   };
-  Section& add(Key k) {
-    keys_.push_back(std::move(k));
+  static double bound(const Bound& b, const C& ctx) {
+    if (!b.duration) return b.value;
+    if constexpr (std::is_same_v<C, double>) {
+      return ctx;
+    } else {
+      throw std::logic_error("a bound of T in a section whose context is not the duration");
+    }
+  }
+  Section& plain(std::string name, KeyDoc doc, std::string description, Parse parse, std::function<std::string(const S&)> text) {
+    key(name, std::move(doc), std::move(description), std::move(parse),
+        [name, text](YAML::Emitter& e, const S& s) { e << YAML::Key << name << YAML::Value << text(s); });
+    last().default_of = [text] { return text(S{}); };
     return *this;
+  }
+  Key& last() {
+    if (keys_.empty()) throw std::logic_error("no key declared yet");
+    return keys_.back();
   }
   std::string name_, description_;
   std::vector<Key> keys_;
+  std::vector<Check> checks_;
 };
 
 }  // namespace dobcsim::config

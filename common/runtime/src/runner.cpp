@@ -5,6 +5,7 @@
 #include "dobcsim/record/metrics.h"
 #include "dobcsim/record/network_report.h"
 #include "dobcsim/services/recorder.h"
+#include "dobcsim/services/supervision.h"
 
 #include <nlohmann/json.hpp>
 
@@ -59,12 +60,12 @@ struct Runner::Impl {
   record::PartialFile csv;  // recording.csv.partial until the end of the run
   bool csv_lost = false;    // a row could not be written: the file is never renamed to recording.csv
   Recorder recorder;
-  enum class Phase { Starting, Running, Holding, Joining, Finishing, Done } phase = Phase::Starting;
-  std::uint64_t hold_step = 0;  // the plant may publish samples < hold_step
+  SupervisionMachine machine;  // the phases (supervision.h); the plant may publish samples < machine.hold_step()
+  const Clock::time_point epoch = Clock::now();
+  std::vector<std::string> missing;  // who is not ready, as the last facts found
   std::uint64_t command_seq = 0;
   RunCommand last_command;
   Clock::time_point started = Clock::now();
-  Clock::time_point phase_since = Clock::now();
   Clock::time_point last_progress = Clock::now();
   Clock::time_point last_print = Clock::now();
   Clock::time_point last_command_sent = Clock::now();
@@ -82,7 +83,8 @@ struct Runner::Impl {
 
   Impl(const config::Scenario& scenario, Endpoint& ep, Launcher& l, const RunnerOptions& o)
       : s(scenario), endpoint(ep), launcher(l), options(o),
-        csv(remove_earlier_outputs(o.out_dir) / "recording.csv"), recorder(scenario, &csv) {
+        csv(remove_earlier_outputs(o.out_dir) / "recording.csv"), recorder(scenario, &csv),
+        machine(SupervisionLimits{scenario.time.steps, scenario.run.start_timeout, scenario.run.stall_timeout, 5.0}) {
     for (const auto& f : o.faults) pending_faults.push_back({f, false});
     for (const auto& c : initial_components(s)) running[c.name] = c;
     for (const auto& c : s.controllers) {
@@ -157,11 +159,6 @@ struct Runner::Impl {
     last_command_sent = Clock::now();
   }
 
-  void set_phase(Phase p) {
-    phase = p;
-    phase_since = Clock::now();
-  }
-
   PlannedComponent planned(const std::string& name) const {
     for (const auto& c : plan_components(s)) {
       if (c.name == name) return c;
@@ -188,7 +185,7 @@ struct Runner::Impl {
       retired[b->second.identity] = b->second;
       bound.erase(b);
     }
-    if (phase == Phase::Finishing && l.code == 0) return;
+    if (machine.phase() == Phase::Finishing && l.code == 0) return;
     if (expected_exit.count(l.name) != 0) {  // the timeline stopped or killed it: said if it ended otherwise
       const bool as_asked = killed.count(l.name) != 0 ? l.code == 128 + SIGKILL : (l.code == kExitDone || l.code == kExitAborted);
       if (!as_asked) {
@@ -289,7 +286,7 @@ struct Runner::Impl {
   // The members changed: before the start an Admit command, after it the current command again (a new seq; every
   // command carries the whole state).
   void announce_members(const std::string& why) {
-    if (phase == Phase::Starting) {
+    if (machine.phase() == Phase::Starting) {
       send(RunCommandKind::Admit, 0, why);
     } else if (command_seq > 0) {
       send(last_command.kind, last_command.until_step, last_command.reason);
@@ -310,11 +307,7 @@ struct Runner::Impl {
       joining.insert(st.name);
       std::fprintf(stderr, "\n[%s] controller '%s' appeared (pid %d): it joins at the next step boundary\n", s.name.c_str(),
                    st.name.c_str(), st.pid);
-      if (phase == Phase::Running) {
-        hold_step = 0;  // hold at the next boundary, wherever the plant is
-        send(RunCommandKind::RunUntil, hold_step, "join of " + st.name);
-        set_phase(Phase::Holding);
-      }
+      if (machine.hold(seconds(Clock::now()))) send(RunCommandKind::RunUntil, machine.hold_step(), "join of " + st.name);
     }
   }
 
@@ -437,7 +430,7 @@ struct Runner::Impl {
   }
 
   // The plant holds before sample hold_step: act on the timeline events at that step (or on joins).
-  void act_at_hold() {
+  void act_at_hold(std::uint64_t hold_step) {
     while (next_event < s.timeline.size() && s.timeline[next_event].step == hold_step) {
       const auto& e = s.timeline[next_event++];
       using K = config::TimelineEvent::Kind;
@@ -459,80 +452,97 @@ struct Runner::Impl {
         joining.erase(e.target);  // started at this same instant: it never joins
       }
     }
-    set_phase(Phase::Joining);
+  }
+
+  double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - epoch).count(); }
+
+  // What the supervision's phase reads (supervision.h); who is not ready is kept for the messages.
+  SupervisionFacts facts(Clock::time_point now) {
+    SupervisionFacts f;
+    f.now = seconds(now);
+    f.since_start = std::chrono::duration<double>(now - started).count();
+    f.since_progress = std::chrono::duration<double>(now - last_progress).count();
+    const auto phase = machine.phase();
+    if (phase == Phase::Starting || phase == Phase::Joining) {
+      missing = not_ready();
+      f.ready = missing.empty();
+    }
+    for (const auto& name : expected_exit) f.exits_done = f.exits_done && (exited.count(name) != 0 || launcher.describe(name) == "external");
+    if (const auto plant = seen.find("plant"); plant != seen.end()) {
+      f.plant_holds = plant->second.status.state == ComponentState::Paused;
+      f.plant_step = plant->second.status.step;
+    }
+    f.complete = recorder.complete();
+    f.all_exited = all_exited();
+    return f;
   }
 
   void tick() {
     const auto now = Clock::now();
+    const auto phase = machine.phase();
     if (phase == Phase::Starting) {
       if (command_seq > 0 && now - last_command_sent > std::chrono::milliseconds(250)) {  // an admission may be lost
         endpoint.publish(last_command);
         last_command_sent = now;
       }
-      const auto missing = not_ready();
-      if (missing.empty()) {
-        hold_step = next_hold();
-        send(RunCommandKind::RunUntil, hold_step, "start");
-        set_phase(Phase::Running);
-        started = now;
-        last_progress = now;
-      } else if (seconds_since(started) > s.run.start_timeout) {
-        fault("the components did not start within " + config::format_double(s.run.start_timeout) + " s: " + join(missing));
-      }
-      return;
-    }
-    if (phase == Phase::Finishing || phase == Phase::Done) return;
-    {
+    } else if (phase != Phase::Finishing && phase != Phase::Done) {
       // Progress = kMinProgressRows more rows (or every row left before the next hold / the end).
       const auto rows = recorder.rows_written();
-      const std::uint64_t target = std::min<std::uint64_t>(hold_step, s.time.steps);
+      const std::uint64_t target = std::min<std::uint64_t>(machine.hold_step(), s.time.steps);
       const std::uint64_t left = target > rows_at_last_progress ? target - rows_at_last_progress : 1;
       if (rows >= rows_at_last_progress + std::min(min_progress_rows(), left)) {
         rows_at_last_progress = rows;
         last_progress = now;
       }
-    }
-    if (now - last_print > std::chrono::milliseconds(500)) {
-      print_progress(false);
-      last_print = now;
-    }
-    if (now - last_command_sent > std::chrono::seconds(1)) {  // repeat: harmless, and it reaches late joiners
-      endpoint.publish(last_command);
-      last_command_sent = now;
-    }
-    for (auto& f : pending_faults) {
-      if (!f.done && recorder.rows_written() >= f.fault.at_step) {
-        launcher.signal(f.fault.name, f.fault.signal);
-        f.done = true;
+      if (now - last_print > std::chrono::milliseconds(500)) {
+        print_progress(false);
+        last_print = now;
+      }
+      if (now - last_command_sent > std::chrono::seconds(1)) {  // repeat: harmless, and it reaches late joiners
+        endpoint.publish(last_command);
+        last_command_sent = now;
+      }
+      for (auto& f : pending_faults) {
+        if (!f.done && recorder.rows_written() >= f.fault.at_step) {
+          launcher.signal(f.fault.name, f.fault.signal);
+          f.done = true;
+        }
+      }
+      for (const auto& [name, st] : seen) {
+        if (exited.count(name) == 0 && running.count(name) != 0 && now - st.at > options.heartbeat_timeout) {
+          fault(who(name) + " stopped answering: no heartbeat for " +
+                config::format_double(std::chrono::duration<double>(now - st.at).count()) + " s (last at step " +
+                std::to_string(st.status.step) + ")");
+          return;
+        }
       }
     }
-    for (const auto& [name, st] : seen) {
-      if (exited.count(name) == 0 && running.count(name) != 0 && now - st.at > options.heartbeat_timeout) {
-        fault(who(name) + " stopped answering: no heartbeat for " +
-              config::format_double(std::chrono::duration<double>(now - st.at).count()) + " s (last at step " +
-              std::to_string(st.status.step) + ")");
+    supervise(now);
+  }
+
+  // Takes the transition the facts call for and carries out its action.
+  void supervise(Clock::time_point now) {
+    using A = SupervisionAction;
+    const auto t = machine.next(facts(now), next_hold());
+    switch (t.action) {
+      case A::Stay:
+      case A::Done: return;
+      case A::Release:
+        send(RunCommandKind::RunUntil, t.hold_step, "start");
+        started = now;
+        last_progress = now;
         return;
-      }
-    }
-    const auto plant = seen.find("plant");
-    const bool plant_holds = plant != seen.end() && plant->second.status.state == ComponentState::Paused;
-    if (phase == Phase::Holding && !plant_holds && seconds_since(phase_since) > s.run.stall_timeout) {
-      fault("the plant did not hold at a step boundary within " + config::format_double(s.run.stall_timeout) + " s");
-      return;
-    }
-    if (phase == Phase::Holding && plant_holds) {
-      // The plant's status step is the last sample it published; it holds before the next one.
-      hold_step = plant->second.status.step + 1;
-      act_at_hold();
-    } else if (phase == Phase::Running && hold_step <= s.time.steps && plant_holds &&
-               plant->second.status.step + 1 == hold_step) {
-      act_at_hold();
-    }
-    if (phase == Phase::Joining) {
-      const auto missing = not_ready();
-      bool exits_done = true;
-      for (const auto& name : expected_exit) exits_done = exits_done && (exited.count(name) != 0 || launcher.describe(name) == "external");
-      if (missing.empty() && exits_done) {
+      case A::FailStart:
+        fault("the components did not start within " + config::format_double(s.run.start_timeout) + " s: " + join(missing));
+        return;
+      case A::FailHold:
+        fault("the plant did not hold at a step boundary within " + config::format_double(s.run.stall_timeout) + " s");
+        return;
+      case A::ActAtHold:
+        act_at_hold(t.hold_step);
+        supervise(now);  // joining: released at once if nothing has to start or exit
+        return;
+      case A::Resume:
         for (const auto& name : joining) {
           for (const auto& c : s.controllers) {
             if (c.name == name) members.push_back({c.name, c.strength, supervised(c.name)});
@@ -540,36 +550,35 @@ struct Runner::Impl {
         }
         joining.clear();
         if (live_members() == 0) {
-          fault("the timeline left the plant without a controller at step " + std::to_string(hold_step));
+          fault("the timeline left the plant without a controller at step " + std::to_string(machine.hold_step()));
           return;
         }
-        hold_step = next_hold();
-        send(RunCommandKind::RunUntil, hold_step, "resume");
-        set_phase(Phase::Running);
+        send(RunCommandKind::RunUntil, t.hold_step, "resume");
         last_progress = now;
-      } else if (seconds_since(phase_since) > s.run.start_timeout) {
+        return;
+      case A::FailJoin:
         fault("a component did not join within " + config::format_double(s.run.start_timeout) + " s: " + join(missing));
         return;
+      case A::FailStall: {
+        std::string states;
+        for (const auto& [name, st] : seen) {
+          if (exited.count(name)) continue;
+          states += "; " + name + " at step " + std::to_string(st.status.step) + " (" + std::string(state_name(st.status.state)) +
+                    (st.status.message.empty() ? "" : ", waiting for " + st.status.message) + ")";
+        }
+        fault("no progress for " + config::format_double(s.run.stall_timeout) + " s (fewer than " +
+              std::to_string(min_progress_rows()) + " steps recorded, at step " + std::to_string(recorder.rows_written()) +
+              "); the recorder waits for " + recorder.waiting_for() + states);
+        return;
       }
-      return;
-    }
-    if (phase == Phase::Running && std::chrono::duration<double>(now - last_progress).count() > s.run.stall_timeout) {
-      std::string states;
-      for (const auto& [name, st] : seen) {
-        if (exited.count(name)) continue;
-        states += "; " + name + " at step " + std::to_string(st.status.step) + " (" + std::string(state_name(st.status.state)) +
-                  (st.status.message.empty() ? "" : ", waiting for " + st.status.message) + ")";
-      }
-      fault("no progress for " + config::format_double(s.run.stall_timeout) + " s (fewer than " + std::to_string(min_progress_rows()) +
-            " steps recorded, at step " + std::to_string(recorder.rows_written()) + "); the recorder waits for " +
-            recorder.waiting_for() + states);
-      return;
-    }
-    if (recorder.complete()) {
-      print_progress(true);
-      send(RunCommandKind::Stop, 0, "complete");
-      set_phase(Phase::Finishing);
-      last_progress = now;
+      case A::Finish:
+        print_progress(true);
+        send(RunCommandKind::Stop, 0, "complete");
+        last_progress = now;
+        return;
+      case A::StopAll:
+        launcher.stop_all(std::chrono::milliseconds(2000));
+        return;
     }
   }
 
@@ -590,7 +599,7 @@ struct Runner::Impl {
     print_join_commands();
     for (const auto& [name, c] : running) launcher.start(c);
     started = Clock::now();
-    while (!failed && phase != Phase::Done) {
+    while (!failed && machine.phase() != Phase::Done) {
       // In-process components run here (InlineLauncher); while they have work the runner only takes what is queued.
       const bool busy = launcher.pump();
       const auto until = std::min(Clock::now() + std::chrono::milliseconds(50), launcher.next_deadline());
@@ -604,13 +613,8 @@ struct Runner::Impl {
       }
       if (failed) break;
       tick();
-      if (phase == Phase::Finishing && all_exited()) phase = Phase::Done;
-      if (phase == Phase::Finishing && std::chrono::duration<double>(Clock::now() - last_progress).count() > 5.0) {
-        launcher.stop_all(std::chrono::milliseconds(2000));
-        phase = Phase::Done;
-      }
     }
-    if (options.progress && tty && phase != Phase::Done) std::fputc('\n', stderr);
+    if (options.progress && tty && machine.phase() != Phase::Done) std::fputc('\n', stderr);
     if (failed) {
       try {
         send(RunCommandKind::Abort, 0, verdict);

@@ -3,7 +3,7 @@
 // ("resolved", with includes merged and defaults filled in) next to the results. Every component process
 // loads the same resolved file, so every component sees the same numbers.
 //
-// Sections (docs/scenarios.md has the full reference):
+// Sections (docs/scenarios.md has the full reference, generated from their declarations):
 //   name, description
 //   time:        step h [s] > 0, duration T [s] (T/h must be a whole number of steps)
 //   plant:       A0, B0, F01, f01 (terms), U1, C0, D0, F02, f02, U2, x0, integrator
@@ -194,7 +194,7 @@ struct Scenario {
   std::pair<std::uint64_t, std::uint64_t> active_steps(const std::string& name) const;
 };
 
-/// The reference of the declared flat sections (plant.integrator, metrics, run) as Markdown tables: key, kind, unit,
+/// The reference of every section (each declared once, common/core/src/section.h) as Markdown tables: key, kind, unit,
 /// default, range, description. docs/scenarios.md holds it (checked by a test); `dobcsim-run --scenario-keys` prints it.
 std::string scenario_key_reference();
 

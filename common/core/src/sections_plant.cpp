@@ -1,0 +1,335 @@
+// The sections time, plant (with its nonlinear terms and integrator) and disturbance, declared once (section.h).
+#include "scenario_sections.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace dobcsim::config::sections {
+namespace {
+
+using Ctx = double;
+
+const Eigen::Index kNoDimension = -1;
+
+// The shapes named in the reference: n states, m inputs, p outputs, q1/q2 columns of F01/F02.
+void add_nonlinearity(Section<PlantSettings>& s, const std::string& F, const std::string& f, const std::string& U,
+                      bool output) {
+  // F: rows × q, f: q terms, U: q × n; the state channel (F01) has n rows, the output channel (F02) p.
+  using M = model::PlantModel;
+  const auto Fm = output ? &M::F02 : &M::F01;
+  const auto fm = output ? &M::f02 : &M::f01;
+  const auto Um = output ? &M::U2 : &M::U1;
+  const std::string q = output ? "q2" : "q1";
+  const std::string rows = output ? "p" : "n";
+  s.key(F, {"matrix", "", "none (" + rows + " × 0)", rows + " × " + q},
+        std::string("the matrix ") + f + " enters " + (output ? "y" : "ẋ") + " through",
+        [Fm, output](const ConfigNode& n, PlantSettings& p, const Ctx&) {
+          p.model.*Fm = as_matrix(n, output ? p.model.C0.rows() : p.model.A0.rows(), kNoDimension);
+        },
+        [F, Fm](YAML::Emitter& e, const PlantSettings& p) {
+          if ((p.model.*Fm).cols() > 0) kvm(e, F, p.model.*Fm);
+        })
+      .otherwise([Fm, output](const MapReader&, PlantSettings& p, const Ctx&) {
+        p.model.*Fm = Eigen::MatrixXd::Zero(output ? p.model.C0.rows() : p.model.A0.rows(), 0);
+      });
+  s.key(f, {"list of terms", "", "none", q + " terms (`" + s.name() + "." + f + "[]`)"},
+        "terms, each adding to one component of " + f + "(x, t)",
+        [F, Fm, fm](const ConfigNode& n, PlantSettings& p, const Ctx&) {
+          if (!n.is_sequence()) n.fail("expected a list of terms, found " + n.brief());
+          const auto cols = static_cast<int>((p.model.*Fm).cols());
+          if (cols == 0) n.fail("needs " + F + ", the matrix it enters through");
+          std::vector<model::NonlinearTerm> terms;
+          for (const auto& item : n.items()) {
+            model::NonlinearTerm t;
+            term().parse(item, t, TermShape{cols, static_cast<int>(p.model.A0.rows())});
+            terms.push_back(t);
+          }
+          p.model.*fm = model::NonlinearFunction(cols, std::move(terms));
+        },
+        [f, Fm, fm](YAML::Emitter& e, const PlantSettings& p) {
+          if ((p.model.*Fm).cols() == 0) return;
+          e << YAML::Key << f << YAML::Value << YAML::BeginSeq;
+          for (const auto& t : (p.model.*fm).terms()) {
+            e << YAML::Flow;
+            term().emit(e, t);
+          }
+          e << YAML::EndSeq;
+        })
+      .otherwise([Fm, fm](const MapReader&, PlantSettings& p, const Ctx&) {
+        p.model.*fm = model::NonlinearFunction(static_cast<int>((p.model.*Fm).cols()), {});
+      });
+  s.key(U, {"matrix", "", "0 (required with terms)", q + " × n"},
+        "Lipschitz weight: ‖" + f + "(x1) − " + f + "(x2)‖ ≤ ‖" + U + " (x1 − x2)‖ (Assumption 1, checked by sampling)",
+        [Fm, Um](const ConfigNode& n, PlantSettings& p, const Ctx&) {
+          p.model.*Um = as_matrix(n, (p.model.*Fm).cols(), p.model.A0.rows());
+        },
+        [U, Fm, Um](YAML::Emitter& e, const PlantSettings& p) {
+          if ((p.model.*Fm).cols() > 0) kvm(e, U, p.model.*Um);
+        })
+      .otherwise([U, Fm, fm, Um](const MapReader& r, PlantSettings& p, const Ctx&) {
+        p.model.*Um = Eigen::MatrixXd::Zero((p.model.*Fm).cols(), p.model.A0.rows());
+        if (!(p.model.*fm).empty()) r.required(U);
+      });
+  s.check([f, U, fm, Um](const MapReader& r, PlantSettings& p, const Ctx&) {
+    if (const auto v = model::lipschitz_violation(p.model.*fm, p.model.*Um)) {
+      std::ostringstream os;
+      os.precision(6);
+      os << "does not bound " << f << " as Assumption 1 requires: at t = " << v->t << ", ‖f(x1) − f(x2)‖ = " << v->lhs
+         << " > ‖" << U << "(x1 − x2)‖ = " << v->rhs;
+      (r.optional(U) ? *r.optional(U) : r.node()).fail(os.str());
+    }
+  });
+}
+
+Section<PlantSettings> declare_plant() {
+  Section<PlantSettings> s("plant", "model (1): ẋ = A0 x + F01 f01(x,t) + B0 (u + d), y = C0 x + F02 f02(x,t) + D0 d");
+  s.key("component", {"name", "", "model (1)", "a name, a path"},
+        std::string(kComponentDoc) + "; the keys below are then its nominal model (observers, designs)",
+        [](const ConfigNode& n, PlantSettings& p, const Ctx&) {
+          p.component = parse_component_ref(n);
+          if (p.component.rfind("python:", 0) == 0) n.fail("a Python plant is not supported; write it in C++ (docs/sdk.md)");
+        },
+        [](YAML::Emitter& e, const PlantSettings& p) {
+          if (!p.component.empty()) kv(e, "component", p.component);
+        });
+  params_key(s, "params apply to a plant with component:; model (1) takes its keys directly");
+  s.key("A0", {"matrix", "", "", "n × n, n ≥ 1"}, "state matrix",
+        [](const ConfigNode& n, PlantSettings& p, const Ctx&) {
+          p.model.A0 = as_matrix(n);
+          const auto rows = p.model.A0.rows();
+          if (p.model.A0.cols() != rows || rows == 0) {
+            n.fail("must be square and non-empty, is " + std::to_string(rows) + "×" + std::to_string(p.model.A0.cols()));
+          }
+        },
+        [](YAML::Emitter& e, const PlantSettings& p) { kvm(e, "A0", p.model.A0); })
+      .required();
+  s.key("B0", {"matrix", "", "", "n × m, m ≥ 1"}, "input matrix: d enters with u",
+        [](const ConfigNode& n, PlantSettings& p, const Ctx&) {
+          p.model.B0 = as_matrix(n, p.model.A0.rows(), kNoDimension);
+          if (p.model.B0.cols() == 0) n.fail("has no columns: the plant has no input");
+        },
+        [](YAML::Emitter& e, const PlantSettings& p) { kvm(e, "B0", p.model.B0); })
+      .required();
+  // F01 has n rows; F02 has C0's rows, so it is declared after C0 (keys are read in declaration order).
+  add_nonlinearity(s, "F01", "f01", "U1", false);
+  s.key("C0", {"matrix", "", "identity", "p × n"}, "output matrix",
+        [](const ConfigNode& n, PlantSettings& p, const Ctx&) { p.model.C0 = as_matrix(n, kNoDimension, p.model.A0.rows()); },
+        [](YAML::Emitter& e, const PlantSettings& p) { kvm(e, "C0", p.model.C0); })
+      .otherwise([](const MapReader&, PlantSettings& p, const Ctx&) {
+        p.model.C0 = Eigen::MatrixXd::Identity(p.model.A0.rows(), p.model.A0.rows());
+      });
+  s.key("D0", {"matrix", "", "0", "p × m"}, "feedthrough of d to y",
+        [](const ConfigNode& n, PlantSettings& p, const Ctx&) { p.model.D0 = as_matrix(n, p.model.C0.rows(), p.model.B0.cols()); },
+        [](YAML::Emitter& e, const PlantSettings& p) { kvm(e, "D0", p.model.D0); })
+      .otherwise([](const MapReader&, PlantSettings& p, const Ctx&) {
+        p.model.D0 = Eigen::MatrixXd::Zero(p.model.C0.rows(), p.model.B0.cols());
+      });
+  add_nonlinearity(s, "F02", "f02", "U2", true);
+  s.key("x0", {"vector", "state units", "", "n entries"}, "x(0)",
+        [](const ConfigNode& n, PlantSettings& p, const Ctx&) { p.x0 = as_vector(n, p.model.A0.rows()); },
+        [](YAML::Emitter& e, const PlantSettings& p) { kvv(e, "x0", p.x0); })
+      .required();
+  s.key("integrator", {"section", "", "", "`plant.integrator`"}, "how CVODE integrates the plant",
+        [](const ConfigNode& n, PlantSettings& p, const Ctx&) { integrator().parse(n, p.integrator, 0.0); },
+        [](YAML::Emitter& e, const PlantSettings& p) {
+          e << YAML::Key << "integrator" << YAML::Value;
+          integrator().emit(e, p.integrator);
+        });
+  cpu_key(s);
+  s.check([](const MapReader& r, PlantSettings& p, const Ctx&) {
+    try {
+      p.model.validate();
+    } catch (const std::invalid_argument& e) {
+      r.node().fail(e.what());
+    }
+  });
+  return s;
+}
+
+using TermSection = Section<model::NonlinearTerm, TermShape>;
+
+// A term's key that only some kinds take: refused for the others, required for them where `needed`.
+void kind_specific(TermSection& s, const std::string& key, double model::NonlinearTerm::*field, model::TermKind kind,
+                   const std::string& kind_name, KeyDoc doc, std::string description, bool positive) {
+  doc.default_text = "required (" + kind_name + ")";
+  s.key(key, std::move(doc), std::move(description) + " (" + kind_name + " only)",
+        [=](const ConfigNode& n, model::NonlinearTerm& t, const TermShape&) {
+          if (t.kind != kind) n.fail("only " + kind_name + " terms take " + key);
+          t.*field = positive ? as_double_in(n, 0.0, 1e300, true) : as_double(n);
+        },
+        [=](YAML::Emitter& e, const model::NonlinearTerm& t) {
+          if (t.kind == kind) kvd(e, key, t.*field);
+        })
+      .otherwise([=](const MapReader& r, model::NonlinearTerm& t, const TermShape&) {
+        if (t.kind == kind) r.required(key);
+      });
+}
+
+TermSection declare_term() {
+  using model::TermKind;
+  TermSection s("plant.f01[], plant.f02[]",
+                "a term adds amplitude × g(x_state, t) to component `component` of f (indices 1-based)");
+  s.key("kind", {"choice", "", "", model::term_kind_names()},
+        "sin_time_state: a sin(ωt+φ) x_j; state: a x_j; sin_state: a sin x_j; tanh_state: a tanh x_j; saturation: "
+        "a clamp(x_j, ±limit); random_time_state: a F(t) x_j, F piecewise constant on [mΔ, (m+1)Δ), each level uniform "
+        "on [−1, 1] and a pure function of (seed, m) (the paper's \\|F(t)\\| ≤ 1 as a seeded realisation, docs/sweeps.md)",
+        [](const ConfigNode& n, model::NonlinearTerm& t, const TermShape& shape) {
+          const auto kind = model::term_kind_from_string(as_string(n));
+          if (!kind) n.fail("unknown term kind " + n.brief() + " (expected one of: " + model::term_kind_names() + ")");
+          t.kind = *kind;
+          if (shape.q == 0) n.fail("a nonlinear term needs a column of its F matrix to enter through; F has no columns");
+        },
+        [](YAML::Emitter& e, const model::NonlinearTerm& t) { kv(e, "kind", std::string(model::to_string(t.kind))); })
+      .required();
+  s.key("component", {"integer", "", "", "1 ≤ v ≤ q"}, "the component of f it adds to",
+        [](const ConfigNode& n, model::NonlinearTerm& t, const TermShape& shape) {
+          t.component = static_cast<int>(as_int(n, 1, shape.q)) - 1;
+        },
+        [](YAML::Emitter& e, const model::NonlinearTerm& t) { kv(e, "component", t.component + 1); })
+      .required();
+  s.key("state", {"integer", "", "", "1 ≤ v ≤ n"}, "the state x_j it depends on",
+        [](const ConfigNode& n, model::NonlinearTerm& t, const TermShape& shape) {
+          t.state = static_cast<int>(as_int(n, 1, shape.n)) - 1;
+        },
+        [](YAML::Emitter& e, const model::NonlinearTerm& t) { kv(e, "state", t.state + 1); })
+      .required();
+  s.key("amplitude", {"number", "", format_double(model::NonlinearTerm{}.amplitude), "finite"}, "a",
+        [](const ConfigNode& n, model::NonlinearTerm& t, const TermShape&) { t.amplitude = as_double(n); },
+        [](YAML::Emitter& e, const model::NonlinearTerm& t) { kvd(e, "amplitude", t.amplitude); });
+  kind_specific(s, "omega", &model::NonlinearTerm::omega, TermKind::SinTimeState, "sin_time_state", {"number", "rad/s", "", "finite"},
+                "ω", false);
+  s.key("phase", {"number", "rad", "0", "finite"}, "φ (sin_time_state only)",
+        [](const ConfigNode& n, model::NonlinearTerm& t, const TermShape&) {
+          if (t.kind != TermKind::SinTimeState) n.fail("only sin_time_state terms take phase");
+          t.phase = as_double(n);
+        },
+        [](YAML::Emitter& e, const model::NonlinearTerm& t) {
+          if (t.kind == TermKind::SinTimeState) kvd(e, "phase", t.phase);
+        });
+  kind_specific(s, "limit", &model::NonlinearTerm::limit, TermKind::Saturation, "saturation", {"number", "state units", "", "0 < v"},
+                "the clamp's level", true);
+  kind_specific(s, "period", &model::NonlinearTerm::period, TermKind::RandomTimeState, "random_time_state",
+                {"number", "s", "", "0 < v"}, "Δ, how long each level of F(t) holds", true);
+  s.key("seed", {"integer", "", "required (random_time_state)", "0 ≤ v < 2^63"},
+        "the realisation of F(t) (random_time_state only)",
+        [](const ConfigNode& n, model::NonlinearTerm& t, const TermShape&) {
+          if (t.kind != TermKind::RandomTimeState) n.fail("only random_time_state terms take seed");
+          t.seed = static_cast<std::uint64_t>(as_int(n, 0, std::numeric_limits<std::int64_t>::max()));
+        },
+        [](YAML::Emitter& e, const model::NonlinearTerm& t) {
+          if (t.kind == TermKind::RandomTimeState) kv(e, "seed", t.seed);
+        })
+      .otherwise([](const MapReader& r, model::NonlinearTerm& t, const TermShape&) {
+        if (t.kind == TermKind::RandomTimeState) r.required("seed");
+      });
+  return s;
+}
+
+Section<DisturbanceSettings, Scenario> declare_disturbance() {
+  using D = DisturbanceSettings;
+  Section<D, Scenario> s("disturbance", "the exosystem (2): ẇ = W w, d = V w");
+  s.key("component", {"name", "", "the exosystem", "a name, a path"},
+        std::string(kComponentDoc) + "; W, V, w0 are then the model the observers use",
+        [](const ConfigNode& n, D& d, const Scenario&) {
+          d.component = parse_component_ref(n);
+          if (d.component.rfind("python:", 0) == 0) n.fail("a Python disturbance is not supported; write it in C++ (docs/sdk.md)");
+        },
+        [](YAML::Emitter& e, const D& d) {
+          if (!d.component.empty()) kv(e, "component", d.component);
+        });
+  params_key(s, "params apply to a disturbance with component:; the exosystem takes W, V, w0 directly");
+  s.key("W", {"matrix", "1/s", "", "q × q, q ≥ 1"}, "the exosystem's matrix",
+        [](const ConfigNode& n, D& d, const Scenario&) {
+          d.W = as_matrix(n);
+          if (d.W.rows() != d.W.cols() || d.W.rows() == 0) n.fail("must be square and non-empty");
+        },
+        [](YAML::Emitter& e, const D& d) { kvm(e, "W", d.W); })
+      .required();
+  s.key("V", {"matrix", "", "", "m × q"}, "d = V w",
+        [](const ConfigNode& n, D& d, const Scenario& sc) {
+          d.V = as_matrix(n);
+          require_shape(n, d.V, sc.plant.model.inputs(), d.W.rows(), "(columns of B0: d enters with u) × (rows of W)");
+        },
+        [](YAML::Emitter& e, const D& d) { kvm(e, "V", d.V); })
+      .required();
+  s.key("w0", {"vector", "", "", "q entries"}, "w(0)",
+        [](const ConfigNode& n, D& d, const Scenario&) { d.w0 = as_vector(n, d.W.rows()); },
+        [](YAML::Emitter& e, const D& d) { kvv(e, "w0", d.w0); })
+      .required();
+  s.key("batch", {"integer", "", std::to_string(D{}.batch), "1 ≤ v ≤ 1000"}, "samples per dobcsim/disturbance message",
+        [](const ConfigNode& n, D& d, const Scenario&) { d.batch = static_cast<int>(as_int(n, 1, 1000)); },
+        [](YAML::Emitter& e, const D& d) { kv(e, "batch", d.batch); });
+  s.key("lookahead", {"integer", "samples", std::to_string(D{}.lookahead), "batch ≤ v ≤ 100000"},
+        "how far the generator may be ahead of the plant; it learns the plant's step from its 5 Hz heartbeat, so this "
+        "caps steps/s at ≈ 5 × lookahead",
+        [](const ConfigNode& n, D& d, const Scenario&) { d.lookahead = static_cast<int>(as_int(n, d.batch, 100000)); },
+        [](YAML::Emitter& e, const D& d) { kv(e, "lookahead", d.lookahead); });
+  cpu_key(s);
+  s.check([](const MapReader& r, D& d, const Scenario&) {
+    if (d.lookahead < d.batch) {
+      r.node().fail("lookahead (" + std::to_string(d.lookahead) + ") must be at least batch (" + std::to_string(d.batch) + ")");
+    }
+  });
+  return s;
+}
+
+}  // namespace
+
+const Section<TimeSettings>& time() {
+  static const Section<TimeSettings> section = [] {
+    Section<TimeSettings> s("time", "the sample interval and the run's length; a run has N = T/h steps, samples k = 0..N");
+    s.number("step", &TimeSettings::step, "s", "h, the sample interval (the plant's zero-order hold)", Bound::above(0.0),
+             Bound::at_most(3600.0))
+        .required()
+        .number("duration", &TimeSettings::duration, "s",
+                "T, a whole number of steps; at most 10^8 steps and a recording of at most 4 GiB (checked at load)",
+                Bound::above(0.0), Bound::at_most(1e7))
+        .required()
+        .check([](const MapReader& r, TimeSettings& t, const double&) {
+          const double n = std::round(t.duration / t.step);
+          if (std::abs(n * t.step - t.duration) > 1e-9 * t.duration || n < 1) {
+            r.required("duration").fail("duration " + format_double(t.duration) + " s is not a whole number of steps of " +
+                                        format_double(t.step) + " s");
+          }
+          if (n > static_cast<double>(kMaxSteps)) {
+            r.required("duration").fail("duration " + format_double(t.duration) + " s at step " + format_double(t.step) +
+                                        " s is " + format_double(n) + " steps; a run may have at most " +
+                                        std::to_string(kMaxSteps) + " (10^8) steps");
+          }
+          t.steps = static_cast<std::uint64_t>(n);
+        });
+    return s;
+  }();
+  return section;
+}
+
+const Section<PlantSettings>& plant() {
+  static const Section<PlantSettings> section = declare_plant();
+  return section;
+}
+
+const Section<model::NonlinearTerm, TermShape>& term() {
+  static const TermSection section = declare_term();
+  return section;
+}
+
+const Section<sim::IntegratorOptions>& integrator() {
+  static const Section<sim::IntegratorOptions> section = [] {
+    Section<sim::IntegratorOptions> r("plant.integrator", "CVODE, which integrates the plant over each sample interval");
+    r.choice("method", &sim::IntegratorOptions::method, {{"bdf", sim::IntegrationMethod::Bdf}, {"adams", sim::IntegrationMethod::Adams}},
+             "bdf: BDF + dense Newton (stiff-safe); adams: Adams + fixed point (non-stiff, cheaper)")
+        .number("rtol", &sim::IntegratorOptions::rtol, "1", "relative tolerance", Bound::above(0.0), Bound::at_most(0.1))
+        .number("atol", &sim::IntegratorOptions::atol, "state units", "absolute tolerance", Bound::above(0.0), Bound::at_most(1.0))
+        .integer("max_steps", &sim::IntegratorOptions::max_steps, "internal steps allowed per sample interval", 1, 100000000);
+    return r;
+  }();
+  return section;
+}
+
+const Section<DisturbanceSettings, Scenario>& disturbance() {
+  static const Section<DisturbanceSettings, Scenario> section = declare_disturbance();
+  return section;
+}
+
+}  // namespace dobcsim::config::sections

@@ -1,0 +1,181 @@
+// The sections timeline, metrics and run, declared once (section.h), and the lifetimes the timeline implies.
+#include "scenario_sections.h"
+
+#include <cmath>
+
+namespace dobcsim::config::sections {
+namespace {
+
+using E = TimelineEvent;
+
+// start / stop / kill: NAME, a controller or an observer of the scenario.
+void target_key(Section<E, Scenario>& s, const std::string& key, E::Kind kind, std::string description) {
+  s.key(key, {"name", "", "", "a controller's or observer's name"}, std::move(description),
+        [key, kind](const ConfigNode& t, E& e, const Scenario& sc) {
+          e.kind = kind;
+          e.target = as_string(t);
+          bool known = false;
+          for (const auto& c : sc.controllers) {
+            if (c.name != e.target) continue;
+            known = true;
+            if (kind == E::Kind::Start && c.launch != Launch::Timeline) {
+              t.fail("controller '" + e.target + "' does not have launch: timeline, so the runner starts it at the start");
+            }
+          }
+          for (const auto& o : sc.observers) {
+            if (o.name != e.target) continue;
+            known = true;
+            if (kind == E::Kind::Start && o.launch != Launch::Timeline) {
+              t.fail("observer '" + e.target + "' does not have launch: timeline, so the runner starts it at the start");
+            }
+            if (kind == E::Kind::Kill) {
+              t.fail("an observer leaves with stop: (its last record rows would be lost to a kill); --fault kill: tests a crash");
+            }
+          }
+          if (!known) t.fail("no controller or observer named '" + e.target + "' (the timeline starts, stops and kills them)");
+        },
+        [key, kind](YAML::Emitter& em, const E& e) {
+          if (e.kind == kind) kv(em, key, e.target);
+        });
+}
+
+Section<E, Scenario> declare_event() {
+  Section<E, Scenario> s("timeline[]",
+                         "an event at a step boundary (docs/live-swap.md): `at` and exactly one of start, stop, kill, "
+                         "disturbance; the runner holds the plant before sample round(at/h), acts, and releases it");
+  s.key("at", {"number", "s", "", "0 < v < T, inside the run"}, "when",
+        [](const ConfigNode& at, E& e, const Scenario& sc) {
+          e.at = as_double_in(at, 0.0, sc.time.duration);
+          e.step = static_cast<std::uint64_t>(std::llround(e.at / sc.time.step));
+          if (e.step == 0 || e.step >= sc.time.steps) at.fail("value " + at.brief() + " must fall inside the run, after t = 0 and before T");
+        },
+        [](YAML::Emitter& em, const E& e) { kvd(em, "at", e.at); })
+      .required();
+  target_key(s, "start", E::Kind::Start, "starts a controller or observer that has launch: timeline");
+  target_key(s, "stop", E::Kind::Stop,
+             "stops one (SIGTERM: it drains and leaves); a controller must run within its observer's lifetime (checked)");
+  target_key(s, "kill", E::Kind::Kill, "kills a controller (SIGKILL); an observer only stops");
+  s.key("disturbance", {"section", "", "", "`timeline[].disturbance`"}, "from this step on the exosystem is another one",
+        [](const ConfigNode& d, E& e, const Scenario& sc) {
+          e.kind = E::Kind::Disturbance;
+          if (!sc.disturbance.component.empty()) {
+            d.fail("the timeline changes the built-in exosystem; disturbance component '" + sc.disturbance.component +
+                   "' makes its own changes (its params)");
+          }
+          event_disturbance().parse(d, e, sc);
+        },
+        [](YAML::Emitter& em, const E& e) {
+          if (e.kind != E::Kind::Disturbance) return;
+          em << YAML::Key << "disturbance" << YAML::Value;
+          event_disturbance().emit(em, e);
+        });
+  s.check([](const MapReader& r, E&, const Scenario&) {
+    int kinds = 0;
+    for (const char* k : {"start", "stop", "kill", "disturbance"}) kinds += r.has(k) ? 1 : 0;
+    if (kinds != 1) r.node().fail("an event has `at` and exactly one of start, stop, kill, disturbance");
+  });
+  return s;
+}
+
+Section<E, Scenario> declare_event_disturbance() {
+  Section<E, Scenario> s("timeline[].disturbance",
+                         "from the event's step on, w_k = e^{W (t_k − t_event)} w_event, d_k = V w_k; the exosystem "
+                         "keeps its size (the recording's columns)");
+  s.key("W", {"matrix", "1/s", "", "q × q"}, "the new exosystem matrix",
+        [](const ConfigNode& n, E& e, const Scenario& sc) {
+          const auto q = sc.disturbance.W.rows();
+          e.W = as_matrix(n);
+          require_shape(n, e.W, q, q, "the exosystem keeps its size through a run (the recording's columns)");
+        },
+        [](YAML::Emitter& em, const E& e) { kvm(em, "W", e.W); })
+      .required();
+  s.key("V", {"matrix", "", "", "m × q"}, "the new d = V w",
+        [](const ConfigNode& n, E& e, const Scenario& sc) {
+          e.V = as_matrix(n);
+          require_shape(n, e.V, sc.plant.model.inputs(), e.W.rows(), "(columns of B0) × (rows of W)");
+        },
+        [](YAML::Emitter& em, const E& e) { kvm(em, "V", e.V); })
+      .required();
+  s.key("w0", {"vector", "", "w carries on", "q entries"}, "w_event",
+        [](const ConfigNode& n, E& e, const Scenario& sc) { e.w0 = as_vector(n, sc.disturbance.W.rows()); },
+        [](YAML::Emitter& em, const E& e) {
+          if (e.w0) kvv(em, "w0", *e.w0);
+        });
+  return s;
+}
+
+}  // namespace
+
+const Section<E, Scenario>& event() {
+  static const Section<E, Scenario> section = declare_event();
+  return section;
+}
+
+const Section<E, Scenario>& event_disturbance() {
+  static const Section<E, Scenario> section = declare_event_disturbance();
+  return section;
+}
+
+const Section<MetricsSettings>& metrics() {
+  static const Section<MetricsSettings> section = [] {
+    Section<MetricsSettings> r("metrics", "the windows of metrics.json");
+    r.number("window_start", &MetricsSettings::window_start, "s", "peak and RMS of each state and input over [window_start, T]",
+             Bound::at_least(0.0), Bound::T())
+        .number("estimate_window", &MetricsSettings::estimate_window, "s", "max \\|d − d̂\\| over [T − estimate_window, T]",
+                Bound::above(0.0), Bound::T());
+    return r;
+  }();
+  return section;
+}
+
+const Section<RunSettings>& run() {
+  static const Section<RunSettings> section = [] {
+    Section<RunSettings> r("run", "how the loop is run and supervised; only `mode` and `bumpless_time` change results");
+    r.choice("mode", &RunSettings::mode, {{"lockstep", RunMode::Lockstep}, {"realtime", RunMode::Realtime}},
+             "lockstep: deterministic; realtime: the plant is paced by the wall clock at 1/h")
+        .number("bumpless_time", &RunSettings::bumpless_time, "s",
+                "after the plant changes controller, the jump in u is blended out over this time (0: abrupt)",
+                Bound::at_least(0.0), Bound::T())
+        .number("start_timeout", &RunSettings::start_timeout, "s", "wall clock for every component to start and match",
+                Bound::above(0.0), Bound::at_most(3600.0))
+        .number("stall_timeout", &RunSettings::stall_timeout, "s", "wall clock without a recorded step before the run is stopped",
+                Bound::above(0.0), Bound::at_most(3600.0))
+        .number("resend_period", &RunSettings::resend_period, "s",
+                "wall clock before a waiting component re-sends its latest sample", Bound::at_least(1e-4), Bound::at_most(10.0))
+        .number("divergence_limit", &RunSettings::divergence_limit, "state units",
+                "the run stops, failed, \"the loop diverged …\", once some \\|x_i\\| exceeds this", Bound::above(0.0),
+                Bound::at_most(1e300))
+        .choice("security", &RunSettings::security, {{"on", true}, {"off", false}},
+                "DDS Security: a CA per run, least-privilege grants (docs/security.md)")
+        .integer("priority", &RunSettings::priority,
+                 "realtime: SCHED_FIFO priority of every component (0: the default scheduler; refused → a note, not an error)",
+                 0, 99)
+        .choice("lock_memory", &RunSettings::lock_memory, {{"on", true}, {"off", false}},
+                "realtime: mlockall every component's memory (no page faults on the step path)");
+    return r;
+  }();
+  return section;
+}
+
+void check_observer_lifetimes(const Scenario& s, const ConfigNode& controllers, const ConfigNode* timeline) {
+  const auto steps = [&](std::uint64_t k) { return k > s.time.steps ? std::string("the end") : "step " + std::to_string(k); };
+  for (const auto& o : s.observers) {
+    if (o.launch == Launch::Timeline && s.active_steps(o.name).first > s.time.steps) {
+      (timeline ? *timeline : controllers).fail("observer '" + o.name + "' has launch: timeline and no start event");
+    }
+  }
+  for (const auto& c : s.controllers) {
+    if (c.observer.empty()) continue;
+    const auto [c0, c1] = s.active_steps(c.name);
+    const auto [o0, o1] = s.active_steps(c.observer);
+    if (c0 > s.time.steps) continue;  // never runs
+    if (c.launch == Launch::Manual ? o0 != 0 || o1 <= s.time.steps : c0 < o0 || c1 > o1) {
+      const auto& at = *controllers.find(c.name);
+      at.fail("controller '" + c.name + "' runs from " + steps(c0) + " to " + steps(c1) + " but its observer '" + c.observer +
+              "' only from " + steps(o0) + " to " + steps(o1) + ": a controller must run within its observer's lifetime" +
+              (c.launch == Launch::Manual ? " (a manual controller may come at any step: its observer must run throughout)" : ""));
+    }
+  }
+}
+
+}  // namespace dobcsim::config::sections
