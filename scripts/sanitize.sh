@@ -1,24 +1,29 @@
 #!/usr/bin/env bash
-# The test suite built and run under a sanitizer, each in its own build folder (.ci/run runs both):
-#   address  AddressSanitizer + UndefinedBehaviorSanitizer, the whole suite (every label; the Load.* tests excepted,
-#            as in the container stage: they repeat the native stage's load runs): clang, build-asan. Every service
-#            the system tests start is instrumented, and the SDK examples are built against the instrumented package.
-#   thread   ThreadSanitizer, the unit and integration layers (the numerical core, the loader, the services on the
-#            in-memory bus with their threads, the runner's supervision, the signal handling): gcc, build-tsan.
+# The test suite built and run under a sanitizer, each in its own build folder:
+#   address         AddressSanitizer + UndefinedBehaviorSanitizer, the whole suite (every label; the Load.* tests
+#                   excepted, as in the container stage: they repeat the native stage's load runs): clang, build-asan.
+#                   Every service the system tests start is instrumented, and the SDK examples are built against the
+#                   instrumented package. About 14 min to build and 9 to test on 2 cores: not in .ci/run.
+#   address-layers  the same sanitizers on the unit and integration layers only (the numerical core, the loader,
+#                   the services on the in-memory bus with their threads, the runner's supervision, the signal
+#                   handling, the sweeps): clang, build-asan-layers. In .ci/run.
+#   thread          ThreadSanitizer on those layers: gcc, build-tsan. In .ci/run.
 # Both at -O1 with line tables only (-g1): about half the compile time of -O2 -g, and reports still give file:line.
 # A report fails the test that caused it (halt_on_error). Leaks are not checked (LSan would report CSDP's and
 # yaml-cpp's process-lifetime allocations). Fast DDS 2.9 frees objects of its statistics module through a pointer
 # of another type (new-delete-type-mismatch, inside libfastrtps, which is not instrumented): that one check is off.
-# Usage: scripts/sanitize.sh address|thread [extra ctest args]
+# Usage: scripts/sanitize.sh address|address-layers|thread [extra ctest args]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 kind=${1:-}
 case $kind in
   address) flags=address,undefined dir=build-asan compiler=clang++ deps=(--fuzz)
            targets=(all) select=(-E '^Load[.]') ;;
+  address-layers) flags=address,undefined dir=build-asan-layers compiler=clang++ deps=(--fuzz)
+                  targets=(core_tests config_tests runtime_tests sweep_tests sdk_unit_tests) select=(-L 'unit|integration') ;;
   thread) flags=thread dir=build-tsan compiler=g++ deps=()
           targets=(core_tests config_tests runtime_tests sweep_tests sdk_unit_tests) select=(-L 'unit|integration') ;;
-  *) echo "usage: scripts/sanitize.sh address|thread [ctest args]" >&2; exit 2 ;;
+  *) echo "usage: scripts/sanitize.sh address|address-layers|thread [ctest args]" >&2; exit 2 ;;
 esac
 shift
 "$root/scripts/install-deps.sh" "${deps[@]}"
