@@ -614,11 +614,24 @@ network:
   }
   EXPECT_GE(loaded, 25);
   for (const auto& [section, keys] : ref) {
-    if (section != "design") EXPECT_TRUE(visited.count(section)) << "no resolved scenario wrote section `" << section << "`";
+    if (section != "design") {
+      EXPECT_TRUE(visited.count(section)) << "no resolved scenario wrote section `" << section << "`";
+    }
   }
 }
 
 // Each declared key is parsed with its range, and an unknown key is refused with the declared ones.
+// A nonlinear channel with no columns and no terms is no nonlinearity; terms without a column to enter through are
+// refused, naming the matrix they need.
+TEST_F(ScenarioFiles, AnEmptyTermListNeedsNoColumnsButTermsDo) {
+  const std::string base = std::string("include: a4d.yaml\n") + kDobcTail;
+  const auto s = load_scenario(write("none.yaml", base + "plant: {F01: {zeros: [4, 0]}, f01: [], U1: null}\n"));
+  EXPECT_EQ(s.plant.model.F01.cols(), 0);
+  EXPECT_TRUE(s.plant.model.f01.empty());
+  const auto msg = error_of(base + "plant: {F01: null, U1: null}\n");
+  EXPECT_NE(msg.find("needs F01, the matrix it enters through"), std::string::npos) << msg;
+}
+
 TEST_F(ScenarioFiles, DeclaredSectionsParseTheirRangesAndRefuseUnknownKeys) {
   const std::string base = "include: a4d.yaml\nname: t\ncontrollers:\n  a: {law: dobc, K: [[2.3165, 9.9455, 4.0004, 13.8525]]}\n";
   const auto s = load_scenario(write("ok.yaml", base + "run: {mode: realtime, security: on, bumpless_time: 0.5}\n"

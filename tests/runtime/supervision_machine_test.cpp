@@ -156,6 +156,37 @@ TEST(SupervisionMachine, AManualJoinHoldsAtTheNextBoundaryWhereverThePlantIsOrFa
   EXPECT_EQ(m.phase(), Phase::Joining);
 }
 
+TEST(SupervisionMachine, AHoldAfterThePlantsLastSampleEndsTheRunWhenEveryRowIsRecorded) {
+  auto m = machine();
+  auto f = at(0.0);
+  f.ready = true;
+  m.next(f, kNone);
+  ASSERT_TRUE(m.hold(19.0));  // a manual controller appeared after the plant published sample N: it never holds
+  auto h = at(19.5);
+  h.plant_step = kSteps;
+  EXPECT_EQ(m.next(h, kNone).action, A::Stay);  // rows still on their way
+  h.complete = true;
+  const auto t = m.next(h, kNone);
+  EXPECT_EQ(t.action, A::Finish);
+  EXPECT_EQ(t.to, Phase::Finishing);
+}
+
+TEST(SupervisionMachine, TheJoinsTimeoutCountsFromWhenTheRunnerHasActed) {
+  auto m = machine();
+  auto f = at(0.0);
+  f.ready = true;
+  m.next(f, 10000);
+  f = at(5.0);
+  f.plant_holds = true;
+  f.plant_step = 9999;
+  ASSERT_EQ(m.next(f, 15000).action, A::ActAtHold);
+  m.begin_joining(12.0);  // starting the new components took 7 s
+  auto j = at(41.0);      // 36 s after the hold, 29 s after acting
+  EXPECT_EQ(m.next(j, 15000).action, A::Stay);
+  j.now = 42.5;
+  EXPECT_EQ(m.next(j, 15000).action, A::FailJoin);
+}
+
 // The A4D timeline (swap at 10 s and 15 s of 20 s at h = 1 ms) as the runner sees it, transition by transition.
 TEST(SupervisionMachine, TheTimelineScenarioWalksTheDocumentedPhases) {
   auto m = machine();

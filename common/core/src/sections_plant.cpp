@@ -38,7 +38,7 @@ void add_nonlinearity(Section<PlantSettings>& s, const std::string& F, const std
         [F, Fm, fm](const ConfigNode& n, PlantSettings& p, const Ctx&) {
           if (!n.is_sequence()) n.fail("expected a list of terms, found " + n.brief());
           const auto cols = static_cast<int>((p.model.*Fm).cols());
-          if (cols == 0) n.fail("needs " + F + ", the matrix it enters through");
+          if (cols == 0 && !n.items().empty()) n.fail("needs " + F + ", the matrix it enters through (with a column per component)");
           std::vector<model::NonlinearTerm> terms;
           for (const auto& item : n.items()) {
             model::NonlinearTerm t;

@@ -63,6 +63,7 @@ struct Runner::Impl {
   SupervisionMachine machine;  // the phases (supervision.h); the plant may publish samples < machine.hold_step()
   const Clock::time_point epoch = Clock::now();
   std::vector<std::string> missing;  // who is not ready, as the last facts found
+  std::uint64_t acted_at = 0;        // the step of the last hold the runner acted at
   std::uint64_t command_seq = 0;
   RunCommand last_command;
   Clock::time_point started = Clock::now();
@@ -521,7 +522,7 @@ struct Runner::Impl {
   }
 
   // Takes the transition the facts call for and carries out its action.
-  void supervise(Clock::time_point now) {
+  void supervise(Clock::time_point now) {  // by value: acting takes time
     using A = SupervisionAction;
     const auto t = machine.next(facts(now), next_hold());
     switch (t.action) {
@@ -539,7 +540,10 @@ struct Runner::Impl {
         fault("the plant did not hold at a step boundary within " + config::format_double(s.run.stall_timeout) + " s");
         return;
       case A::ActAtHold:
+        acted_at = t.hold_step;
         act_at_hold(t.hold_step);
+        now = Clock::now();
+        machine.begin_joining(seconds(now));
         supervise(now);  // joining: released at once if nothing has to start or exit
         return;
       case A::Resume:
@@ -550,7 +554,7 @@ struct Runner::Impl {
         }
         joining.clear();
         if (live_members() == 0) {
-          fault("the timeline left the plant without a controller at step " + std::to_string(machine.hold_step()));
+          fault("the timeline left the plant without a controller at step " + std::to_string(acted_at));
           return;
         }
         send(RunCommandKind::RunUntil, t.hold_step, "resume");

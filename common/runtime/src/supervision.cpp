@@ -47,7 +47,10 @@ SupervisionTransition SupervisionMachine::next(const SupervisionFacts& f, std::u
         hold_step_ = f.plant_step + 1;  // its status step is the last sample it published: it holds before the next
         return go(Phase::Joining, A::ActAtHold, f.now);
       }
-      return go(phase_, age > limits_.stall_timeout ? A::FailHold : A::Stay, f.now);
+      if (age > limits_.stall_timeout) return go(phase_, A::FailHold, f.now);
+      // A controller that appeared after the plant's last sample waits for a hold that never comes: the run ends.
+      if (f.complete) return go(Phase::Finishing, A::Finish, f.now);
+      return go(phase_, A::Stay, f.now);
     case Phase::Running:
       if (hold_step_ <= limits_.steps && f.plant_holds && f.plant_step + 1 == hold_step_) return go(Phase::Joining, A::ActAtHold, f.now);
       if (f.since_progress > limits_.stall_timeout) return go(phase_, A::FailStall, f.now);
@@ -66,6 +69,10 @@ SupervisionTransition SupervisionMachine::next(const SupervisionFacts& f, std::u
     case Phase::Done: break;
   }
   return go(phase_, A::Stay, f.now);
+}
+
+void SupervisionMachine::begin_joining(double now) {
+  if (phase_ == Phase::Joining) phase_since_ = now;
 }
 
 bool SupervisionMachine::hold(double now) {

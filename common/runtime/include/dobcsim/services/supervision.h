@@ -8,12 +8,13 @@
 //              start_timeout since the start                             → Starting   FailStart
 //   Holding    the plant holds                                           → Joining    ActAtHold (at its step + 1)
 //              stall_timeout in the phase without holding                → Holding    FailHold
+//              every row recorded (the plant had ended before the hold)  → Finishing  Finish
 //   Running    the plant holds just before hold_step (≤ N)               → Joining    ActAtHold (at hold_step)
 //              stall_timeout without progress                            → Running    FailStall
 //              every row recorded                                        → Finishing  Finish (tell all to stop)
 //   Joining    ready, and every component the timeline ended has exited → Running    Resume (admit the joiners;
 //                                                                                     run until hold_at)
-//              start_timeout in the phase                                → Joining    FailJoin
+//              start_timeout since the runner acted (begin_joining)      → Joining    FailJoin
 //   Finishing  every component has exited                                → Done       Done
 //              finish_timeout without an exit                            → Done       StopAll (signal the rest)
 //
@@ -72,6 +73,8 @@ class SupervisionMachine {
   /// A controller started by hand appeared while running: hold at the next step boundary, wherever the plant is.
   /// Returns false (nothing changes) in any other phase: it joins with the next hold.
   bool hold(double now);
+  /// After ActAtHold, once the runner has acted (started, stopped, killed): the join's start_timeout counts from here.
+  void begin_joining(double now);
   /// [s] since the current phase began.
   double in_phase(double now) const { return now - phase_since_; }
 
