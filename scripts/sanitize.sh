@@ -6,7 +6,9 @@
 #                   instrumented package. About 14 min to build and 9 to test on 2 cores: not in .ci/run.
 #   address-layers  the same sanitizers on the unit and integration layers only (the numerical core, the loader,
 #                   the services on the in-memory bus with their threads, the runner's supervision, the signal
-#                   handling, the sweeps): clang, build-asan-layers. In .ci/run.
+#                   handling, the sweeps): clang, build-asan-layers. In .ci/run. The scenario loader's fuzz target
+#                   is built in the same tree (-DDOBCSIM_FUZZ=ON adds libFuzzer's coverage instrumentation), so
+#                   `scripts/fuzz.sh SECONDS build-asan-layers` then fuzzes without a build of its own.
 #   thread          ThreadSanitizer on those layers: gcc, build-tsan. In .ci/run.
 # Both at -O1 with line tables only (-g1): about half the compile time of -O2 -g, and reports still give file:line.
 # A report fails the test that caused it (halt_on_error). Leaks are not checked (LSan would report CSDP's and
@@ -16,11 +18,13 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 kind=${1:-}
+extra=()
 case $kind in
   address) flags=address,undefined dir=build-asan compiler=clang++ deps=(--fuzz)
            targets=(all) select=(-E '^Load[.]') ;;
-  address-layers) flags=address,undefined dir=build-asan-layers compiler=clang++ deps=(--fuzz)
-                  targets=(core_tests config_tests runtime_tests sweep_tests sdk_unit_tests) select=(-L 'unit|integration') ;;
+  address-layers) flags=address,undefined dir=build-asan-layers compiler=clang++ deps=(--fuzz) extra=(-DDOBCSIM_FUZZ=ON)
+                  targets=(core_tests config_tests runtime_tests sweep_tests sdk_unit_tests dobcsim-fuzz-scenario)
+                  select=(-L 'unit|integration') ;;
   thread) flags=thread dir=build-tsan compiler=g++ deps=()
           targets=(core_tests config_tests runtime_tests sweep_tests sdk_unit_tests) select=(-L 'unit|integration') ;;
   *) echo "usage: scripts/sanitize.sh address|address-layers|thread [ctest args]" >&2; exit 2 ;;
@@ -35,7 +39,7 @@ fi
 start=$(date +%s)
 cmake -S "$root" -B "$root/$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$compiler" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DDOBCSIM_SANITIZE=$flags -DDOBCSIM_BUILD_BENCH=OFF \
-  "${launcher[@]}" >/dev/null
+  "${extra[@]}" "${launcher[@]}" >/dev/null
 cmake --build "$root/$dir" -j "$(nproc)" --target "${targets[@]}"
 echo "sanitize $kind: built in $(( $(date +%s) - start )) s"
 export ASAN_OPTIONS=detect_leaks=0:new_delete_type_mismatch=0:abort_on_error=0:halt_on_error=1
