@@ -214,7 +214,7 @@ Section<Scenario> declare_top() {
           e << YAML::EndMap;
         })
       .required();
-  s.key("metrics", {"section", "", "", "`metrics`"}, "what metrics.json measures",
+  s.key("metrics", {"section", "", "its keys' defaults", "`metrics`"}, "what metrics.json measures",
         [](const ConfigNode& n, Scenario& sc, const double&) { metrics().parse(n, sc.metrics, sc.time.duration); },
         [](YAML::Emitter& e, const Scenario& sc) {
           e << YAML::Key << "metrics" << YAML::Value;
@@ -236,7 +236,7 @@ Section<Scenario> declare_top() {
           for (const auto& ev : sc.timeline) event().emit(e, ev);
           e << YAML::EndSeq;
         });
-  s.key("run", {"section", "", "", "`run`"}, "how the loop runs",
+  s.key("run", {"section", "", "its keys' defaults", "`run`"}, "how the loop runs",
         [](const ConfigNode& n, Scenario& sc, const double&) { run().parse(n, sc.run, sc.time.duration); },
         [](YAML::Emitter& e, const Scenario& sc) {
           e << YAML::Key << "run" << YAML::Value;
