@@ -4,6 +4,10 @@
 //
 //   --mode callback : each hop writes from inside on_data_available (the fastest wake-up; Fast DDS notes)
 //   --mode thread   : the listener hands the sample to the hop's own thread (dobcsim's structure)
+//   --rate HZ       : paced (callback mode): hop 0 sends round k at T_k = T_0 + k / HZ (absolute clock_nanosleep)
+//                     and prints the round-trip latency p50 / p99 / max and the misses (round k not back by
+//                     T_{k+1}), counted as dobcsim's real-time plant counts them: the floor of bench/realtime.sh
+//   --fifo PRIO     : every hop takes SCHED_FIFO PRIO and mlockall before it makes its participant
 #include "dobcsim/msg/dobcsimPubSubTypes.h"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -19,9 +23,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sched.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -29,6 +37,7 @@
 #include <deque>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
@@ -45,10 +54,16 @@ struct Hop : fdds::DataReaderListener, fdds::DataWriterListener {
   std::condition_variable cv;
   std::deque<dobcsim::msg::PlantOutput> queue;
   dobcsim::msg::PlantOutput sample;
+  std::vector<std::atomic<std::int64_t>>* arrivals = nullptr;  // paced hop 0: when round k came back [ns, steady]
 
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override { w_matched = s.current_count; }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override { r_matched = s.current_count; }
   void forward(dobcsim::msg::PlantOutput& s) {
+    if (index == 0 && arrivals != nullptr) {  // paced: note the arrival; the main thread sends the next round
+      const auto k = static_cast<std::size_t>(s.stamp().step());
+      if (k < arrivals->size()) (*arrivals)[k] = Clock::now().time_since_epoch().count();
+      return;
+    }
     if (index == 0) {
       s.stamp().step(s.stamp().step() + 1);  // hop 0 starts the next round
       if (static_cast<long>(s.stamp().step()) >= rounds) return;
@@ -74,10 +89,26 @@ struct Hop : fdds::DataReaderListener, fdds::DataWriterListener {
 };
 }  // namespace
 
+// SCHED_FIFO `priority` and locked memory for this process (and the threads it makes after); says if refused.
+void enter_fifo(int priority) {
+  if (priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) std::perror("bare_chain: SCHED_FIFO refused");
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) std::perror("bare_chain: mlockall refused");
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"bare Fast DDS ring (benchmark baseline for dobcsim's lockstep loop)"};
-  int hops = 3, domain = 150, index = -1;
+  int hops = 3, domain = 150, index = -1, fifo = 0;
   long rounds = 20000;
+  double rate = 0.0;
   std::string mode = "callback", qos;
   app.add_option("--hops", hops)->check(CLI::Range(2, 16));
   app.add_option("--rounds", rounds);
@@ -85,7 +116,14 @@ int main(int argc, char** argv) {
   app.add_option("--mode", mode)->check(CLI::IsMember({"callback", "thread"}));
   app.add_option("--qos", qos)->required();
   app.add_option("--hop", index, "internal: run as hop i");
+  app.add_option("--rate", rate, "paced: rounds per second (callback mode; prints latency and misses)")->check(CLI::PositiveNumber);
+  app.add_option("--fifo", fifo, "SCHED_FIFO priority and mlockall in every hop (0: default scheduler)")->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
+  if (rate > 0.0 && mode != "callback") {
+    std::fprintf(stderr, "bare_chain: --rate needs --mode callback\n");
+    return 64;
+  }
+  enter_fifo(fifo);
 
   if (index < 0) {  // the driver: start hops 1..n−1, then be hop 0
     std::vector<pid_t> kids;
@@ -94,7 +132,7 @@ int main(int argc, char** argv) {
       if (pid == 0) {
         const std::string hi = std::to_string(i), hs = std::to_string(hops), ds = std::to_string(domain), rs = std::to_string(rounds);
         execl("/proc/self/exe", argv[0], "--hop", hi.c_str(), "--hops", hs.c_str(), "--domain", ds.c_str(), "--rounds",
-              rs.c_str(), "--mode", mode.c_str(), "--qos", qos.c_str(), nullptr);
+              rs.c_str(), "--mode", mode.c_str(), "--qos", qos.c_str(), "--fifo", std::to_string(fifo).c_str(), nullptr);
         _exit(127);
       }
       kids.push_back(pid);
@@ -153,6 +191,41 @@ int main(int argc, char** argv) {
       s.u_applied({1.0});
       s.u_source("bench");
       s.stamp().step(0);
+      if (rate > 0.0) {  // paced rounds: send k at T_k, then latencies and misses as dobcsim's plant counts them
+        std::vector<std::atomic<std::int64_t>> arrivals(static_cast<std::size_t>(rounds));
+        std::vector<std::int64_t> sent(static_cast<std::size_t>(rounds)), due(static_cast<std::size_t>(rounds) + 1);
+        hop.arrivals = &arrivals;
+        const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
+        timespec start{};
+        clock_gettime(CLOCK_MONOTONIC, &start);  // steady_clock is CLOCK_MONOTONIC on Linux
+        const std::int64_t t0 = static_cast<std::int64_t>(start.tv_sec) * 1000000000 + start.tv_nsec + 10000000;
+        for (std::size_t k = 0; k <= static_cast<std::size_t>(rounds); ++k) due[k] = t0 + static_cast<std::int64_t>(k) * period.count();
+        for (std::size_t k = 0; k < static_cast<std::size_t>(rounds); ++k) {
+          const timespec at{static_cast<time_t>(due[k] / 1000000000), static_cast<long>(due[k] % 1000000000)};
+          while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) != 0) {
+          }
+          sent[k] = Clock::now().time_since_epoch().count();
+          s.stamp().step(k);
+          hop.writer->write(&s);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        hop.arrivals = nullptr;
+        std::vector<double> latency, late;
+        long misses = 0;
+        for (std::size_t k = 0; k < static_cast<std::size_t>(rounds); ++k) {
+          const std::int64_t a = arrivals[k].load();
+          late.push_back(static_cast<double>(sent[k] - due[k]) * 1e-6);
+          if (a == 0 || a > due[k + 1]) ++misses;
+          if (a != 0) latency.push_back(static_cast<double>(a - sent[k]) * 1e-6);
+        }
+        std::printf("bare_chain paced hops=%d rate=%.0f rounds=%ld fifo=%d latency_ms p50=%.3f p99=%.3f max=%.3f "
+                    "misses=%ld (%.2f %%) wakeup_late_ms p99=%.3f max=%.3f\n",
+                    hops, rate, rounds, fifo, quantile(latency, 0.5), quantile(latency, 0.99), quantile(latency, 1.0), misses,
+                    100.0 * static_cast<double>(misses) / static_cast<double>(rounds), quantile(late, 0.99), quantile(late, 1.0));
+        p->delete_contained_entities();
+        f->delete_participant(p);
+        return 0;
+      }
       const auto t0 = Clock::now();
       hop.writer->write(&s);
       while (hop.received < rounds && Clock::now() < t0 + std::chrono::minutes(5)) std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Benchmark (issue "Core", item 12): steps per second of dobcsim's four-process A4D DOBC lockstep loop against a
-# bare Fast DDS ring with the same number of hops on the loop's critical path (plant → observer → controller →
-# plant: 3), both measured in this run, on this machine, one after the other. Prints the ratio.
+# Benchmark (issue "Core", item 12; issue 13): steps per second of dobcsim's four-process A4D DOBC lockstep loop
+# against a bare Fast DDS ring with the same number of hops on the loop's critical path (plant → observer →
+# controller → plant: 3), all measured in this run, on this machine, one after the other. The loop runs twice:
+# with the default run.dispatch: callback (a component handles a sample in the DDS callback that received it) and
+# with run.dispatch: thread (it hands the sample to its own thread, as the bare "thread" ring does). Prints the
+# ratios and checks that both dispatches recorded the same bytes.
 #   bench/lockstep_vs_bare.sh [build-dir] [repeats]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -11,16 +14,23 @@ qos=$root/config/dds/dobcsim_qos.xml
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+rate() { python3 -c "import json;print(json.load(open('$1/run.json'))['steps_per_second'])"; }
+printf 'include: %s\nrun: {dispatch: thread}\n' "$root/scenarios/a4d/dobc.yaml" >"$tmp/dobc_thread.yaml"
 
-loop=() cb=() th=()
+loop=() queued=() cb=() th=()
 for i in $(seq "$repeats"); do
   "$build/bin/dobcsim-run" "$root/scenarios/a4d/dobc.yaml" --out "$tmp/run$i" --domain 150 --no-plots -q 2>/dev/null
-  loop+=("$(python3 -c "import json;print(json.load(open('$tmp/run$i/run.json'))['steps_per_second'])")")
+  loop+=("$(rate "$tmp/run$i")")
+  "$build/bin/dobcsim-run" "$tmp/dobc_thread.yaml" --out "$tmp/thread$i" --domain 153 --no-plots -q 2>/dev/null
+  queued+=("$(rate "$tmp/thread$i")")
+  cmp -s "$tmp/run$i/recording.csv" "$tmp/thread$i/recording.csv" || { echo "the two dispatches recorded different bytes" >&2; exit 1; }
   cb+=("$("$build/bin/dobcsim-bench-chain" --hops 3 --rounds 20000 --domain 151 --mode callback --qos "$qos" | sed 's/.*rounds_per_second=//')")
   th+=("$("$build/bin/dobcsim-bench-chain" --hops 3 --rounds 20000 --domain 152 --mode thread --qos "$qos" | sed 's/.*rounds_per_second=//')")
 done
-L=$(printf '%s\n' "${loop[@]}" | median); C=$(printf '%s\n' "${cb[@]}" | median); T=$(printf '%s\n' "${th[@]}" | median)
-printf 'dobcsim lockstep, A4D DOBC, 4 processes + runner: %8.0f steps/s   (runs: %s)\n' "$L" "${loop[*]}"
+L=$(printf '%s\n' "${loop[@]}" | median); Q=$(printf '%s\n' "${queued[@]}" | median)
+C=$(printf '%s\n' "${cb[@]}" | median); T=$(printf '%s\n' "${th[@]}" | median)
+printf 'dobcsim lockstep, A4D DOBC, dispatch: callback:   %8.0f steps/s   (runs: %s)\n' "$L" "${loop[*]}"
+printf 'dobcsim lockstep, A4D DOBC, dispatch: thread:     %8.0f steps/s   (runs: %s)\n' "$Q" "${queued[*]}"
 printf 'bare ring, 3 hops, write in callback:             %8.0f rounds/s  (runs: %s)\n' "$C" "${cb[*]}"
 printf 'bare ring, 3 hops, hand-off to a thread:          %8.0f rounds/s  (runs: %s)\n' "$T" "${th[*]}"
-python3 -c "print(f'ratio vs callback ring: {$L/$C:.2f}x   ratio vs thread ring: {$L/$T:.2f}x   (goal: >= 0.8x)')"
+python3 -c "print(f'callback dispatch vs callback ring: {$L/$C:.2f}x (goal: >= 0.8x)   thread dispatch vs thread ring: {$Q/$T:.2f}x   recordings identical')"

@@ -5,6 +5,7 @@
 # the machine and what else runs on it.
 # Usage: bench/realtime.sh [BIN_DIR] [SECONDS]     (default build/bin, 60)
 #        CASES="fifo-1k fifo-1k-pinned" bench/realtime.sh   runs only the cases named
+# The last rows (bare-*) are the floor: a bare Fast DDS ring of 3 hops paced the same way (dobcsim-bench-chain --rate).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${1:-$root/build/bin}
@@ -72,8 +73,33 @@ case_run plain-1k 0.001 0 off
 case_run fifo-1k 0.001 80 on
 case_run fifo-2k 0.0005 80 on
 case_run fifo-4k 0.00025 80 on
+case_run fifo-500 0.002 80 on
+case_run fifo-250 0.004 80 on
 case_run plain-1k-stress 0.001 0 off stress
 case_run fifo-1k-stress 0.001 80 on stress
 case_run fifo-1k-pinned 0.001 80 on "" pin
 case_run fifo-2k-pinned 0.0005 80 on "" pin
 case_run fifo-1k-pinned-stress 0.001 80 on stress pin
+
+# The floor: a bare 3-hop Fast DDS ring (same QoS, same type, writes in the callback, no dobcsim code) paced the
+# same way, its misses counted as the plant counts them (round k not back by T_{k+1}).
+bare_run() {
+  local name=$1 rate=$2 fifo=$3
+  if [[ -n ${CASES:-} && " $CASES " != *" $name "* ]]; then return 0; fi
+  local out
+  out=$("$bin/dobcsim-bench-chain" --hops 3 --rate "$rate" --rounds $((seconds * rate)) --fifo "$fifo" --domain 194 \
+          --qos "$root/config/dds/dobcsim_qos.xml" 2>&1 | grep '^bare_chain paced' || true)
+  python3 - "$name" "$rate" "$fifo" "$out" <<'PY'
+import re, sys
+name, rate, fifo, out = sys.argv[1:]
+m = re.search(r"p50=(\S+) p99=(\S+) max=(\S+) misses=(\d+) \((\S+) %\)", out)
+if not m:
+    print(f"| {name} | (no result: {out!r}) |"); sys.exit(0)
+sched = "bare ring; SCHED_FIFO priority 80; memory locked" if fifo != "0" else "bare ring; default scheduler"
+print(f"| {name} | {rate} Hz | {float(m[1]):.3f} / {float(m[2]):.3f} / {float(m[3]):.2f} ms | {m[4]} ({m[5]} %) | {sched} |")
+PY
+}
+bare_run bare-fifo-1k 1000 80
+bare_run bare-fifo-500 500 80
+bare_run bare-fifo-250 250 80
+bare_run bare-plain-1k 1000 0

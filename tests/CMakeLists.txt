@@ -26,7 +26,7 @@ dobcsim_add_gtest(config_tests
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(runtime_tests
   SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp runtime/network_test.cpp
-          runtime/supervision_test.cpp runtime/spawn_test.cpp runtime/supervision_machine_test.cpp
+          runtime/supervision_test.cpp runtime/spawn_test.cpp runtime/supervision_machine_test.cpp runtime/dispatch_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
 dobcsim_add_gtest(sdk_unit_tests

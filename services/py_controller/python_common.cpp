@@ -17,6 +17,13 @@ namespace fs = std::filesystem;
 
 namespace dobcsim::python {
 
+SharedObject share(py::object object) {
+  return SharedObject(new py::object(std::move(object)), [](const py::object* o) {
+    const py::gil_scoped_acquire gil;
+    delete o;
+  });
+}
+
 py::array_t<double> to_numpy(const Eigen::MatrixXd& m, bool vector) {
   if (vector) {
     py::array_t<double> a(static_cast<py::ssize_t>(m.size()));
@@ -155,13 +162,16 @@ int python_main(int argc, char** argv, runtime::Role role) {
   py::scoped_interpreter interpreter;
   const int n = static_cast<int>(rest.size());
   try {
+    // Loaded holding the GIL; run without it (python_common.h: each call into Python takes it).
     if (observer) {
       std::vector<sdk::ObserverComponent> components;
       if (!script.empty()) components.push_back(load_python_observer(script));
+      const py::gil_scoped_release nogil;
       return sdk::observer_main(n, rest.data(), std::move(components), description);
     }
     std::vector<sdk::ControllerComponent> components;
     if (!script.empty()) components.push_back(load_python_controller(script));
+    const py::gil_scoped_release nogil;
     return sdk::controller_main(n, rest.data(), std::move(components), description);
   } catch (const std::exception& e) {  // loading the script (the mains map their own errors to exit codes)
     std::fprintf(stderr, "%s: cannot load %s: %s\n", argv[0], script.c_str(), e.what());

@@ -1,7 +1,11 @@
 #pragma once
 // What the Python components share (dobcsim-py-controller, dobcsim-py-observer): numpy ↔ Eigen, the script's
 // PARAMS as a schema, params as a dict, importing the script, the loop's context, and the whole main. The
-// interpreter must be running (py::scoped_interpreter) on the thread that calls these.
+// interpreter must be running (py::scoped_interpreter) and the caller must hold the GIL.
+//
+// Threads: while the loop runs, the main thread does not hold the GIL, because a component handles samples in
+// the DDS thread that received them (runtime::Component, one call at a time). Every entry into Python from the
+// SDK's interfaces (make, update, initial, predict, destruction) therefore takes the GIL itself.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/runtime/messages.h"
 #include "dobcsim/sdk/params.h"
@@ -12,10 +16,16 @@
 #include <Eigen/Core>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 
 namespace dobcsim::python {
 namespace py = pybind11;
+
+/// A Python object that may be copied and destroyed on any thread, holding the GIL or not (a component's `make`
+/// keeps the script's module so).
+using SharedObject = std::shared_ptr<const py::object>;
+SharedObject share(py::object object);
 
 /// A vector (1-D array) or a matrix (2-D array, row by row).
 py::array_t<double> to_numpy(const Eigen::MatrixXd& m, bool vector);

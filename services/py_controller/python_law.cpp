@@ -14,8 +14,16 @@ namespace {
 // A Python `Law` behind the SDK's interface. Python errors become std::runtime_error with the traceback's message.
 class PythonLaw final : public sdk::ControlLaw {
  public:
-  explicit PythonLaw(py::object law) : law_(std::move(law)), update_(law_.attr("update")) {}
+  explicit PythonLaw(py::object law) : law_(std::move(law)), update_(law_.attr("update")) {}  // holding the GIL
+  ~PythonLaw() override {
+    const py::gil_scoped_acquire gil;
+    update_ = py::object();
+    law_ = py::object();
+  }
+  PythonLaw(const PythonLaw&) = delete;
+  PythonLaw& operator=(const PythonLaw&) = delete;
   Eigen::VectorXd update(const sdk::ControlInput& in) override {
+    const py::gil_scoped_acquire gil;
     try {
       const auto u = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
           update_(in.k, in.t, to_numpy(in.x, true), to_numpy(in.d_hat, true)));
@@ -40,11 +48,12 @@ sdk::ControllerComponent load_python_controller(const fs::path& script) {
   c.description = "Python law " + fs::absolute(script).string();
   c.schema = schema_of(module);
   const auto schema = c.schema;
-  c.make = [module, schema](const sdk::ControllerContext& ctx) -> std::unique_ptr<sdk::ControlLaw> {
+  c.make = [module = share(module), schema](const sdk::ControllerContext& ctx) -> std::unique_ptr<sdk::ControlLaw> {
+    const py::gil_scoped_acquire gil;
     auto context = loop_context(ctx.scenario, ctx.settings.name);
     context["observer"] = ctx.settings.observer;
     try {
-      return std::make_unique<PythonLaw>(module.attr("Law")(params_dict(schema, ctx.params), context));
+      return std::make_unique<PythonLaw>(module->attr("Law")(params_dict(schema, ctx.params), context));
     } catch (const py::error_already_set& e) {
       throw std::invalid_argument(std::string("Python Law(params, context) failed: ") + e.what());
     }

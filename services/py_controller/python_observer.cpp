@@ -22,17 +22,28 @@ namespace {
 
 class PythonObserver final : public sdk::Observer {
  public:
-  PythonObserver(py::object observer, sdk::LoopSizes sizes) : obj_(std::move(observer)), sizes_(sizes) {
+  PythonObserver(py::object observer, sdk::LoopSizes sizes) : obj_(std::move(observer)), sizes_(sizes) {  // holding the GIL
     has_predict_ = py::hasattr(obj_, "predict");
   }
-  sdk::EstimateValue initial() const override { return call("initial", [&] { return obj_.attr("initial")(); }); }
+  ~PythonObserver() override {
+    const py::gil_scoped_acquire gil;
+    obj_ = py::object();
+  }
+  PythonObserver(const PythonObserver&) = delete;
+  PythonObserver& operator=(const PythonObserver&) = delete;
+  sdk::EstimateValue initial() const override {
+    const py::gil_scoped_acquire gil;
+    return call("initial", [&] { return obj_.attr("initial")(); });
+  }
   sdk::EstimateValue update(const sdk::ObserverInput& in) override {
+    const py::gil_scoped_acquire gil;
     return call("update", [&] {
       return obj_.attr("update")(in.k, in.t, to_numpy(in.x, true), to_numpy(in.y, true), to_numpy(in.u_previous, true));
     });
   }
   std::optional<sdk::EstimateValue> predict(std::uint64_t k, double t) override {
     if (!has_predict_) return std::nullopt;
+    const py::gil_scoped_acquire gil;
     std::optional<sdk::EstimateValue> out;
     try {
       const py::object r = obj_.attr("predict")(k, t);
@@ -78,10 +89,11 @@ sdk::ObserverComponent load_python_observer(const fs::path& script) {
   c.description = "Python observer " + fs::absolute(script).string();
   c.schema = schema_of(module);
   const auto schema = c.schema;
-  c.make = [module, schema](const sdk::ObserverContext& ctx) -> std::unique_ptr<sdk::Observer> {
+  c.make = [module = share(module), schema](const sdk::ObserverContext& ctx) -> std::unique_ptr<sdk::Observer> {
+    const py::gil_scoped_acquire gil;
     const auto context = loop_context(ctx.scenario, ctx.settings.name);
     try {
-      return std::make_unique<PythonObserver>(module.attr("Observer")(params_dict(schema, ctx.params), context), ctx.sizes());
+      return std::make_unique<PythonObserver>(module->attr("Observer")(params_dict(schema, ctx.params), context), ctx.sizes());
     } catch (const py::error_already_set& e) {
       throw std::invalid_argument(std::string("Python Observer(params, context) failed: ") + e.what());
     }

@@ -151,7 +151,10 @@ const Section<RunSettings>& run() {
                  "realtime: SCHED_FIFO priority of every component (0: the default scheduler; refused → a note, not an error)",
                  0, 99)
         .choice("lock_memory", &RunSettings::lock_memory, {{"on", true}, {"off", false}},
-                "realtime: mlockall every component's memory (no page faults on the step path)");
+                "realtime: mlockall every component's memory (no page faults on the step path)")
+        .choice("dispatch", &RunSettings::dispatch_in_callback, {{"callback", true}, {"thread", false}},
+                "distributed: a component handles a sample in the DDS callback that received it (callback: a thread "
+                "wake-up less per hop), or on its own thread (thread); results are the same");
     return r;
   }();
   return section;

@@ -25,6 +25,7 @@
 #include <netinet/in.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <chrono>
@@ -143,11 +144,17 @@ void use_peers(fdds::DomainParticipantQos& pqos, const std::string& peers) {
   if (list.empty()) throw std::invalid_argument("--peers '" + peers + "': expected IPv4 addresses separated by commas");
 }
 
+// A topic the endpoint writes too (the disturbance generator reads dobcsim/run/status): its samples are only
+// queued, never handled in the callback. Fast DDS calls on_data_available holding the reader's lock, and a
+// write from this process takes that lock for its own reader (intra-process delivery): handling the sample in the
+// callback, under the component's lock, while the component's thread writes under it, would deadlock.
 struct ReaderListener : fdds::DataReaderListener {
   Topic topic;
   runtime::Inbox* inbox = nullptr;
+  bool queue_only = false;
   std::atomic<std::int32_t> matched{0};
-  ReaderListener(Topic t, runtime::Inbox* i) : topic(t), inbox(i) {}
+  ReaderListener(Topic t, runtime::Inbox* i, bool q) : topic(t), inbox(i), queue_only(q) {}
+  void put(runtime::Event e) const { queue_only ? inbox->enqueue(std::move(e)) : inbox->push(std::move(e)); }
 
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) override {
     matched = info.current_count;
@@ -174,9 +181,9 @@ struct TypedReaderListener final : ReaderListener {
         if (!info.valid_data) continue;
         const auto who = handle_id(info.publication_handle);
         try {
-          inbox->push(runtime::Delivery{to_core(sample), who, participant_of(who)});
+          put(runtime::Delivery{to_core(sample), who, participant_of(who)});
         } catch (const std::exception& e) {
-          inbox->push(runtime::Rejected{topic, who, e.what(), participant_of(who)});
+          put(runtime::Rejected{topic, who, e.what(), participant_of(who)});
         }
       }
     } catch (...) {
@@ -184,9 +191,9 @@ struct TypedReaderListener final : ReaderListener {
   }
 };
 
-std::unique_ptr<ReaderListener> make_reader_listener(Topic t, runtime::Inbox* inbox) {
+std::unique_ptr<ReaderListener> make_reader_listener(Topic t, runtime::Inbox* inbox, bool queue_only) {
   return with_topic(t, [&](auto topic) -> std::unique_ptr<ReaderListener> {
-    return std::make_unique<TypedReaderListener<decltype(topic)::value>>(t, inbox);
+    return std::make_unique<TypedReaderListener<decltype(topic)::value>>(t, inbox, queue_only);
   });
 }
 
@@ -323,6 +330,8 @@ class DdsEndpoint final : public runtime::Endpoint {
     return participant_of(handle_id(h));
   }
 
+  bool delivers_on_transport_threads() const override { return true; }
+
   void assert_liveliness(Topic topic) override {
     const auto it = writers_.find(topic);
     if (it != writers_.end()) it->second.writer->assert_liveliness();
@@ -367,7 +376,8 @@ class DdsEndpoint final : public runtime::Endpoint {
                                "' in the QoS file");
     }
     Reader r;
-    r.listener = make_reader_listener(t, &inbox_);
+    const bool writes_too = std::find(spec_.writes.begin(), spec_.writes.end(), t) != spec_.writes.end();
+    r.listener = make_reader_listener(t, &inbox_, writes_too);
     const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
                                                          << fdds::StatusMask::liveliness_changed();
     r.reader = subscriber_->create_datareader(topic(t), qos, r.listener.get(), mask);

@@ -13,6 +13,14 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 constexpr std::size_t kMaxHeld = 100000;  // data events held before the first run command (a few in practice)
+// How many components' step() this thread is inside: an event pushed from inside one is queued (see deliver).
+thread_local int t_stepping = 0;
+struct Stepping {
+  Stepping() { ++t_stepping; }
+  ~Stepping() { --t_stepping; }
+  Stepping(const Stepping&) = delete;
+  Stepping& operator=(const Stepping&) = delete;
+};
 static_assert(kTopicCount <= 32, "members_ holds a member's topics as the bits of a std::uint32_t");
 }  // namespace
 
@@ -229,6 +237,7 @@ Component::Clock::time_point Component::next_deadline() const {
 }
 
 void Component::step(const Event* event) {
+  const Stepping stepping;
   try {
     if (event != nullptr) dispatch(*event);
     if (finished_) return;
@@ -317,12 +326,45 @@ int Component::end() {
   return exit_code_;
 }
 
+bool Component::deliver(Event& event) {
+  // Pushed from inside a step (this process's own sample, another component's publish in the same thread): queued,
+  // so no lock is taken twice and no handler runs inside another. Run commands may create DDS entities
+  // (Endpoint::open_data), which is not done inside a DDS callback; liveliness changes come from Fast DDS's timer
+  // thread, which may hold its locks (and a failover may publish); local events come from this process.
+  if (t_stepping > 0 || std::holds_alternative<LocalEvent>(event) || std::holds_alternative<WriterLiveliness>(event)) return false;
+  if (const auto* d = std::get_if<Delivery>(&event); d != nullptr && std::holds_alternative<RunCommand>(d->message)) return false;
+  try {
+    std::lock_guard lock(loop_mutex_);
+    if (finished_) return false;
+    step(&event);
+    // run()'s thread sleeps until waiting_until_: wake it if it must do something sooner, or stop.
+    if (finished_ || next_deadline() < waiting_until_) endpoint_.inbox().wake();
+    return true;
+  } catch (...) {  // step() catches what the logic throws; nothing may cross the DDS callback
+    return true;
+  }
+}
+
 int Component::run() {
-  begin();
-  while (!finished_) {
-    const auto event = endpoint_.inbox().pop_until(next_deadline());
+  auto& inbox = endpoint_.inbox();
+  const bool direct = options_.direct_dispatch && endpoint_.delivers_on_transport_threads();
+  if (direct) inbox.set_handler([this](Event& e) { return deliver(e); });  // before Ready is said
+  {
+    std::lock_guard lock(loop_mutex_);
+    begin();
+  }
+  for (;;) {
+    {
+      std::lock_guard lock(loop_mutex_);
+      if (finished_) break;
+      waiting_until_ = next_deadline();
+    }
+    const auto event = inbox.pop_until(waiting_until_);  // written only by this thread
+    std::lock_guard lock(loop_mutex_);
+    if (finished_) break;  // a transport thread's event ended it while this one waited
     step(event ? &*event : nullptr);
   }
+  if (direct) inbox.set_handler(nullptr);  // waits for a delivery in progress; later ones are queued, unread
   return end();
 }
 

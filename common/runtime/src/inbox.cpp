@@ -2,7 +2,21 @@
 
 namespace dobcsim::runtime {
 
+void Inbox::set_handler(Handler handler) {
+  std::unique_lock lock(handler_mutex_);
+  handler_ = std::move(handler);
+  has_handler_.store(static_cast<bool>(handler_), std::memory_order_release);
+}
+
 void Inbox::push(Event event) {
+  if (has_handler_.load(std::memory_order_acquire)) {
+    std::shared_lock lock(handler_mutex_);
+    if (handler_ && handler_(event)) return;
+  }
+  enqueue(std::move(event));
+}
+
+void Inbox::enqueue(Event event) {
   {
     std::lock_guard lock(mutex_);
     events_.push_back(std::move(event));
@@ -25,8 +39,17 @@ std::optional<Event> Inbox::take_locked() {
 
 std::optional<Event> Inbox::pop_until(std::chrono::steady_clock::time_point deadline) {
   std::unique_lock lock(mutex_);
-  if (!ready_.wait_until(lock, deadline, [this] { return head_ < events_.size(); })) return std::nullopt;
+  ready_.wait_until(lock, deadline, [this] { return head_ < events_.size() || woken_; });
+  woken_ = false;
   return take_locked();
+}
+
+void Inbox::wake() {
+  {
+    std::lock_guard lock(mutex_);
+    woken_ = true;
+  }
+  ready_.notify_one();
 }
 
 std::optional<Event> Inbox::try_pop() {

@@ -61,6 +61,7 @@ std::unique_ptr<runtime::Component> make_service(const config::Scenario& s, cons
 runtime::ComponentOptions component_options(const config::Scenario& s) {
   runtime::ComponentOptions o;
   o.resend_period = std::chrono::duration<double>(s.run.resend_period);
+  o.direct_dispatch = s.run.dispatch_in_callback;
   return o;
 }
 

@@ -157,6 +157,9 @@ struct RunSettings {
   /// Real time only: SCHED_FIFO priority of every component process (0: the default scheduler), and mlockall.
   std::int64_t priority = 0;
   bool lock_memory = false;
+  /// Distributed runs: a component handles a sample in the DDS callback that received it (true: no thread wake-up
+  /// per hop), or hands it to its own thread (false). Results are the same either way.
+  bool dispatch_in_callback = true;
 };
 
 /// A scripted event at a step boundary (docs/scenarios.md): the runner holds the plant before sample `step`,

@@ -4,8 +4,14 @@
 //   starting → ready (endpoints created, heartbeat running) → running (first RunUntil) ⇄ paused → done
 //   any state → failed (an exception in the logic, a rejected sample); Stop → exit 0; Abort → exit 2.
 //
-// One thread (the caller of run()) takes events from the endpoint's inbox and calls the service's handlers;
-// no service logic runs in transport threads. Status (state, last step, endpoint matches) is published on
+// Threads: the service's handlers run one at a time, never concurrently, each with the component's lock held.
+// With a DDS endpoint (Endpoint::delivers_on_transport_threads) and `direct_dispatch` (the default), a data
+// sample or a rejection is handled in the DDS thread that received it: a lockstep hop then costs no thread
+// wake-up (docs/benchmarks.md). Run commands, liveliness changes, local events and the timers are handled by
+// the caller of run(), which also takes whatever was queued: events pushed from inside a handler (a sample this
+// process publishes to itself) are queued, never handled recursively. No exception leaves a DDS callback.
+//
+// Status (state, last step, endpoint matches) is published on
 // every change and every `status_period` as a heartbeat. If nothing arrives for `resend_period` while the
 // component has published something, it re-sends its latest output (on_resend): this is how the lockstep
 // recovers from a sample lost during discovery. Receivers ignore samples for steps they have completed,
@@ -26,6 +32,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -38,6 +45,8 @@ struct ComponentOptions {
   std::chrono::duration<double> resend_period{0.05};  ///< first re-send; doubles up to 1 s while nothing arrives
   std::chrono::milliseconds liveliness_period{50};     ///< MANUAL_BY_TOPIC assertion of the control writer (lease 200 ms)
   std::chrono::milliseconds drain_timeout{3000};       ///< a stop request waits at most this long for caught_up()
+  /// Handle samples in the transport thread that delivered them (see above); false: always on run()'s thread.
+  bool direct_dispatch = true;
 };
 
 /// Process exit codes of the services.
@@ -111,6 +120,8 @@ class Component {
   void publish_status();
   void dispatch(const Event& event);
   void step(const Event* event);  ///< one turn of the loop: the event (if any), then the timers
+  /// Inbox::Handler of run(): handles a transport thread's event at once, or returns false to have it queued.
+  bool deliver(Event& event);
   void fail(const std::string& why);
   void stop_now(std::string why);
   void flush_record();
@@ -153,6 +164,8 @@ class Component {
   std::map<std::string, std::uint32_t> members_;     // participant identity → the topics its roles write (bit t)
   std::deque<Event> held_;                           // data events that came before the members were known
   std::vector<TopicDrops> drops_;
+  std::mutex loop_mutex_;                            // held by whichever thread runs step()
+  Clock::time_point waiting_until_ = Clock::time_point::max();  // the deadline run()'s thread waits for
 };
 
 }  // namespace dobcsim::runtime

@@ -4,14 +4,18 @@
 // Services are written against this interface only, so the same code runs both ways.
 //
 // Incoming samples, rejections and liveliness changes arrive as Events in the endpoint's Inbox, in arrival
-// order; the component's own thread takes them out. Nothing is processed in the transport's threads.
+// order. The component that reads the inbox either takes them out on its own thread, or (Inbox::set_handler,
+// DDS endpoints only) handles each in the transport thread that delivered it, serialized with its own thread.
 #include "dobcsim/runtime/messages.h"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <shared_mutex>
 #include <string>
 #include <variant>
 #include <vector>
@@ -51,9 +55,17 @@ using Event = std::variant<Delivery, Rejected, WriterLiveliness, LocalEvent>;
 /// A thread-safe FIFO of events; many producers, one consumer.
 class Inbox {
  public:
+  /// Takes an event at once, in the pushing thread; returns false to have it queued instead. Never throws.
+  using Handler = std::function<bool(Event&)>;
+  /// Offers every pushed event to `handler` first (nullptr: none). Clearing it waits for calls in progress.
+  void set_handler(Handler handler);
   void push(Event event);
-  /// The oldest event, waiting until `deadline` at most; std::nullopt on timeout.
+  /// push() without offering it to the handler: always queued.
+  void enqueue(Event event);
+  /// The oldest event, waiting until `deadline` at most; std::nullopt on timeout or after wake().
   std::optional<Event> pop_until(std::chrono::steady_clock::time_point deadline);
+  /// Ends a pop_until that is waiting (or the next one) early, with std::nullopt.
+  void wake();
   /// The oldest event if there is one, else std::nullopt at once (no wait, no system call).
   std::optional<Event> try_pop();
 
@@ -66,6 +78,10 @@ class Inbox {
   // per event).
   std::vector<Event> events_;
   std::size_t head_ = 0;
+  bool woken_ = false;
+  std::atomic<bool> has_handler_{false};
+  std::shared_mutex handler_mutex_;  // shared by pushes calling handler_, exclusive to change it
+  Handler handler_;
 };
 
 /// Which topics an endpoint writes and reads.
@@ -101,6 +117,10 @@ class Endpoint {
   /// only dobcsim/run/status and dobcsim/run/command until the runner admits it: a participant that is never
   /// admitted never matches a data topic). Idempotent; a no-op for endpoints that have them all.
   virtual void open_data() {}
+  /// Events are pushed by transport threads that hold no lock of the endpoint's (DDS): a component may handle them
+  /// in those threads (Inbox::set_handler). False for the in-memory bus, which pushes from the publisher's thread
+  /// under its own lock.
+  virtual bool delivers_on_transport_threads() const { return false; }
 
   const EndpointSpec& spec() const { return spec_; }
   Inbox& inbox() { return inbox_; }
