@@ -66,7 +66,7 @@
          Reliable, volatile, KEEP_ALL. No sample is ever dropped for a slow reader: a writer whose
          history is full of unacknowledged samples blocks (up to 10 s, then the write fails and the component
          reports it). The history holds 50000 samples because a reader whose process was killed stays matched,
-         acknowledging nothing, until its participant's lease (5 s) expires: at 3000 steps/s that is 15000
+         acknowledging nothing, until its participant's lease (5 s) expires: at 5000 steps/s that is 25000
          samples. Writers send a heartbeat every 20 ms (Fast DDS's default is 3 s), so acknowledged samples leave
          their history quickly. -->
     <data_writer profile_name="dobcsim/data">

@@ -19,7 +19,7 @@ namespace dobcsim::python {
 
 SharedObject share(py::object object) {
   return SharedObject(new py::object(std::move(object)), [](const py::object* o) {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     delete o;
   });
 }

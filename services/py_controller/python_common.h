@@ -22,6 +22,27 @@
 namespace dobcsim::python {
 namespace py = pybind11;
 
+/// Holds the GIL for its scope, on any thread. The first one on a thread Python did not start keeps that thread's
+/// Python thread state for the thread's life (pybind11's gil_scoped_acquire alone makes and deletes one per call):
+/// a DDS thread that calls a law at every sample keeps one state, so its thread-local Python state (numpy's error
+/// settings, threading.local) persists between calls. It is not the state of the main thread, where the script was
+/// imported and the object made.
+class __attribute__((visibility("hidden"))) Gil {  // hidden, as pybind11's types are
+ public:
+  Gil() {
+    thread_local bool kept = false;
+    if (!kept) {
+      acquire_.inc_ref();
+      kept = true;
+    }
+  }
+  Gil(const Gil&) = delete;
+  Gil& operator=(const Gil&) = delete;
+
+ private:
+  py::gil_scoped_acquire acquire_;
+};
+
 /// A Python object that may be copied and destroyed on any thread, holding the GIL or not (a component's `make`
 /// keeps the script's module so).
 using SharedObject = std::shared_ptr<const py::object>;

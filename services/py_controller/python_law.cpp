@@ -16,14 +16,14 @@ class PythonLaw final : public sdk::ControlLaw {
  public:
   explicit PythonLaw(py::object law) : law_(std::move(law)), update_(law_.attr("update")) {}  // holding the GIL
   ~PythonLaw() override {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     update_ = py::object();
     law_ = py::object();
   }
   PythonLaw(const PythonLaw&) = delete;
   PythonLaw& operator=(const PythonLaw&) = delete;
   Eigen::VectorXd update(const sdk::ControlInput& in) override {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     try {
       const auto u = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
           update_(in.k, in.t, to_numpy(in.x, true), to_numpy(in.d_hat, true)));
@@ -49,7 +49,7 @@ sdk::ControllerComponent load_python_controller(const fs::path& script) {
   c.schema = schema_of(module);
   const auto schema = c.schema;
   c.make = [module = share(module), schema](const sdk::ControllerContext& ctx) -> std::unique_ptr<sdk::ControlLaw> {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     auto context = loop_context(ctx.scenario, ctx.settings.name);
     context["observer"] = ctx.settings.observer;
     try {

@@ -26,24 +26,24 @@ class PythonObserver final : public sdk::Observer {
     has_predict_ = py::hasattr(obj_, "predict");
   }
   ~PythonObserver() override {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     obj_ = py::object();
   }
   PythonObserver(const PythonObserver&) = delete;
   PythonObserver& operator=(const PythonObserver&) = delete;
   sdk::EstimateValue initial() const override {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     return call("initial", [&] { return obj_.attr("initial")(); });
   }
   sdk::EstimateValue update(const sdk::ObserverInput& in) override {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     return call("update", [&] {
       return obj_.attr("update")(in.k, in.t, to_numpy(in.x, true), to_numpy(in.y, true), to_numpy(in.u_previous, true));
     });
   }
   std::optional<sdk::EstimateValue> predict(std::uint64_t k, double t) override {
     if (!has_predict_) return std::nullopt;
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     std::optional<sdk::EstimateValue> out;
     try {
       const py::object r = obj_.attr("predict")(k, t);
@@ -90,7 +90,7 @@ sdk::ObserverComponent load_python_observer(const fs::path& script) {
   c.schema = schema_of(module);
   const auto schema = c.schema;
   c.make = [module = share(module), schema](const sdk::ObserverContext& ctx) -> std::unique_ptr<sdk::Observer> {
-    const py::gil_scoped_acquire gil;
+    const Gil gil;
     const auto context = loop_context(ctx.scenario, ctx.settings.name);
     try {
       return std::make_unique<PythonObserver>(module->attr("Observer")(params_dict(schema, ctx.params), context), ctx.sizes());

@@ -62,11 +62,11 @@ TEST(Inbox, WakeEndsAWaitEarlyWithNothingAndAlsoTheNextWaitIfNoneIsWaiting) {
 }
 
 // An endpoint whose events a test thread pushes, as a DDS endpoint's transport threads do. It keeps what the
-// component publishes with the thread that published it, and, like Fast DDS's intra-process delivery to a reader
-// of one's own, pushes every estimate back into its own inbox from inside the publish.
+// component publishes with the thread that published it; with `loop_back`, like Fast DDS's intra-process delivery
+// to a reader of one's own, it pushes every estimate back into its own inbox from inside the publish.
 class TransportEndpoint final : public Endpoint {
  public:
-  explicit TransportEndpoint(EndpointSpec spec) : Endpoint(std::move(spec)) {}
+  TransportEndpoint(EndpointSpec spec, bool loop_back) : Endpoint(std::move(spec)), loop_back_(loop_back) {}
   struct Sent {
     Message message;
     std::thread::id thread;
@@ -78,7 +78,7 @@ class TransportEndpoint final : public Endpoint {
       sent_.push_back({m, std::this_thread::get_id()});
     }
     changed_.notify_all();
-    if (std::holds_alternative<Estimate>(m)) inbox_.push(from(identity(), m));  // a sample of its own: queued
+    if (loop_back_ && std::holds_alternative<Estimate>(m)) inbox_.push(from(identity(), m));  // its own: queued
   }
   std::vector<EndpointMatch> matches() const override { return {}; }
   void flush(Topic, std::chrono::milliseconds) override {}
@@ -115,7 +115,41 @@ class TransportEndpoint final : public Endpoint {
   std::condition_variable changed_;
   std::vector<Sent> sent_;
   std::thread::id open_data_thread_;
+  bool loop_back_ = false;
 };
+
+bool has_estimate(const std::vector<TransportEndpoint::Sent>& sent, std::uint64_t k) {
+  return std::any_of(sent.begin(), sent.end(), [k](const auto& x) {
+    const auto* e = std::get_if<Estimate>(&x.message);
+    return e != nullptr && e->stamp.step == k;
+  });
+}
+
+PlantOutput sample_at(const config::Scenario& s, std::uint64_t k) {
+  PlantOutput p;
+  p.stamp = {k, s.time.time_of(k)};
+  p.x = s.plant.x0 * (1.0 + 0.1 * static_cast<double>(k));
+  p.y = s.plant.model.C0 * p.x;
+  p.u_applied = Eigen::VectorXd::Constant(1, 0.01 * static_cast<double>(k));
+  return p;
+}
+
+// No re-send and no heartbeat within a test: every estimate is the answer to a sample.
+ComponentOptions quiet_options(bool direct) {
+  ComponentOptions opts;
+  opts.direct_dispatch = direct;
+  opts.resend_period = std::chrono::duration<double>(60.0);
+  opts.status_period = std::chrono::milliseconds(60000);
+  return opts;
+}
+
+RunCommand run_command(std::uint64_t seq, std::vector<RunCommand::Binding> members) {
+  RunCommand go;
+  go.seq = seq;
+  go.until_step = 1000;
+  go.members = std::move(members);
+  return go;
+}
 
 struct DispatchRun {
   std::vector<Estimate> estimates;
@@ -126,13 +160,11 @@ struct DispatchRun {
 
 // The Section 4 observer of the A4D DOBC scenario, driven by this thread as its transport: a RunUntil, then the
 // plant's samples 0..9, each once the previous estimate is out.
-DispatchRun drive_observer(bool direct) {
+DispatchRun drive_observer(bool direct, bool loop_back = false) {
   const auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
   const auto planned = services::find_component(s, Role::Observer, "dob");
-  TransportEndpoint ep(planned.endpoint());
-  ComponentOptions opts;
-  opts.direct_dispatch = direct;
-  auto service = services::make_service(s, planned, ep, opts);
+  TransportEndpoint ep(planned.endpoint(), loop_back);
+  auto service = services::make_service(s, planned, ep, quiet_options(direct));
   DispatchRun out;
   out.transport_thread = std::this_thread::get_id();
   std::thread loop([&] { service->run(); });
@@ -143,26 +175,12 @@ DispatchRun drive_observer(bool direct) {
       return st != nullptr && st->state == ComponentState::Ready;
     });
   })) << "the component did not say it is ready";
-  RunCommand go;
-  go.seq = 1;
-  go.until_step = 1000;
-  go.members = {{"plant", Role::Plant, "plant-participant"}, {"dob", Role::Observer, ep.identity()}};
-  ep.inbox().push(from("runner", go));
+  ep.inbox().push(from("runner", run_command(1, {{"plant", Role::Plant, "plant-participant"}, {"dob", Role::Observer, ep.identity()}})));
   out.open_data_thread = ep.opened_by();  // the command is being handled: the samples below find the members known
   EXPECT_NE(out.open_data_thread, std::thread::id{}) << "the run command was not acted on";
   for (std::uint64_t k = 0; k < 10; ++k) {
-    PlantOutput p;
-    p.stamp = {k, s.time.time_of(k)};
-    p.x = s.plant.x0 * (1.0 + 0.1 * static_cast<double>(k));
-    p.y = s.plant.model.C0 * p.x;
-    p.u_applied = Eigen::VectorXd::Constant(1, 0.01 * static_cast<double>(k));
-    ep.inbox().push(from("plant-participant", p));
-    EXPECT_TRUE(ep.wait([k](const auto& sent) {
-      return std::any_of(sent.begin(), sent.end(), [k](const auto& x) {
-        const auto* e = std::get_if<Estimate>(&x.message);
-        return e != nullptr && e->stamp.step == k;
-      });
-    })) << "no estimate for sample " << k;
+    ep.inbox().push(from("plant-participant", sample_at(s, k)));
+    EXPECT_TRUE(ep.wait([k](const auto& sent) { return has_estimate(sent, k); })) << "no estimate for sample " << k;
   }
   service->request_stop();
   service->request_stop();
@@ -179,7 +197,9 @@ DispatchRun drive_observer(bool direct) {
 TEST(Dispatch, InCallbackModeASampleIsHandledInTheThreadThatDeliveredItAndACommandOnTheComponentsOwn) {
   const auto run = drive_observer(true);
   ASSERT_EQ(run.estimates.size(), 10u);
-  for (std::size_t k = 0; k < run.estimates.size(); ++k) {
+  // Sample 0 may find the component still finishing the command (then it is queued); every later one is pushed
+  // once the previous estimate is out, so it is handled where it was pushed.
+  for (std::size_t k = 1; k < run.estimates.size(); ++k) {
     EXPECT_EQ(run.estimate_threads[k], run.transport_thread) << "estimate " << k << " was not made in the delivering thread";
   }
   EXPECT_EQ(run.open_data_thread, run.service_thread) << "a run command (it makes DDS entities) must be handled on the "
@@ -198,6 +218,39 @@ TEST(Dispatch, InThreadModeEverythingIsHandledOnTheComponentsThreadAndTheEstimat
     EXPECT_EQ(queued.estimates[k].d_hat, direct.estimates[k].d_hat) << k;  // bit for bit
     EXPECT_EQ(queued.estimates[k].w_hat, direct.estimates[k].w_hat) << k;
     EXPECT_EQ(queued.estimates[k].x_hat, direct.estimates[k].x_hat) << k;
+  }
+}
+
+// A sample the component publishes to a reader of its own from inside a handler (Fast DDS's intra-process delivery)
+// is queued: handled recursively it would take the component's lock twice (a hang, which the test's timeout ends).
+TEST(Dispatch, ASampleAComponentSendsItselfFromInsideAHandlerIsQueuedNotHandledThere) {
+  const auto run = drive_observer(true, true);
+  ASSERT_EQ(run.estimates.size(), 10u);
+  for (std::size_t k = 0; k < run.estimates.size(); ++k) EXPECT_EQ(run.estimates[k].stamp.step, k);
+}
+
+// Arrival order: a run command that admits a new member is queued (it is handled on the component's thread); that
+// member's first sample, pushed right after it, must be handled after it, not before (as a stranger's, dropped).
+TEST(Dispatch, ASampleThatArrivesWhileACommandWaitsInTheQueueIsHandledAfterIt) {
+  const auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 1.0);
+  const auto planned = services::find_component(s, Role::Observer, "dob");
+  for (int round = 0; round < 20; ++round) {
+    TransportEndpoint ep(planned.endpoint(), false);
+    auto service = services::make_service(s, planned, ep, quiet_options(true));
+    std::thread loop([&] { service->run(); });
+    ASSERT_TRUE(ep.wait([](const auto& sent) {
+      return std::any_of(sent.begin(), sent.end(), [](const auto& x) { return std::holds_alternative<Status>(x.message); });
+    }));
+    ep.inbox().push(from("runner", run_command(1, {{"dob", Role::Observer, ep.identity()}})));  // no plant yet
+    ASSERT_NE(ep.opened_by(), std::thread::id{});
+    std::this_thread::sleep_for(20ms);  // the first command is done: samples may now be handled in this thread
+    ep.inbox().push(from("runner", run_command(2, {{"plant", Role::Plant, "plant-participant"}, {"dob", Role::Observer, ep.identity()}})));
+    ep.inbox().push(from("plant-participant", sample_at(s, 0)));  // right behind the command that admits its sender
+    const bool answered = ep.wait([](const auto& sent) { return has_estimate(sent, 0); });
+    service->request_stop();
+    service->request_stop();
+    loop.join();
+    ASSERT_TRUE(answered) << "round " << round << ": the sample was handled before the command that admits its sender";
   }
 }
 

@@ -20,6 +20,7 @@ struct Stepping {
   ~Stepping() { --t_stepping; }
   Stepping(const Stepping&) = delete;
   Stepping& operator=(const Stepping&) = delete;
+  Inbox::QueueOnly queue_only;  // pushes from inside the step take no handler's lock under the component's
 };
 static_assert(kTopicCount <= 32, "members_ holds a member's topics as the bits of a std::uint32_t");
 }  // namespace
@@ -123,6 +124,7 @@ void Component::on_command(const RunCommand& cmd) {
   if (!data_open_ && members_.count(me) != 0) {
     endpoint_.open_data();  // admitted: now (and only now) this participant matches the data topics
     data_open_ = true;
+    direct_ready_.store(true, std::memory_order_release);  // no endpoint is created from here on (see deliver)
   }
   // Samples are held until the run starts (not at an Admit: the members are still being admitted, and a peer's
   // sample must not be dropped as a stranger's only because its admission is still on its way).
@@ -236,7 +238,7 @@ Component::Clock::time_point Component::next_deadline() const {
   return std::min(deadline, wakeup_time());
 }
 
-void Component::step(const Event* event) {
+void Component::step(const Event* event, bool timers) {
   const Stepping stepping;
   try {
     if (event != nullptr) dispatch(*event);
@@ -254,6 +256,7 @@ void Component::step(const Event* event) {
         resend_after_ = resend_first_;
       }
     }
+    if (!timers) return;
     if (now >= wakeup_time()) on_wakeup();
     if (has_output_ && now >= last_input_ + resend_after_) {
       on_resend();
@@ -271,6 +274,8 @@ void Component::step(const Event* event) {
     }
   } catch (const std::exception& e) {
     fail(e.what());
+  } catch (...) {  // not a std::exception: still a failure with a message, never an escape into a DDS callback
+    fail("an exception that is not a std::exception");
   }
 }
 
@@ -327,28 +332,55 @@ int Component::end() {
 }
 
 bool Component::deliver(Event& event) {
-  // Pushed from inside a step (this process's own sample, another component's publish in the same thread): queued,
-  // so no lock is taken twice and no handler runs inside another. Run commands may create DDS entities
-  // (Endpoint::open_data), which is not done inside a DDS callback; liveliness changes come from Fast DDS's timer
-  // thread, which may hold its locks (and a failover may publish); local events come from this process.
-  if (t_stepping > 0 || std::holds_alternative<LocalEvent>(event) || std::holds_alternative<WriterLiveliness>(event)) return false;
+  // Queued (false), and so handled by run()'s thread:
+  // - anything pushed from inside a step (this process's own sample, another component's publish in the same
+  //   thread), so that no lock is taken twice and no handler runs inside another;
+  // - everything until the data endpoints exist: a DDS thread must not wait for the component's lock while the
+  //   component creates readers and writers under it (Fast DDS takes the receiver's lock to register them, which
+  //   the waiting thread holds);
+  // - run commands (they may create those endpoints) and what comes on the control topics;
+  // - liveliness changes (Fast DDS's timer thread, which may hold its locks; a failover may publish) and local
+  //   events (this process's own).
+  if (t_stepping > 0 || !direct_ready_.load(std::memory_order_acquire)) return false;
+  if (std::holds_alternative<LocalEvent>(event) || std::holds_alternative<WriterLiveliness>(event)) return false;
   if (const auto* d = std::get_if<Delivery>(&event); d != nullptr && std::holds_alternative<RunCommand>(d->message)) return false;
+  if (const auto* r = std::get_if<Rejected>(&event); r != nullptr && (r->topic == Topic::RunCommand || r->topic == Topic::Status)) {
+    return false;
+  }
   try {
     std::lock_guard lock(loop_mutex_);
-    if (finished_) return false;
-    step(&event);
+    auto& inbox = endpoint_.inbox();
+    // Arrival order: an event queued before this one (a run command) is handled first. Events leave the queue
+    // only under this lock, so an empty queue here means every earlier one has been handled.
+    if (finished_ || !inbox.empty()) {
+      inbox.enqueue(std::move(event));
+      return true;
+    }
+    step(&event, false);  // the event only: the timers are run()'s thread's
     // run()'s thread sleeps until waiting_until_: wake it if it must do something sooner, or stop.
-    if (finished_ || next_deadline() < waiting_until_) endpoint_.inbox().wake();
+    if (finished_ || next_deadline() < waiting_until_) inbox.wake();
     return true;
-  } catch (...) {  // step() catches what the logic throws; nothing may cross the DDS callback
-    return true;
+  } catch (...) {  // the lock or the queue failed (step() catches everything): let push() queue it
+    return false;
   }
 }
 
 int Component::run() {
   auto& inbox = endpoint_.inbox();
-  const bool direct = options_.direct_dispatch && endpoint_.delivers_on_transport_threads();
-  if (direct) inbox.set_handler([this](Event& e) { return deliver(e); });  // before Ready is said
+  // The handler is removed however run() ends (calls in progress are waited for): no DDS thread may call into a
+  // component that is gone.
+  struct Handler {
+    Inbox* inbox = nullptr;
+    ~Handler() { clear(); }
+    void clear() {
+      if (inbox != nullptr) inbox->set_handler(nullptr);
+      inbox = nullptr;
+    }
+  } handler;
+  if (options_.direct_dispatch && endpoint_.delivers_on_transport_threads()) {
+    inbox.set_handler([this](Event& e) { return deliver(e); });
+    handler.inbox = &inbox;
+  }
   {
     std::lock_guard lock(loop_mutex_);
     begin();
@@ -359,12 +391,13 @@ int Component::run() {
       if (finished_) break;
       waiting_until_ = next_deadline();
     }
-    const auto event = inbox.pop_until(waiting_until_);  // written only by this thread
+    inbox.wait_until(waiting_until_);  // an event queued, a wake(), or the deadline; waiting_until_ is this thread's
     std::lock_guard lock(loop_mutex_);
     if (finished_) break;  // a transport thread's event ended it while this one waited
+    const auto event = inbox.try_pop();  // taken under the lock: see deliver()
     step(event ? &*event : nullptr);
   }
-  if (direct) inbox.set_handler(nullptr);  // waits for a delivery in progress; later ones are queued, unread
+  handler.clear();  // later events are queued, unread
   return end();
 }
 

@@ -8,12 +8,39 @@ void Inbox::set_handler(Handler handler) {
   has_handler_.store(static_cast<bool>(handler_), std::memory_order_release);
 }
 
+namespace {
+// The inbox whose handler this thread is calling: a push into it from inside the handler goes to the queue without
+// taking handler_mutex_ again (a shared lock taken twice by one thread is undefined behaviour).
+thread_local const Inbox* t_handling = nullptr;
+thread_local int t_queue_only = 0;  // QueueOnly scopes open on this thread
+}  // namespace
+
+Inbox::QueueOnly::QueueOnly() { ++t_queue_only; }
+Inbox::QueueOnly::~QueueOnly() { --t_queue_only; }
+
 void Inbox::push(Event event) {
-  if (has_handler_.load(std::memory_order_acquire)) {
+  if (t_queue_only == 0 && t_handling != this && has_handler_.load(std::memory_order_acquire)) {
     std::shared_lock lock(handler_mutex_);
-    if (handler_ && handler_(event)) return;
+    if (handler_) {
+      const Inbox* const outer = t_handling;
+      t_handling = this;
+      const bool taken = handler_(event);  // never throws
+      t_handling = outer;
+      if (taken) return;
+    }
   }
   enqueue(std::move(event));
+}
+
+void Inbox::wait_until(std::chrono::steady_clock::time_point deadline) {
+  std::unique_lock lock(mutex_);
+  ready_.wait_until(lock, deadline, [this] { return head_ < events_.size() || woken_; });
+  woken_ = false;
+}
+
+bool Inbox::empty() {
+  std::lock_guard lock(mutex_);
+  return head_ == events_.size();
 }
 
 void Inbox::enqueue(Event event) {

@@ -9,7 +9,9 @@
 // sample or a rejection is handled in the DDS thread that received it: a lockstep hop then costs no thread
 // wake-up (docs/benchmarks.md). Run commands, liveliness changes, local events and the timers are handled by
 // the caller of run(), which also takes whatever was queued: events pushed from inside a handler (a sample this
-// process publishes to itself) are queued, never handled recursively. No exception leaves a DDS callback.
+// process publishes to itself) are queued, never handled recursively, and so is everything until the component
+// has been admitted and its data endpoints exist. Events are handled in arrival order (a sample that arrives
+// while a command waits in the queue is queued behind it). No exception leaves a DDS callback.
 //
 // Status (state, last step, endpoint matches) is published on
 // every change and every `status_period` as a heartbeat. If nothing arrives for `resend_period` while the
@@ -119,7 +121,8 @@ class Component {
  private:
   void publish_status();
   void dispatch(const Event& event);
-  void step(const Event* event);  ///< one turn of the loop: the event (if any), then the timers
+  /// One turn of the loop: the event (if any), then, if `timers`, the timers. Never throws.
+  void step(const Event* event, bool timers = true);
   /// Inbox::Handler of run(): handles a transport thread's event at once, or returns false to have it queued.
   bool deliver(Event& event);
   void fail(const std::string& why);
@@ -165,6 +168,7 @@ class Component {
   std::deque<Event> held_;                           // data events that came before the members were known
   std::vector<TopicDrops> drops_;
   std::mutex loop_mutex_;                            // held by whichever thread runs step()
+  std::atomic<bool> direct_ready_{false};            // the data endpoints exist: deliver() may handle events
   Clock::time_point waiting_until_ = Clock::time_point::max();  // the deadline run()'s thread waits for
 };
 

@@ -62,10 +62,24 @@ class Inbox {
   void push(Event event);
   /// push() without offering it to the handler: always queued.
   void enqueue(Event event);
+  /// While one exists on a thread, that thread's pushes skip every inbox's handler (they are queued). A component's
+  /// step holds one: what it publishes to a reader of its own is not handled inside it, and no handler's lock is
+  /// taken under the component's.
+  class QueueOnly {
+   public:
+    QueueOnly();
+    ~QueueOnly();
+    QueueOnly(const QueueOnly&) = delete;
+    QueueOnly& operator=(const QueueOnly&) = delete;
+  };
   /// The oldest event, waiting until `deadline` at most; std::nullopt on timeout or after wake().
   std::optional<Event> pop_until(std::chrono::steady_clock::time_point deadline);
-  /// Ends a pop_until that is waiting (or the next one) early, with std::nullopt.
+  /// Waits until an event is queued, wake() is called or `deadline` passes; takes nothing.
+  void wait_until(std::chrono::steady_clock::time_point deadline);
+  /// Ends a pop_until or wait_until that is waiting (or the next one) early, with std::nullopt.
   void wake();
+  /// Nothing is queued.
+  bool empty();
   /// The oldest event if there is one, else std::nullopt at once (no wait, no system call).
   std::optional<Event> try_pop();
 
