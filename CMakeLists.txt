@@ -70,6 +70,13 @@ include(DobcsimPackage)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/scenarios)
 install(PROGRAMS scripts/dobcsim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# Counts a process's heap allocations (tests/support/alloc_counter.cpp): linked by the allocation tests and the core
+# benchmark. Not under sanitizers, which replace malloc themselves.
+if((DOBCSIM_BUILD_TESTS OR DOBCSIM_BUILD_BENCH) AND NOT DOBCSIM_SANITIZE)
+  add_library(dobcsim-alloc-counter STATIC tests/support/alloc_counter.cpp)
+  target_include_directories(dobcsim-alloc-counter INTERFACE ${PROJECT_SOURCE_DIR}/tests/support)
+  dobcsim_set_warnings(dobcsim-alloc-counter)
+endif()
 if(DOBCSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

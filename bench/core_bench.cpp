@@ -1,7 +1,9 @@
 // Google Benchmark of the per-step numerical work on the loop's critical path (no DDS): the plant's CVODE
 // step, the observer update, the control law; and the whole lockstep loop in one process (the services on the
 // in-memory bus). Shows what a step costs apart from messaging, and how many heap allocations it makes
-// (counter allocs_per_step: every operator new of the process during the timed part, divided by the steps).
+// (counter allocs_per_step: every heap allocation of the process during the timed part, divided by the steps,
+// counted by tests/support/alloc_counter.cpp, which this executable links).
+#include "alloc_counter.h"
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/control/control_law.h"
 #include "dobcsim/estimation/disturbance_observer.h"
@@ -14,53 +16,16 @@
 
 #include <benchmark/benchmark.h>
 
-#include <atomic>
-#include <cerrno>
-#include <cstdlib>
 #include <filesystem>
-
-namespace {
-std::atomic<std::uint64_t> g_allocations{0};
-}  // namespace
-
-// Every heap allocation of the process is counted: Eigen allocates with malloc, not operator new, so the C
-// allocator is wrapped (glibc's __libc_* entry points); operator new goes through malloc in libstdc++.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  *out = __libc_memalign(alignment, n);
-  return *out != nullptr ? 0 : ENOMEM;
-}
-void* aligned_alloc(std::size_t alignment, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, n);
-}
-}
 
 namespace {
 using namespace dobcsim;
 
 // Heap allocations per iteration over the timed loop of `state`.
 struct AllocationCount {
-  std::uint64_t start = g_allocations.load();
+  std::uint64_t start = dobcsim_alloc_count();
   void report(benchmark::State& state, double steps) const {
-    state.counters["allocs_per_step"] = static_cast<double>(g_allocations.load() - start) / steps;
+    state.counters["allocs_per_step"] = static_cast<double>(dobcsim_alloc_count() - start) / steps;
   }
 };
 const config::Scenario& scenario() {
@@ -78,10 +43,11 @@ void PlantStep(benchmark::State& state, sim::IntegrationMethod method) {
   Eigen::VectorXd w = s.disturbance.w0;
   std::uint64_t k = 0;
   const sim::ExosystemSegment segment{s.disturbance.W, s.disturbance.V, w};
-  x = stepper.step(0.0, s.time.step, x, u, segment);  // the first step creates the solver
+  const std::vector<sim::InputSwitch> none;
+  stepper.advance(0.0, s.time.step, x, u, none, segment);  // the first step creates the solver
   const AllocationCount count;
   for (auto _ : state) {
-    x = stepper.step(s.time.time_of(k), s.time.time_of(k + 1), x, u, segment);
+    stepper.advance(s.time.time_of(k), s.time.time_of(k + 1), x, u, none, segment);  // in place, as the plant does
     ++k;
     benchmark::DoNotOptimize(x);
   }
@@ -94,10 +60,12 @@ BENCHMARK_CAPTURE(PlantStep, adams, sim::IntegrationMethod::Adams);
 void ObserverUpdate(benchmark::State& state) {
   const auto& s = scenario();
   estimation::DisturbanceObserver obs(s.plant.model, s.disturbance.W, s.disturbance.V, s.observers[0].L, s.time.step);
-  Eigen::VectorXd v = Eigen::VectorXd::Zero(2), x = s.plant.x0, u = Eigen::VectorXd::Ones(1);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(2), v_next, x = s.plant.x0, u = Eigen::VectorXd::Ones(1);
+  obs.next_v(0.1, v, x, u, v_next);
   const AllocationCount count;
   for (auto _ : state) {
-    v = obs.next_v(0.1, v, x, u);
+    obs.next_v(0.1, v, x, u, v_next);  // in place, as the built-in observer does
+    v.swap(v_next);
     benchmark::DoNotOptimize(v);
   }
   count.report(state, static_cast<double>(state.iterations()));
@@ -106,9 +74,12 @@ BENCHMARK(ObserverUpdate);
 
 void ControlLaw(benchmark::State& state) {
   control::ControlLaw law(control::LawKind::Dobc, scenario().controllers[0].K);
-  Eigen::VectorXd x = scenario().plant.x0, d = Eigen::VectorXd::Ones(1);
+  Eigen::VectorXd x = scenario().plant.x0, d = Eigen::VectorXd::Ones(1), u(1);
   const AllocationCount count;
-  for (auto _ : state) benchmark::DoNotOptimize(law.evaluate(x, d));
+  for (auto _ : state) {
+    law.evaluate(x, d, u);
+    benchmark::DoNotOptimize(u);
+  }
   count.report(state, static_cast<double>(state.iterations()));
 }
 BENCHMARK(ControlLaw);
@@ -132,9 +103,9 @@ void InProcessLoop(benchmark::State& state) {
     options.out_dir = out;
     options.progress = false;
     services::Runner runner(s, *ep, launcher, options);
-    const auto before = g_allocations.load();
+    const auto before = dobcsim_alloc_count();
     const auto r = runner.run();
-    allocations += g_allocations.load() - before;
+    allocations += dobcsim_alloc_count() - before;
     steps += static_cast<double>(r.rows);
   }
   std::filesystem::remove_all(out);

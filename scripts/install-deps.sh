@@ -15,6 +15,7 @@ packages=(
   procps iproute2                              # iproute2: network namespaces (tests/system/netns_test.sh)
   openssl                                      # DDS Security: the PKI of a run (dobcsim-pki)
   stress-ng                                    # CPU load for the determinism-under-load test
+  valgrind                                     # DHAT: who allocates on the step path (tests/system/allocation_test.cpp)
   pybind11-dev python3-dev python3-numpy        # Python control laws (dobcsim-py-controller)
   cyclonedds-tools                             # idlc: checks that idl/dobcsim.idl is standard IDL 4
 )

@@ -29,6 +29,12 @@ dobcsim_add_gtest(runtime_tests
           runtime/supervision_test.cpp runtime/spawn_test.cpp runtime/supervision_machine_test.cpp runtime/dispatch_test.cpp
   LIBS dobcsim::runtime LABELS integration)
 
+if(TARGET dobcsim-alloc-counter)
+  dobcsim_add_gtest(alloc_tests
+    SOURCES core/allocation_test.cpp
+    LIBS dobcsim::runtime dobcsim-alloc-counter LABELS unit)
+endif()
+
 dobcsim_add_gtest(sdk_unit_tests
   SOURCES sdk/stop_signals_test.cpp
   LIBS dobcsim::sdk LABELS unit)
@@ -52,7 +58,7 @@ target_link_libraries(dobcsim-rogue PRIVATE dobcsim::idl CLI11::CLI11)
 
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
-          system/nothing_lost_test.cpp
+          system/nothing_lost_test.cpp system/allocation_test.cpp
   LIBS dobcsim::runtime dobcsim::dds nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 # DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that

@@ -2,6 +2,7 @@
 // actuation delay (the two-matrix ZOH formula, and the augmented loop of one whole step), a lossy sensor link
 // against the receiver's rule applied to the link's own realisation, the observer's open-loop prediction, the
 // late disturbance, and reproducibility by seed.
+#include "dobcsim/estimation/disturbance_observer.h"
 #include "dobcsim/net/link.h"
 #include "test_support.h"
 
@@ -257,6 +258,34 @@ TEST(Network, AnObserverPredictsOpenLoopWhenItsSampleIsMissing) {
   }
   EXPECT_GT(predicted, 10u);
   EXPECT_NE(testing::slurp(pout / "recording.csv"), testing::slurp(hout / "recording.csv"));
+}
+
+// Hold when the second sample is lost: the sample held is sample 0, which carries no u_{−1}; it is held with u = 0
+// (v_1 = Φ v_0 + Γ [x_0; 0; f01(x_0, t_0)], ŵ_1 = v_1 − L x_0). Before, the observer multiplied Γ's u column by an
+// empty vector (undefined behaviour, a read through a null pointer).
+TEST(Network, AnObserverHoldingSampleZeroHoldsItWithNoInput) {
+  auto s = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 0.05);
+  net::LinkSpec spec;
+  spec.loss = {net::LossModel::Kind::Bernoulli, 0.3};
+  spec.on_missing = net::OnMissing::Hold;
+  s.network.links = {{net::LinkKind::PlantToObserver, spec}};
+  for (s.network.seed = 1; s.network.seed < 1000; ++s.network.seed) {  // a seed that keeps sample 0 and loses 1
+    net::LinkModel link(spec, s.network.seed, "plant->dob");
+    if (!link.fate(0).lost && link.fate(1).lost) break;
+  }
+  ASSERT_LT(s.network.seed, 1000u);
+  const auto out = testing::fresh_dir("net-hold0");
+  ASSERT_EQ(testing::run_in_process(s, out).exit_code, 0);
+  std::vector<std::string> header;
+  const auto rows = read_csv(out / "recording.csv", &header);
+  const auto& o = s.observers.at(0);
+  const estimation::DisturbanceObserver dob(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step);
+  const Eigen::VectorXd x0 = s.plant.x0;
+  const Eigen::VectorXd v1 = dob.next_v(0.0, dob.initial_v(x0, o.w_hat0), x0, Eigen::VectorXd::Zero(1));
+  const Eigen::VectorXd w1 = dob.w_hat(v1, x0);
+  ASSERT_GT(rows.size(), 2u);
+  EXPECT_NEAR(rows[1][column(header, "dob.what1")], w1[0], 1e-12);
+  EXPECT_NEAR(rows[1][column(header, "dob.what2")], w1[1], 1e-12);
 }
 
 // The disturbance→plant link: with a constant delay τ the plant is subject to d(t − τ) = V e^{W(t − τ)} w₀.

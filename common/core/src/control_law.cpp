@@ -13,10 +13,19 @@ ControlLaw::ControlLaw(LawKind kind, Eigen::MatrixXd K) : kind_(kind), K_(std::m
 
 Eigen::VectorXd ControlLaw::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
                                      const Eigen::Ref<const Eigen::VectorXd>& d_hat) const {
+  Eigen::VectorXd u;
+  evaluate(x, d_hat, u);
+  return u;
+}
+
+void ControlLaw::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d_hat,
+                          Eigen::VectorXd& u) const {
   if (x.size() != K_.cols()) throw std::invalid_argument("control law: x has the wrong size");
-  if (kind_ == LawKind::StateFeedback) return K_ * x;  // u = K x
+  u.resize(K_.rows());
+  u.noalias() = K_ * x;  // u = K x
+  if (kind_ == LawKind::StateFeedback) return;
   if (d_hat.size() != K_.rows()) throw std::invalid_argument("control law: d̂ has the wrong size");
-  return -d_hat + K_ * x;  // u = −d̂ + K x
+  u -= d_hat;  // u = −d̂ + K x
 }
 
 }  // namespace dobcsim::control

@@ -7,7 +7,9 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
@@ -36,6 +38,7 @@ struct CvodeIntegrator::Impl {
   IntegratorOptions options;
   std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter> ctx;
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> y;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> ewt;  // BDF: the error weights, for the Jacobian
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> A;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinSolDeleter> ls;
   std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinSolDeleter> nls;
@@ -60,6 +63,36 @@ struct CvodeIntegrator::Impl {
       self->rhs_error = std::current_exception();
       return -1;  // unrecoverable: CVODE stops and advance_to() rethrows
     }
+  }
+
+  // BDF's dense Jacobian by forward differences, as CVODE's own cvLsDenseDQJac computes it: column j is
+  // (f(t, y + δ_j e_j) − f(t, y)) / δ_j with δ_j = max(√u |y_j|, δ_min / ewt_j), δ_min = 1000 |h| u N ‖f(t, y)‖_wrms
+  // (1 if that norm is 0), u the unit roundoff, ewt the error weights, h the step size CVODE reports. Written
+  // straight into the matrix's columns with CVODE's scratch vectors: CVODE's version makes an N_Vector header per
+  // call (3 allocations, twice per sample step here), this one allocates nothing.
+  static int jac_callback(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector tmp2,
+                          N_Vector) noexcept {
+    auto* self = static_cast<Impl*>(user);
+    void* mem = self->mem.get();
+    realtype h = 0.0;
+    if (CVodeGetErrWeights(mem, self->ewt.get()) != CV_SUCCESS || CVodeGetCurrentStep(mem, &h) != CV_SUCCESS) return -1;
+    const auto n = self->n;
+    const Eigen::Map<const Eigen::VectorXd> f0(N_VGetArrayPointer(fy), n), w(N_VGetArrayPointer(self->ewt.get()), n);
+    const Eigen::Map<const Eigen::VectorXd> ftemp(N_VGetArrayPointer(tmp1), n);
+    Eigen::Map<Eigen::VectorXd> yj(N_VGetArrayPointer(tmp2), n);
+    yj = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(y), n);
+    const double u = std::numeric_limits<double>::epsilon(), srur = std::sqrt(u);
+    const double fnorm = std::sqrt((f0.cwiseProduct(w)).squaredNorm() / static_cast<double>(n));
+    const double min_inc = fnorm != 0.0 ? 1000.0 * std::abs(h) * u * static_cast<double>(n) * fnorm : 1.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double saved = yj[j];
+      const double inc = std::max(srur * std::abs(saved), min_inc / w[j]);
+      yj[j] += inc;
+      if (rhs_callback(t, tmp2, tmp1, user) != 0) return -1;  // rhs_error holds why
+      yj[j] = saved;
+      Eigen::Map<Eigen::VectorXd>(SUNDenseMatrix_Column(J, static_cast<sunindextype>(j)), n) = (ftemp - f0) / inc;
+    }
+    return 0;
   }
 
   static void error_callback(int, const char* module, const char* function, char* msg, void* user) noexcept {
@@ -109,6 +142,9 @@ CvodeIntegrator::CvodeIntegrator(Eigen::Index dimension, Rhs rhs, IntegratorOpti
     im.ls.reset(SUNLinSol_Dense(im.y.get(), im.A.get(), im.ctx.get()));
     if (!im.A || !im.ls) throw std::runtime_error("CVODE dense linear solver creation failed");
     im.check(CVodeSetLinearSolver(mem, im.ls.get(), im.A.get()), "SetLinearSolver");
+    im.ewt.reset(N_VClone(im.y.get()));
+    if (!im.ewt) throw std::runtime_error("N_VClone failed");
+    im.check(CVodeSetJacFn(mem, &Impl::jac_callback), "SetJacFn");
   } else {
     im.nls.reset(SUNNonlinSol_FixedPoint(im.y.get(), 0, im.ctx.get()));
     if (!im.nls) throw std::runtime_error("CVODE fixed-point solver creation failed");
@@ -123,6 +159,7 @@ CvodeIntegrator::~CvodeIntegrator() {
     impl_->nls.reset();
     impl_->ls.reset();
     impl_->A.reset();
+    impl_->ewt.reset();
     impl_->y.reset();
     impl_->ctx.reset();
   }
@@ -141,7 +178,7 @@ void CvodeIntegrator::reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& 
   im.t = t0;
 }
 
-Eigen::VectorXd CvodeIntegrator::advance_to(double t1) {
+Eigen::Map<const Eigen::VectorXd> CvodeIntegrator::advance_to(double t1) {
   auto& im = *impl_;
   if (!(t1 > im.t)) throw std::invalid_argument("CVODE advance_to: t1 must be after the current time");
   im.rhs_error = nullptr;

@@ -58,14 +58,27 @@ Eigen::VectorXd DisturbanceObserver::v_dot(double t, const Eigen::Ref<const Eige
 Eigen::VectorXd DisturbanceObserver::next_v(double t_k, const Eigen::Ref<const Eigen::VectorXd>& v_k,
                                             const Eigen::Ref<const Eigen::VectorXd>& x_k,
                                             const Eigen::Ref<const Eigen::VectorXd>& u_k) const {
+  Eigen::VectorXd v_next;
+  next_v(t_k, v_k, x_k, u_k, v_next);
+  return v_next;
+}
+
+void DisturbanceObserver::next_v(double t_k, const Eigen::Ref<const Eigen::VectorXd>& v_k,
+                                 const Eigen::Ref<const Eigen::VectorXd>& x_k, const Eigen::Ref<const Eigen::VectorXd>& u_k,
+                                 Eigen::VectorXd& v_next) const {
   const auto n = plant_.states();
   const auto m = plant_.inputs();
-  Eigen::VectorXd xi(G_.cols());
-  xi.head(n) = x_k;
-  xi.segment(n, m) = u_k;
-  if (plant_.f01.dimension() > 0) xi.tail(plant_.f01.dimension()) = plant_.f01(t_k, x_k);
-  // v_{k+1} = Φ v_k + Γ ξ_k
-  return Phi_ * v_k + Gamma_ * xi;
+  if (v_k.size() != Phi_.rows() || x_k.size() != n || u_k.size() != m) {
+    throw std::invalid_argument("disturbance observer: v, x, u have " + std::to_string(v_k.size()) + ", " +
+                                std::to_string(x_k.size()) + ", " + std::to_string(u_k.size()) + " entries, expected " +
+                                std::to_string(Phi_.rows()) + ", " + std::to_string(n) + ", " + std::to_string(m));
+  }
+  // v_{k+1} = Φ v_k + Γ ξ_k with ξ_k = [x_k; u_k; f01(x_k, t_k)], Γ taken by its column blocks (no ξ is formed)
+  v_next.resize(Phi_.rows());
+  v_next.noalias() = Phi_ * v_k;
+  v_next.noalias() += Gamma_.leftCols(n) * x_k;
+  v_next.noalias() += Gamma_.middleCols(n, m) * u_k;
+  plant_.f01.accumulate(t_k, x_k, Gamma_.rightCols(plant_.f01.dimension()), v_next);
 }
 
 }  // namespace dobcsim::estimation

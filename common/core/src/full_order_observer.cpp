@@ -65,9 +65,27 @@ Eigen::VectorXd FullOrderObserver::z_dot(double t, const Eigen::Ref<const Eigen:
 
 Eigen::VectorXd FullOrderObserver::next_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k,
                                           const Eigen::Ref<const Eigen::VectorXd>& u_k, const Eigen::Ref<const Eigen::VectorXd>& y_k) const {
-  Eigen::VectorXd xi(Gamma_.cols());
-  xi << u_k, y_k, nonlinear(t_k, z_k.head(n_));
-  return Phi_ * z_k + Gamma_ * xi;  // ẑ_{k+1} = Φ ẑ_k + Γ ξ_k
+  Eigen::VectorXd z_next;
+  next_z(t_k, z_k, u_k, y_k, z_next);
+  return z_next;
+}
+
+void FullOrderObserver::next_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k, const Eigen::Ref<const Eigen::VectorXd>& u_k,
+                               const Eigen::Ref<const Eigen::VectorXd>& y_k, Eigen::VectorXd& z_next) const {
+  // ẑ_{k+1} = Φ ẑ_k + Γ ξ_k with ξ_k = [u_k; y_k; f01(x̂_k, t_k); f02(x̂_k, t_k)], Γ taken by its column blocks
+  const auto m = plant_.inputs(), p = plant_.outputs(), q1 = plant_.F01.cols(), q2 = plant_.F02.cols();
+  if (z_k.size() != Phi_.rows() || u_k.size() != m || y_k.size() != p) {
+    throw std::invalid_argument("full-order observer: z, u, y have " + std::to_string(z_k.size()) + ", " +
+                                std::to_string(u_k.size()) + ", " + std::to_string(y_k.size()) + " entries, expected " +
+                                std::to_string(Phi_.rows()) + ", " + std::to_string(m) + ", " + std::to_string(p));
+  }
+  const auto x_hat = z_k.head(n_);
+  z_next.resize(Phi_.rows());
+  z_next.noalias() = Phi_ * z_k;
+  z_next.noalias() += Gamma_.leftCols(m) * u_k;
+  z_next.noalias() += Gamma_.middleCols(m, p) * y_k;
+  plant_.f01.accumulate(t_k, x_hat, Gamma_.middleCols(m + p, q1), z_next);
+  plant_.f02.accumulate(t_k, x_hat, Gamma_.rightCols(q2), z_next);
 }
 
 Eigen::VectorXd FullOrderObserver::predict_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k,

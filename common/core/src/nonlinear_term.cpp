@@ -100,6 +100,11 @@ void NonlinearFunction::evaluate(double t, const Eigen::Ref<const Eigen::VectorX
   for (const auto& term : terms_) out[term.component] += term_value(term, t, x[term.state]);
 }
 
+void NonlinearFunction::accumulate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& F, Eigen::Ref<Eigen::VectorXd> out) const {
+  for (const auto& term : terms_) out += F.col(term.component) * term_value(term, t, x[term.state]);
+}
+
 Eigen::VectorXd NonlinearFunction::operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const {
   Eigen::VectorXd out(q_);
   evaluate(t, x, out);

@@ -91,10 +91,17 @@ Eigen::VectorXd PlantModel::derivative(double t, const Eigen::Ref<const Eigen::V
 
 Eigen::VectorXd PlantModel::output(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                    const Eigen::Ref<const Eigen::VectorXd>& d) const {
-  // y = C0 x + F02 f02(x, t) + D0 d
-  Eigen::VectorXd y = C0 * x + D0 * d;
-  if (!f02.empty()) y.noalias() += F02 * f02(t, x);
+  Eigen::VectorXd y(outputs());
+  output(t, x, d, y);
   return y;
+}
+
+void PlantModel::output(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d,
+                        Eigen::Ref<Eigen::VectorXd> y) const {
+  // y = C0 x + F02 f02(x, t) + D0 d
+  y.noalias() = C0 * x;
+  y.noalias() += D0 * d;
+  f02.accumulate(t, x, F02, y);
 }
 
 }  // namespace dobcsim::model

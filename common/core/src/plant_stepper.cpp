@@ -28,6 +28,13 @@ Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const 
 Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
                                    const Eigen::Ref<const Eigen::VectorXd>& u, const std::vector<InputSwitch>& switches,
                                    const ExosystemSegment& segment) {
+  Eigen::VectorXd x = x0;
+  advance(t0, t1, x, u, switches, segment);
+  return x;
+}
+
+void PlantStepper::advance(double t0, double t1, Eigen::Ref<Eigen::VectorXd> x0, const Eigen::Ref<const Eigen::VectorXd>& u,
+                           const std::vector<InputSwitch>& switches, const ExosystemSegment& segment) {
   const auto n = dynamics_->states();
   const auto m = dynamics_->inputs();
   const auto q = segment.W.rows();
@@ -52,20 +59,20 @@ Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const 
         },
         options_);
   }
-  Eigen::VectorXd z0(n + q);
-  z0 << x0, segment.w;
-  integrator_->reset(t0, z0);
+  z_.resize(n + q);  // no-op once sized
+  z_ << x0, segment.w;
+  integrator_->reset(t0, z_);
   for (const auto& sw : switches) {
     if (!(sw.t > integrator_->time() && sw.t < t1) || sw.u.size() != m) {
       throw std::invalid_argument("plant step: an input switch must lie inside the interval, after the previous one, and fit u");
     }
-    z0 = integrator_->advance_to(sw.t);
+    z_ = integrator_->advance_to(sw.t);
     u_ = sw.u;
-    integrator_->reset(sw.t, z0);
+    integrator_->reset(sw.t, z_);
   }
-  const Eigen::VectorXd z1 = integrator_->advance_to(t1);
+  const auto z1 = integrator_->advance_to(t1);
   w_end_ = z1.tail(q);
-  return z1.head(n);
+  x0 = z1.head(n);
 }
 
 }  // namespace dobcsim::sim

@@ -13,21 +13,20 @@ static_assert(static_cast<int>(msg::ABORT) == static_cast<int>(RunCommandKind::A
 static_assert(static_cast<int>(msg::ADMIT) == static_cast<int>(RunCommandKind::Admit));
 
 namespace {
-Eigen::VectorXd vec(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+// Assignments into existing storage (Eigen and std::vector reallocate only when the size grows).
+void vec(const std::vector<double>& v, Eigen::VectorXd& out) {
+  out = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
-std::vector<double> seq(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+void seq(const Eigen::VectorXd& v, std::vector<double>& out) { out.assign(v.data(), v.data() + v.size()); }
 
-Eigen::MatrixXd mat(const msg::Matrix& m, const char* what) {
+// A row-major IDL matrix into a column-major one.
+void mat(const msg::Matrix& m, const char* what, Eigen::MatrixXd& out) {
   if (static_cast<std::size_t>(m.rows()) * m.cols() != m.data().size()) {
     throw std::invalid_argument(std::string(what) + " has " + std::to_string(m.data().size()) + " entries for a " +
                                 std::to_string(m.rows()) + "×" + std::to_string(m.cols()) + " matrix");
   }
-  Eigen::MatrixXd out(m.rows(), m.cols());
-  for (std::uint32_t r = 0; r < m.rows(); ++r) {
-    for (std::uint32_t c = 0; c < m.cols(); ++c) out(r, c) = m.data()[static_cast<std::size_t>(r) * m.cols() + c];
-  }
-  return out;
+  out = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      m.data().data(), static_cast<Eigen::Index>(m.rows()), static_cast<Eigen::Index>(m.cols()));
 }
 void mat(const Eigen::MatrixXd& m, msg::Matrix& out) {
   out.rows(static_cast<std::uint32_t>(m.rows()));
@@ -42,11 +41,6 @@ void stamp(const StepStamp& s, msg::StepStamp& out) {
   out.step(s.step);
   out.t(s.t);
 }
-template <class T>
-T checked(T m) {
-  check_finite(m);
-  return m;
-}
 // An enum value from the wire, range-checked: a peer built from another IDL version (or a rogue one) cannot
 // smuggle in a value the core has no name for.
 template <class E, class W>
@@ -57,24 +51,33 @@ E enum_from_wire(W value, E last, const char* what) {
 }
 }  // namespace
 
-PlantOutput to_core(const msg::PlantOutput& m) {
-  return checked(PlantOutput{stamp(m.stamp()), vec(m.x()), vec(m.y()), vec(m.u_applied()), m.u_source()});
+void to_core(const msg::PlantOutput& m, PlantOutput& out) {
+  out.stamp = stamp(m.stamp());
+  vec(m.x(), out.x);
+  vec(m.y(), out.y);
+  vec(m.u_applied(), out.u_applied);
+  out.u_source = m.u_source();
+  check_finite(out);
 }
 void to_dds(const PlantOutput& m, msg::PlantOutput& out) {
   stamp(m.stamp, out.stamp());
-  out.x(seq(m.x));
-  out.y(seq(m.y));
-  out.u_applied(seq(m.u_applied));
+  seq(m.x, out.x());
+  seq(m.y, out.y());
+  seq(m.u_applied, out.u_applied());
   out.u_source(m.u_source);
 }
 
-Disturbance to_core(const msg::Disturbance& m) {
-  Disturbance d{stamp(m.stamp()), mat(m.w(), "w"), mat(m.d(), "d"), mat(m.W_matrix(), "W"), mat(m.V_matrix(), "V")};
+void to_core(const msg::Disturbance& m, Disturbance& d) {
+  d.stamp = stamp(m.stamp());
+  mat(m.w(), "w", d.w);
+  mat(m.d(), "d", d.d);
+  mat(m.W_matrix(), "W", d.W);
+  mat(m.V_matrix(), "V", d.V);
   if (d.W.rows() != d.W.cols() || d.w.rows() != d.W.rows() || d.V.cols() != d.W.rows() || d.d.rows() != d.V.rows() ||
       d.d.cols() != d.w.cols()) {
     throw std::invalid_argument("the shapes of w, d, W and V do not agree");
   }
-  return checked(std::move(d));
+  check_finite(d);
 }
 void to_dds(const Disturbance& m, msg::Disturbance& out) {
   stamp(m.stamp, out.stamp());
@@ -84,37 +87,64 @@ void to_dds(const Disturbance& m, msg::Disturbance& out) {
   mat(m.V, out.V_matrix());
 }
 
-Estimate to_core(const msg::Estimate& m) {
-  return checked(Estimate{stamp(m.stamp()), m.observer(), vec(m.d_hat()), vec(m.w_hat()), vec(m.x_hat())});
+void to_core(const msg::Estimate& m, Estimate& out) {
+  out.stamp = stamp(m.stamp());
+  out.observer = m.observer();
+  vec(m.d_hat(), out.d_hat);
+  vec(m.w_hat(), out.w_hat);
+  vec(m.x_hat(), out.x_hat);
+  check_finite(out);
 }
 void to_dds(const Estimate& m, msg::Estimate& out) {
   stamp(m.stamp, out.stamp());
   out.observer(m.observer);
-  out.d_hat(seq(m.d_hat));
-  out.w_hat(seq(m.w_hat));
-  out.x_hat(seq(m.x_hat));
+  seq(m.d_hat, out.d_hat());
+  seq(m.w_hat, out.w_hat());
+  seq(m.x_hat, out.x_hat());
 }
 
-ControlCommand to_core(const msg::ControlCommand& m) {
-  return checked(ControlCommand{stamp(m.stamp()), m.controller(), m.strength(), vec(m.u())});
+void to_core(const msg::ControlCommand& m, ControlCommand& out) {
+  out.stamp = stamp(m.stamp());
+  out.controller = m.controller();
+  out.strength = m.strength();
+  vec(m.u(), out.u);
+  check_finite(out);
 }
 void to_dds(const ControlCommand& m, msg::ControlCommand& out) {
   stamp(m.stamp, out.stamp());
   out.controller(m.controller);
   out.strength(m.strength);
-  out.u(seq(m.u));
+  seq(m.u, out.u());
 }
 
-RunCommand to_core(const msg::RunCommand& m) {
-  RunCommand c;
-  c.seq = m.seq();
-  c.kind = enum_from_wire(m.kind(), RunCommandKind::Admit, "run command kind");
-  c.until_step = m.until_step();
-  for (const auto& member : m.controllers()) c.controllers.push_back({member.name(), member.strength(), member.supervised()});
-  c.reason = m.reason();
-  for (const auto& b : m.members()) c.members.push_back({b.name(), enum_from_wire(b.role(), Role::Runner, "role"), b.identity()});
-  for (const auto& b : m.refused()) c.refused.push_back({b.name(), enum_from_wire(b.role(), Role::Runner, "role"), b.identity()});
-  return c;
+// A run command, assigned into `out` element by element: a repeat of the same command (the runner re-sends it while
+// members change or a hold lasts) allocates nothing. The enums are checked first, so a bad command leaves no trace.
+void to_core(const msg::RunCommand& m, RunCommand& out) {
+  const auto kind = enum_from_wire(m.kind(), RunCommandKind::Admit, "run command kind");
+  for (const auto* list : {&m.members(), &m.refused()}) {
+    for (const auto& b : *list) enum_from_wire(b.role(), Role::Runner, "role");
+  }
+  out.seq = m.seq();
+  out.kind = kind;
+  out.until_step = m.until_step();
+  out.controllers.resize(m.controllers().size());
+  for (std::size_t i = 0; i < m.controllers().size(); ++i) {
+    const auto& member = m.controllers()[i];
+    out.controllers[i].name = member.name();
+    out.controllers[i].strength = member.strength();
+    out.controllers[i].supervised = member.supervised();
+  }
+  out.reason = m.reason();
+  auto bindings = [](const std::vector<msg::Binding>& in, std::vector<RunCommand::Binding>& to) {
+    to.resize(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      to[i].name = in[i].name();
+      to[i].role = static_cast<Role>(in[i].role());
+      to[i].identity = in[i].identity();
+    }
+  };
+  bindings(m.members(), out.members);
+  bindings(m.refused(), out.refused);
 }
 void to_dds(const RunCommand& m, msg::RunCommand& out) {
   out.seq(m.seq);
@@ -143,7 +173,7 @@ void to_dds(const RunCommand& m, msg::RunCommand& out) {
   bindings(m.refused, out.refused());
 }
 
-Status to_core(const msg::ComponentStatus& m) {
+void to_core(const msg::ComponentStatus& m, Status& out) {
   Status s;
   s.name = m.name();
   s.role = enum_from_wire(m.role(), Role::Runner, "role");
@@ -165,7 +195,7 @@ Status to_core(const msg::ComponentStatus& m) {
     if (!topic) throw std::invalid_argument("unknown topic '" + d.topic() + "' in the drop counts");
     s.drops.push_back({*topic, d.unbound(), d.malformed()});
   }
-  return s;
+  out = std::move(s);
 }
 void to_dds(const Status& m, msg::ComponentStatus& out) {
   out.name(m.name);
@@ -201,11 +231,15 @@ void to_dds(const Status& m, msg::ComponentStatus& out) {
   }
 }
 
-RecordBatch to_core(const msg::RecordBatch& m) {
-  RecordBatch b{m.source(), enum_from_wire(m.role(), Role::Runner, "role"), stamp(m.stamp()), mat(m.values(), "values"), m.text()};
+void to_core(const msg::RecordBatch& m, RecordBatch& b) {
+  b.component = m.source();
+  b.role = enum_from_wire(m.role(), Role::Runner, "role");
+  b.stamp = stamp(m.stamp());
+  mat(m.values(), "values", b.values);
+  b.text = m.text();
   if (b.text.size() != b.count()) throw std::invalid_argument("text has " + std::to_string(b.text.size()) + " rows, values " +
                                                               std::to_string(b.count()));
-  return checked(std::move(b));
+  check_finite(b);
 }
 void to_dds(const RecordBatch& m, msg::RecordBatch& out) {
   stamp(m.stamp, out.stamp());

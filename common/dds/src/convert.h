@@ -7,9 +7,16 @@
 
 namespace dobcsim::dds {
 
-// One to_core and one to_dds per topic of the registry (DOBCSIM_TOPICS in dobcsim/runtime/messages.h).
-#define DOBCSIM_CONVERT_DECL_(id, core, idl, name) \
-  runtime::core to_core(const msg::idl& m);        \
+// One to_core and one to_dds per topic of the registry (DOBCSIM_TOPICS in dobcsim/runtime/messages.h). Both
+// assign into `out`, whose vectors and strings keep their storage: converting a sample of the same shape as the
+// last allocates nothing (the data topics' step path). to_core leaves `out` unspecified when it throws.
+#define DOBCSIM_CONVERT_DECL_(id, core, idl, name)                   \
+  void to_core(const msg::idl& m, runtime::core& out);               \
+  inline runtime::core to_core(const msg::idl& m) {                  \
+    runtime::core out;                                               \
+    to_core(m, out);                                                 \
+    return out;                                                      \
+  }                                                                  \
   void to_dds(const runtime::core& m, msg::idl& out);
 DOBCSIM_TOPICS(DOBCSIM_CONVERT_DECL_)
 #undef DOBCSIM_CONVERT_DECL_

@@ -82,14 +82,19 @@ decltype(auto) with_topic(Topic t, F&& f) {
   throw std::logic_error("unknown topic");
 }
 
-std::string handle_id(const fdds::InstanceHandle_t& h) {
+// The 32 hex digits of a handle (a writer's GUID), into `s` (its storage reused).
+void handle_id(const fdds::InstanceHandle_t& h, std::string& s) {
   static const char* hex = "0123456789abcdef";
-  std::string s;
+  s.resize(32);
   for (std::size_t i = 0; i < 16; ++i) {
     const auto b = h.value[i];
-    s += hex[(b >> 4) & 0xF];
-    s += hex[b & 0xF];
+    s[2 * i] = hex[(b >> 4) & 0xF];
+    s[2 * i + 1] = hex[b & 0xF];
   }
+}
+std::string handle_id(const fdds::InstanceHandle_t& h) {
+  std::string s;
+  handle_id(h, s);
   return s;
 }
 
@@ -169,22 +174,33 @@ struct ReaderListener : fdds::DataReaderListener {
   }
 };
 
-// Takes every available sample, converts it (one to_core per message type) and queues it. Never throws.
+// Takes every available sample, converts it (one to_core per message type) and offers it to the inbox. Never
+// throws. The IDL sample and the event are the listener's, filled in place: while the inbox's handler takes each
+// event (the component handles it in this thread) and the samples keep their shape, nothing is allocated per
+// sample here. An event that is queued is moved out, and the next one is built afresh.
 template <Topic T>
 struct TypedReaderListener final : ReaderListener {
   using ReaderListener::ReaderListener;
+  using Core = std::variant_alternative_t<static_cast<std::size_t>(T), runtime::Message>;
   typename TopicType<T>::Idl sample;
+  runtime::Event event{runtime::Delivery{Core{}, {}, {}}};
   void on_data_available(fdds::DataReader* reader) noexcept override {
     try {
       fdds::SampleInfo info;
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
-        const auto who = handle_id(info.publication_handle);
+        if (!std::holds_alternative<runtime::Delivery>(event)) event = runtime::Delivery{Core{}, {}, {}};
+        auto& d = std::get<runtime::Delivery>(event);
+        if (!std::holds_alternative<Core>(d.message)) d.message = Core{};
+        handle_id(info.publication_handle, d.writer);
+        d.participant.assign(d.writer, 0, 24);  // the writer GUID's prefix: its participant
         try {
-          put(runtime::Delivery{to_core(sample), who, participant_of(who)});
+          to_core(sample, std::get<Core>(d.message));
         } catch (const std::exception& e) {
-          put(runtime::Rejected{topic, who, e.what(), participant_of(who)});
+          put(runtime::Rejected{topic, d.writer, e.what(), d.participant});
+          continue;
         }
+        queue_only ? inbox->enqueue(std::move(event)) : inbox->offer(event);
       }
     } catch (...) {
     }

@@ -41,30 +41,36 @@ void Component::publish(Message&& message) {
 }
 
 void Component::record(const StepStamp& stamp, const Eigen::Ref<const Eigen::VectorXd>& row, const std::string& text) {
-  const auto rows = static_cast<std::uint64_t>(record_text_.size());
+  const auto rows = static_cast<std::uint64_t>(record_count_);
   if (rows > 0 && (stamp.step != record_stamp_.step + rows || row.size() != record_width_)) flush_record();
-  if (record_text_.empty()) {
+  if (record_count_ == 0) {
     record_stamp_ = stamp;
     record_width_ = row.size();
     record_since_ = std::chrono::steady_clock::now();
   }
-  record_rows_.insert(record_rows_.end(), row.data(), row.data() + row.size());
-  record_text_.push_back(text);
-  if (record_text_.size() >= options_.record_batch) flush_record();
+  record_rows_.insert(record_rows_.end(), row.data(), row.data() + row.size());  // capacity kept across batches
+  if (record_text_.size() == record_count_) record_text_.emplace_back();
+  record_text_[record_count_++] = text;  // assigned over the last batch's string: no allocation once long enough
+  if (record_count_ >= options_.record_batch) flush_record();
 }
 
 void Component::flush_record() {
-  if (record_text_.empty()) return;
-  // The rows stay here until they are sent (a failed send leaves them for the next flush).
-  endpoint_.publish_owned(RecordBatch{
-      name_, role_, record_stamp_,
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          record_rows_.data(), static_cast<Eigen::Index>(record_text_.size()), record_width_),
-      record_text_});
-  record_sent_ += record_text_.size();
-  record_last_step_ = record_stamp_.step + record_text_.size() - 1;
+  if (record_count_ == 0) return;
+  // The rows stay here until they are sent (a failed send leaves them for the next flush). The batch is built in
+  // the same message every time, so a full batch of the same width allocates nothing.
+  auto& batch = std::get<RecordBatch>(record_message_);
+  batch.component = name_;
+  batch.role = role_;
+  batch.stamp = record_stamp_;
+  batch.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      record_rows_.data(), static_cast<Eigen::Index>(record_count_), record_width_);
+  batch.text.resize(record_count_);
+  for (std::size_t i = 0; i < record_count_; ++i) batch.text[i] = record_text_[i];
+  endpoint_.publish(record_message_);
+  record_sent_ += record_count_;
+  record_last_step_ = record_stamp_.step + record_count_ - 1;
   record_rows_.clear();
-  record_text_.clear();
+  record_count_ = 0;
 }
 
 void Component::set_state(ComponentState state, std::string message) {
@@ -233,7 +239,7 @@ void Component::begin() {
 Component::Clock::time_point Component::next_deadline() const {
   auto deadline = has_output_ ? std::min(next_status_, last_input_ + resend_after_) : next_status_;
   if (asserts_) deadline = std::min(deadline, next_liveliness_);
-  if (!record_text_.empty()) deadline = std::min(deadline, record_since_ + options_.record_latency);
+  if (record_count_ != 0) deadline = std::min(deadline, record_since_ + options_.record_latency);
   if (draining_) deadline = std::min(deadline, drain_deadline_);
   return std::min(deadline, wakeup_time());
 }
@@ -258,24 +264,28 @@ void Component::step(const Event* event, bool timers) {
     }
     if (!timers) return;
     if (now >= wakeup_time()) on_wakeup();
-    if (has_output_ && now >= last_input_ + resend_after_) {
-      on_resend();
-      last_input_ = now;
-      resend_after_ = std::min(resend_after_ * 2, resend_max_);
-    }
-    if (!record_text_.empty() && now - record_since_ >= options_.record_latency) flush_record();
-    if (asserts_ && now >= next_liveliness_) {
-      endpoint_.assert_liveliness(Topic::Control);
-      next_liveliness_ = now + options_.liveliness_period;
-    }
-    if (now >= next_status_) {
-      publish_status();
-      next_status_ = now + options_.status_period;
-    }
+    housekeeping(now);
   } catch (const std::exception& e) {
     fail(e.what());
   } catch (...) {  // not a std::exception: still a failure with a message, never an escape into a DDS callback
     fail("an exception that is not a std::exception");
+  }
+}
+
+void Component::housekeeping(Clock::time_point now) {
+  if (has_output_ && now >= last_input_ + resend_after_) {
+    on_resend();
+    last_input_ = now;
+    resend_after_ = std::min(resend_after_ * 2, resend_max_);
+  }
+  if (record_count_ != 0 && now - record_since_ >= options_.record_latency) flush_record();
+  if (asserts_ && now >= next_liveliness_) {
+    endpoint_.assert_liveliness(Topic::Control);
+    next_liveliness_ = now + options_.liveliness_period;
+  }
+  if (now >= next_status_) {
+    publish_status();
+    next_status_ = now + options_.status_period;
   }
 }
 

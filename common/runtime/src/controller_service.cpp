@@ -40,19 +40,28 @@ void ControllerService::handle(const Delivery& delivery) {
   const auto n = n_;
   if (const auto* out = std::get_if<PlantOutput>(&delivery.message); out && !needs_estimate_) {
     require_size(out->x, n, "the state", "plant", out->stamp.step);
-    slot(out->stamp)[0] = Sample{out->x, Eigen::VectorXd()};
+    auto& s = slot(out->stamp).sources[0];
+    s.has = true;
+    s.x = out->x;  // into the entry's storage
+    s.d_hat.resize(0);
   } else if (const auto* est = std::get_if<Estimate>(&delivery.message); est && needs_estimate_) {
     const auto o = std::find(observers_.begin(), observers_.end(), est->observer);
     if (o == observers_.end()) return;
     require_size(est->x_hat, n, "the state of the estimate", est->observer, est->stamp.step);
     require_size(est->d_hat, m_, "d̂", est->observer, est->stamp.step);
-    slot(est->stamp)[static_cast<std::size_t>(o - observers_.begin())] = Sample{est->x_hat, est->d_hat};
+    auto& s = slot(est->stamp).sources[static_cast<std::size_t>(o - observers_.begin())];
+    s.has = true;
+    s.x = est->x_hat;
+    s.d_hat = est->d_hat;
   } else {
     return;
   }
   // The first sample received starts this controller; one from before its start step (a sample the plant re-sent
   // while holding for it to join) is not its to answer, so the start is the same in every run.
-  if (!next_) next_ = std::max(pending_.begin()->first, first_step_);
+  if (!next_) {
+    const auto* first = pending_.min_by([](const Pending& p) { return p.stamp.step; }, [](const Pending&) { return true; });
+    next_ = std::max(first->stamp.step, first_step_);
+  }
   drain();
 }
 
@@ -69,15 +78,17 @@ void ControllerService::on_run_until(std::uint64_t, const RunCommand& command) {
   if (next_) drain();
 }
 
-std::vector<std::optional<ControllerService::Sample>>& ControllerService::slot(const StepStamp& stamp) {
-  auto& entry = pending_[stamp.step];
-  entry.first = stamp;
-  entry.second.resize(std::max<std::size_t>(1, observers_.size()));
-  return entry.second;
+ControllerService::Pending& ControllerService::slot(const StepStamp& stamp) {
+  if (auto* p = pending_.find_if([&](const Pending& e) { return e.stamp.step == stamp.step; })) return *p;
+  auto& entry = pending_.acquire();
+  entry.stamp = stamp;
+  entry.sources.resize(std::max<std::size_t>(1, observers_.size()));
+  for (auto& s : entry.sources) s.has = false;
+  return entry;
 }
 
 void ControllerService::drain() {
-  pending_.erase(pending_.begin(), pending_.lower_bound(*next_));
+  pending_.release_if([&](const Pending& p) { return p.stamp.step < *next_; });
   // The source of every step: the plant (0), or the first listed observer that has not ended.
   std::size_t source = 0;
   if (needs_estimate_) {
@@ -85,11 +96,12 @@ void ControllerService::drain() {
     if (live == observers_.end()) return;  // none left: the runner ends the run
     source = static_cast<std::size_t>(live - observers_.begin());
   }
-  for (auto it = pending_.find(*next_); it != pending_.end() && *next_ < time_.steps; it = pending_.find(*next_)) {
-    auto& sample = it->second.second[source];
-    if (!sample) break;  // wait for it
-    receive(it->second.first, std::move(*sample));
-    pending_.erase(it);
+  const auto next = [&] { return pending_.find_if([&](const Pending& p) { return p.stamp.step == *next_; }); };
+  for (auto* p = next(); p != nullptr && *next_ < time_.steps; p = next()) {
+    const auto& sample = p->sources[source];
+    if (!sample.has) break;  // wait for it
+    receive(p->stamp, sample.x, sample.d_hat);
+    pending_.release(*p);
     ++*next_;
   }
   if (*next_ >= time_.steps) set_state(ComponentState::Done);
@@ -99,24 +111,24 @@ void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x,
   last_.stamp = stamp;
   last_.controller = name();
   last_.strength = strength_;
-  last_.u = law_->update(sdk::ControlInput{stamp.step, stamp.t, x, d_hat});  // u_k = g(k, t_k, x_k, d̂_k; ξ_k)
+  law_->update_into(sdk::ControlInput{stamp.step, stamp.t, x, d_hat}, last_.u);  // u_k = g(k, t_k, x_k, d̂_k; ξ_k)
   if (last_.u.size() != m_) {
     throw std::invalid_argument("the law of '" + name() + "' returned " + std::to_string(last_.u.size()) + " inputs at step " +
                                 std::to_string(stamp.step) + ", the plant has " + std::to_string(m_));
   }
   check_finite_field(last_.u, "u");
-  publish(last_);
+  publish(last_message_);
   record(stamp, last_.u);  // [u_k]
   set_step(stamp.step);
   set_state(ComponentState::Running);
 }
 
-void ControllerService::receive(const StepStamp& stamp, ControllerService::Sample sample) {
+void ControllerService::receive(const StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat) {
   if (!link_) {
-    answer(stamp, sample.first, sample.second);
+    answer(stamp, x, d_hat);
     return;
   }
-  if (link_->send(stamp.step)) in_flight_.emplace(stamp.step, std::move(sample));
+  if (link_->send(stamp.step)) in_flight_.emplace(stamp.step, Sample{x, d_hat});
   if (const auto j = link_->take(stamp.step)) {
     const auto it = in_flight_.find(*j);
     held_ = std::move(it->second);
@@ -130,13 +142,13 @@ void ControllerService::receive(const StepStamp& stamp, ControllerService::Sampl
   last_.stamp = stamp;
   last_.controller = name();
   last_.strength = strength_;
-  last_.u = Eigen::VectorXd::Zero(m_);
-  publish(last_);
+  last_.u.setZero(m_);
+  publish(last_message_);
   record(stamp, last_.u);
   set_step(stamp.step);
   set_state(ComponentState::Running);
 }
 
-void ControllerService::on_resend() { publish(last_); }
+void ControllerService::on_resend() { publish(last_message_); }
 
 }  // namespace dobcsim::services

@@ -42,6 +42,7 @@ class StaticLaw final : public ControlLaw {
  public:
   StaticLaw(control::LawKind kind, const Eigen::MatrixXd& K) : law_(kind, K) {}
   Eigen::VectorXd update(const ControlInput& in) override { return law_.evaluate(in.x, in.d_hat); }
+  void update_into(const ControlInput& in, Eigen::VectorXd& u) override { law_.evaluate(in.x, in.d_hat, u); }
 
  private:
   control::ControlLaw law_;

@@ -18,7 +18,9 @@ thread_local int t_queue_only = 0;  // QueueOnly scopes open on this thread
 Inbox::QueueOnly::QueueOnly() { ++t_queue_only; }
 Inbox::QueueOnly::~QueueOnly() { --t_queue_only; }
 
-void Inbox::push(Event event) {
+void Inbox::push(Event event) { offer(event); }
+
+void Inbox::offer(Event& event) {
   if (t_queue_only == 0 && t_handling != this && has_handler_.load(std::memory_order_acquire)) {
     std::shared_lock lock(handler_mutex_);
     if (handler_) {

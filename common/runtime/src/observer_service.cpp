@@ -8,16 +8,17 @@ namespace dobcsim::services {
 using namespace runtime;
 
 namespace {
-void require_size(const Eigen::VectorXd& v, Eigen::Index n, const std::string& what, std::uint64_t k) {
+// `what` is a C string: the checks run every step and build no std::string unless they fail.
+void require_size(const Eigen::VectorXd& v, Eigen::Index n, const char* what, std::uint64_t k) {
   if (v.size() != n) {
-    throw std::invalid_argument(what + " at step " + std::to_string(k) + " has " + std::to_string(v.size()) +
+    throw std::invalid_argument(std::string(what) + " at step " + std::to_string(k) + " has " + std::to_string(v.size()) +
                                 " entries, expected " + std::to_string(n));
   }
 }
-void require_finite(const Eigen::VectorXd& v, const std::string& what, std::uint64_t k) {
+void require_finite(const Eigen::VectorXd& v, const char* what, std::uint64_t k) {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
-      throw std::invalid_argument(what + "[" + std::to_string(i + 1) + "] at step " + std::to_string(k) + " is " +
+      throw std::invalid_argument(std::string(what) + "[" + std::to_string(i + 1) + "] at step " + std::to_string(k) + " is " +
                                   std::to_string(v[i]) + ": the observer produced a non-finite estimate");
     }
   }
@@ -52,11 +53,21 @@ void ObserverService::handle(const Delivery& delivery) {
   // plant as it joined): so it starts at the same sample in every run.
   if (!next_) next_ = std::max(out->stamp.step, first_step_);
   if (out->stamp.step < *next_) return;
-  pending_.emplace(out->stamp.step, *out);
-  for (auto it = pending_.find(*next_); it != pending_.end(); it = pending_.find(*next_)) {
-    receive(it->second);
-    pending_.erase(it);
+  if (out->stamp.step != *next_) {
+    if (pending_.find_if([&](const PlantOutput& p) { return p.stamp.step == out->stamp.step; }) == nullptr) {
+      pending_.acquire() = *out;  // ahead of its turn: kept
+    }
+    return;
   }
+  receive(*out);  // finish_step moves next_ on
+  for (auto* p = next_pending(); p != nullptr; p = next_pending()) {
+    receive(*p);
+    pending_.release(*p);
+  }
+}
+
+const PlantOutput* ObserverService::next_pending() const {
+  return pending_.find_if([&](const PlantOutput& p) { return p.stamp.step == *next_; });
 }
 
 void ObserverService::receive(const PlantOutput& out) {
@@ -76,12 +87,18 @@ void ObserverService::receive(const PlantOutput& out) {
     } else if (on_missing_ == net::OnMissing::Predict) {
       predict(out.stamp);
     } else {
-      PlantOutput held = previous_;
-      held.stamp = out.stamp;
-      update(held);
+      update(held(out.stamp));
     }
   }
   finish_step(out.stamp);
+}
+
+PlantOutput ObserverService::held(const StepStamp& stamp) const {
+  // The last sample again, at t_k. Sample 0 carries no u_{−1}: held as 0, as the observer needs an input.
+  PlantOutput h = previous_;
+  h.stamp = stamp;
+  if (h.u_applied.size() == 0) h.u_applied = Eigen::VectorXd::Zero(m_);
+  return h;
 }
 
 void ObserverService::predict(const StepStamp& stamp) {
@@ -90,43 +107,45 @@ void ObserverService::predict(const StepStamp& stamp) {
     previous_.stamp = stamp;
     return;
   }
-  PlantOutput held = previous_;  // it cannot predict: hold
-  held.stamp = stamp;
-  update(held);
+  update(held(stamp));  // it cannot predict: hold
 }
 
 void ObserverService::update(const PlantOutput& out) {
   started_ = true;
-  take(out.stamp, observer_->update({out.stamp.step, out.stamp.t, out.x, out.y, out.u_applied}));
+  observer_->update_into({out.stamp.step, out.stamp.t, out.x, out.y, out.u_applied}, value_);
+  take(out.stamp, value_);
   previous_ = out;
 }
 
-void ObserverService::take(const StepStamp& stamp, sdk::EstimateValue v) {
-  require_size(v.d_hat, m_, "d̂ of observer '" + name() + "'", stamp.step);
-  if (v.w_hat.size() != 0) require_size(v.w_hat, q_, "ŵ of observer '" + name() + "' (or empty)", stamp.step);
-  require_size(v.x_hat, n_, "x̂ of observer '" + name() + "'", stamp.step);
+void ObserverService::take(const StepStamp& stamp, const sdk::EstimateValue& v) {
+  // The messages are built only on a failure: this runs every step.
+  if (v.d_hat.size() != m_) require_size(v.d_hat, m_, ("d̂ of observer '" + name() + "'").c_str(), stamp.step);
+  if (v.w_hat.size() != 0 && v.w_hat.size() != q_) {
+    require_size(v.w_hat, q_, ("ŵ of observer '" + name() + "' (or empty)").c_str(), stamp.step);
+  }
+  if (v.x_hat.size() != n_) require_size(v.x_hat, n_, ("x̂ of observer '" + name() + "'").c_str(), stamp.step);
   require_finite(v.d_hat, "d̂", stamp.step);
   require_finite(v.w_hat, "ŵ", stamp.step);
   require_finite(v.x_hat, "x̂", stamp.step);
   last_.stamp = stamp;
   last_.observer = name();
-  last_.d_hat = std::move(v.d_hat);
-  last_.w_hat = std::move(v.w_hat);
-  last_.x_hat = std::move(v.x_hat);
+  last_.d_hat = v.d_hat;  // assigned into last_'s storage
+  last_.w_hat = v.w_hat;
+  last_.x_hat = v.x_hat;
 }
 
 void ObserverService::finish_step(const StepStamp& stamp) {
   if (!running_) set_state(ComponentState::Running);
   running_ = true;
-  publish(last_);
-  Eigen::VectorXd row(last_.d_hat.size() + last_.w_hat.size() + last_.x_hat.size());
-  row << last_.d_hat, last_.w_hat, last_.x_hat;  // [d̂_k, ŵ_k, x̂_k]
-  record(last_.stamp, row);
+  publish(last_message_);
+  row_.resize(last_.d_hat.size() + last_.w_hat.size() + last_.x_hat.size());
+  row_ << last_.d_hat, last_.w_hat, last_.x_hat;  // [d̂_k, ŵ_k, x̂_k]
+  record(last_.stamp, row_);
   set_step(stamp.step);
   *next_ = stamp.step + 1;
   if (stamp.step >= time_.steps) set_state(ComponentState::Done);
 }
 
-void ObserverService::on_resend() { publish(last_); }
+void ObserverService::on_resend() { publish(last_message_); }
 
 }  // namespace dobcsim::services

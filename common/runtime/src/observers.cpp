@@ -51,11 +51,25 @@ class PaperDisturbanceObserver final : public Observer {
     return {dob_.d_hat(w_hat0_), w_hat0_, Eigen::VectorXd::Zero(dob_.L().cols())};
   }
   EstimateValue update(const ObserverInput& in) override {
-    v_ = v_.size() == 0 ? dob_.initial_v(in.x, w_hat0_) : dob_.next_v(t_, v_, x_, in.u_previous);
+    EstimateValue out;
+    update_into(in, out);
+    return out;
+  }
+  void update_into(const ObserverInput& in, EstimateValue& out) override {
+    if (v_.size() == 0) {
+      v_ = dob_.initial_v(in.x, w_hat0_);
+    } else {
+      dob_.next_v(t_, v_, x_, in.u_previous, v_next_);
+      v_.swap(v_next_);  // swaps the buffers, no copy
+    }
     t_ = in.t;
     x_ = in.x;
-    w_ = dob_.w_hat(v_, in.x);
-    return {dob_.d_hat(w_), w_, in.x};
+    w_ = v_;
+    w_.noalias() -= dob_.L() * in.x;  // ŵ_k = v_k − L x_k (a product inside a sum would make a temporary)
+    out.d_hat.resize(dob_.V().rows());
+    out.d_hat.noalias() = dob_.V() * w_;  // d̂_k = V ŵ_k
+    out.w_hat = w_;
+    out.x_hat = in.x;
   }
   std::optional<EstimateValue> predict(std::uint64_t, double t) override {
     w_ = dob_.predict_w(w_);  // ŵ_k = e^{Wh} ŵ_{k−1}
@@ -68,6 +82,7 @@ class PaperDisturbanceObserver final : public Observer {
   estimation::DisturbanceObserver dob_;
   Eigen::VectorXd w_hat0_;
   Eigen::VectorXd v_, x_, w_;  // v_{k−1}, x_{k−1}, ŵ_{k−1}
+  Eigen::VectorXd v_next_;     // scratch: v_k while it is computed
   double t_ = 0.0;             // t_{k−1}
 };
 
@@ -81,11 +96,25 @@ class PaperFullOrderObserver final : public Observer {
     return {fo_.d_hat(fo_.initial_z(x_hat0_, w_hat0_)), w_hat0_, x_hat0_};
   }
   EstimateValue update(const ObserverInput& in) override {
-    z_ = z_.size() == 0 ? fo_.initial_z(x_hat0_, w_hat0_) : fo_.next_z(t_, z_, in.u_previous, y_);
+    EstimateValue out;
+    update_into(in, out);
+    return out;
+  }
+  void update_into(const ObserverInput& in, EstimateValue& out) override {
+    if (z_.size() == 0) {
+      z_ = fo_.initial_z(x_hat0_, w_hat0_);
+    } else {
+      fo_.next_z(t_, z_, in.u_previous, y_, z_next_);
+      z_.swap(z_next_);
+    }
     t_ = in.t;
     y_ = in.y;
     u_ = in.u_previous;
-    return value();
+    const auto n = fo_.states();
+    out.x_hat = z_.head(n);
+    out.w_hat = z_.tail(z_.size() - n);
+    out.d_hat.resize(fo_.V().rows());
+    out.d_hat.noalias() = fo_.V() * out.w_hat;  // d̂ = V ŵ
   }
   std::optional<EstimateValue> predict(std::uint64_t, double t) override {
     z_ = fo_.predict_z(t_, z_, u_);
@@ -98,6 +127,7 @@ class PaperFullOrderObserver final : public Observer {
   estimation::FullOrderObserver fo_;
   Eigen::VectorXd x_hat0_, w_hat0_;
   Eigen::VectorXd z_, y_, u_;  // ẑ_{k−1}, y_{k−1}, u_{k−2} (the input held before the last sample)
+  Eigen::VectorXd z_next_;     // scratch: ẑ_k while it is computed
   double t_ = 0.0;
 };
 

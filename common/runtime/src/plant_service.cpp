@@ -22,19 +22,26 @@ PlantService::PlantService(const config::Scenario& scenario, std::shared_ptr<con
       u_in_effect_(Eigen::VectorXd::Zero(scenario.plant.model.inputs())),
       disturbance_link_(net::link_model(scenario.network, net::LinkKind::DisturbanceToPlant, "disturbance", "plant")),
       step_(scenario.time.step) {
+  // One latency per step, at most 10⁷ reserved (80 MB): push_back never reallocates on the step path below that.
+  latencies_ms_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(scenario.time.steps + 1, 10'000'000)));
   if (auto link = net::link_model(scenario.network, net::LinkKind::ControllerToPlant, "controller", "plant")) {
     actuator_.emplace(std::move(*link), scenario.time.step, net::LinkQueue::Receiver::EventDriven);
   }
 }
 
 std::optional<std::string> PlantService::owner() const {
+  const auto* who = owner_name();
+  if (who == nullptr) return std::nullopt;
+  return *who;
+}
+
+const std::string* PlantService::owner_name() const {
   const RunCommand::Member* best = nullptr;
   for (const auto& m : members_) {
     if (lost_.count(m.name) != 0) continue;
     if (best == nullptr || m.strength > best->strength || (m.strength == best->strength && m.name < best->name)) best = &m;
   }
-  if (best == nullptr) return std::nullopt;
-  return best->name;
+  return best == nullptr ? nullptr : &best->name;
 }
 
 void PlantService::handle(const Delivery& delivery) {
@@ -51,14 +58,17 @@ void PlantService::handle(const Delivery& delivery) {
       throw std::invalid_argument("control command from '" + c->controller + "' at step " + std::to_string(c->stamp.step) +
                                   " has " + std::to_string(c->u.size()) + " entries, expected " + std::to_string(m));
     }
-    commands_[c->stamp.step][c->controller] = *c;
+    auto* slot = commands_.find_if([&](const ControlCommand& e) { return e.stamp.step == c->stamp.step && e.controller == c->controller; });
+    *(slot != nullptr ? slot : &commands_.acquire()) = *c;  // assigned over a released entry: no allocation
   } else if (const auto* d = std::get_if<Disturbance>(&delivery.message)) {
     if (d->stamp.step + d->count() <= k_) return;  // all in the past
     if (d->d.rows() != m || d->V.rows() != m) {
       throw std::invalid_argument("disturbance batch " + std::to_string(d->stamp.step) + " has " +
                                   std::to_string(d->d.rows()) + " disturbance inputs, the plant " + std::to_string(m));
     }
-    batches_.emplace(d->stamp.step, *d);
+    if (batches_.find_if([&](const Disturbance& b) { return b.stamp.step == d->stamp.step; }) == nullptr) {
+      batches_.acquire() = *d;  // the first batch from a step is kept (as a repeat is the same batch)
+    }
   }
   if (realtime_) {
     // A command that arrives in time is applied now; output k+1 still waits for its slot T_{k+1}.
@@ -110,23 +120,23 @@ void PlantService::on_writer_liveliness(const WriterLiveliness& change) {
 }
 
 void PlantService::on_resend() {
-  if (k_ > 0 || published_) publish(last_output_);
+  if (k_ > 0 || published_) publish(last_message_);
 }
 
 const Disturbance* PlantService::batch_for(std::uint64_t k) const {
-  auto it = batches_.upper_bound(k);
-  if (it == batches_.begin()) return nullptr;
-  --it;
-  return it->second.covers(k) ? &it->second : nullptr;
+  // The batch with the latest first sample ≤ k, if it covers k.
+  const Disturbance* best = nullptr;
+  batches_.find_if([&](const Disturbance& b) {
+    if (b.stamp.step <= k && (best == nullptr || b.stamp.step > best->stamp.step)) best = &b;
+    return false;
+  });
+  return best != nullptr && best->covers(k) ? best : nullptr;
 }
 
 const ControlCommand* PlantService::owner_command() const {
-  const auto who = owner();
-  if (!who) return nullptr;
-  const auto cmds = commands_.find(k_);
-  if (cmds == commands_.end()) return nullptr;
-  const auto cmd = cmds->second.find(*who);
-  return cmd == cmds->second.end() ? nullptr : &cmd->second;
+  const auto* who = owner_name();
+  if (who == nullptr) return nullptr;
+  return commands_.find_if([&](const ControlCommand& e) { return e.stamp.step == k_ && e.controller == *who; });
 }
 
 std::string PlantService::waiting_for() const {
@@ -161,23 +171,41 @@ bool PlantService::publish_output() {
   const Disturbance* seg = batch_for(k_);
   if (seg == nullptr) return false;
   const auto j = static_cast<Eigen::Index>(k_ - seg->stamp.step);
-  seen_ = seen_segment(*seg, k_);
+  see_segment(*seg, k_);
   // d_k as the plant sees it (the generator's own d_k unless the disturbance link delayed it or lost it)
-  const Eigen::VectorXd d_k = seen_shifted_ ? Eigen::VectorXd(seen_.V * seen_.w) : Eigen::VectorXd(seg->d.col(j));
+  d_k_.resize(seen_.V.rows());
+  if (seen_shifted_) {
+    d_k_.noalias() = seen_.V * seen_.w;
+  } else {
+    d_k_ = seg->d.col(j);
+  }
+  const auto& dyn = stepper_.dynamics();
   last_output_.stamp = {k_, time_.time_of(k_)};
   last_output_.x = x_;
-  last_output_.y = stepper_.dynamics().output(last_output_.stamp.t, x_, d_k);
+  last_output_.y.resize(dyn.outputs());
+  dyn.output_into(last_output_.stamp.t, x_, d_k_, last_output_.y);
   last_output_.u_applied = u_prev_;
   last_output_.u_source = u_prev_source_;
-  publish(last_output_);
+  publish(last_message_);
   published_at_ = Clock::now();
   // [x_k, y_k, u_{k−1} applied, u_{k−1} commanded, d_k, w_k]; u_{k−1} does not exist at k = 0 and is written as 0
-  const auto m = stepper_.dynamics().inputs();
+  const auto m = dyn.inputs();
   const auto& o = last_output_;
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
-  Eigen::VectorXd row(o.x.size() + o.y.size() + 2 * m + d_k.size() + seen_.w.size());
-  row << o.x, o.y, (k_ > 0 ? u_prev_ : zero), (k_ > 0 ? u_cmd_prev_ : zero), d_k, seen_.w;
-  record(o.stamp, row, o.u_source);
+  row_.resize(o.x.size() + o.y.size() + 2 * m + d_k_.size() + seen_.w.size());
+  Eigen::Index at = 0;
+  const auto put = [&](const Eigen::Ref<const Eigen::VectorXd>& v) { row_.segment(at, v.size()) = v; at += v.size(); };
+  put(o.x);
+  put(o.y);
+  if (k_ > 0) {
+    put(u_prev_);
+    put(u_cmd_prev_);
+  } else {
+    row_.segment(at, 2 * m).setZero();
+    at += 2 * m;
+  }
+  put(d_k_);
+  put(seen_.w);
+  record(o.stamp, row_, o.u_source);
   published_ = true;
   set_step(k_);
   if (k_ == time_.steps) {
@@ -190,13 +218,17 @@ bool PlantService::publish_output() {
 
 void PlantService::integrate(const ControlCommand* cmd, const std::string& who) {
   const auto now = Clock::now();
-  Eigen::VectorXd u;
+  auto& u = u_;
   if (cmd == nullptr) {  // real time, deadline missed: hold the previous input
     ++stats_.deadline_misses;
     missed_ = true;
     missed_published_at_ = published_at_;
-    u = u_prev_.size() ? u_prev_ : Eigen::VectorXd::Zero(stepper_.dynamics().inputs());
-    u_prev_source_ = applied_owner_ + " (held)";
+    if (u_prev_.size() != 0) {
+      u = u_prev_;
+    } else {
+      u.setZero(stepper_.dynamics().inputs());
+    }
+    u_prev_source_.assign(applied_owner_).append(" (held)");  // in place: no allocation once long enough
   } else {
     latencies_ms_.push_back(std::chrono::duration<double, std::milli>(now - published_at_).count());
     if (!applied_owner_.empty() && who != applied_owner_) {
@@ -228,32 +260,47 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
                              " at t = " + config::format_double(time_.time_of(k_ + 1)) + " s (step " + std::to_string(k_ + 1) +
                              ") exceeds run.divergence_limit = " + config::format_double(divergence_limit_));
   }
-  commands_.erase(commands_.begin(), commands_.upper_bound(k_));
+  commands_.release_if([&](const ControlCommand& e) { return e.stamp.step <= k_; });
   ++k_;
   published_ = false;
-  while (!batches_.empty() && batches_.begin()->second.stamp.step + batches_.begin()->second.count() <= k_) {
-    batches_.erase(batches_.begin());
-  }
+  batches_.release_if([&](const Disturbance& b) { return b.stamp.step + b.count() <= k_; });
 }
 
-sim::ExosystemSegment PlantService::seen_segment(const Disturbance& batch, std::uint64_t k) {
-  sim::ExosystemSegment seg{batch.W, batch.V, batch.w.col(static_cast<Eigen::Index>(k - batch.stamp.step))};
+void PlantService::see_segment(const Disturbance& batch, std::uint64_t k) {
+  const auto col = batch.w.col(static_cast<Eigen::Index>(k - batch.stamp.step));
   seen_shifted_ = false;
-  if (!disturbance_link_) return seg;
-  const net::Fate fate = disturbance_link_->fate(k);
-  seen_shifted_ = fate.lost || fate.delay > 0.0;
-  if (!fate.lost) return sim::delayed(seg, fate.delay);
-  // Lost: d held over the interval at its value at t_k⁻, the end of the previous one (W = 0, so d = V w constant);
-  // at k = 0 at d_0 itself.
-  const auto q = seg.W.rows();
-  if (k == 0) return {Eigen::MatrixXd::Zero(q, q), seg.V, seg.w};
-  return {Eigen::MatrixXd::Zero(q, q), seen_.V, stepper_.last_w()};
+  if (disturbance_link_) {
+    const net::Fate fate = disturbance_link_->fate(k);
+    seen_shifted_ = fate.lost || fate.delay > 0.0;
+    if (fate.lost) {
+      // Lost: d held over the interval at its value at t_k⁻, the end of the previous one (W = 0, so d = V w
+      // constant): V and w of the previous interval's end; at k = 0 at d_0 itself.
+      const auto q = batch.W.rows();
+      if (k == 0) {
+        seen_.V = batch.V;
+        seen_.w = col;
+      } else {
+        seen_.w = stepper_.last_w();
+      }
+      seen_.W.setZero(q, q);
+      return;
+    }
+    if (fate.delay > 0.0) {
+      seen_ = sim::delayed({batch.W, batch.V, col}, fate.delay);
+      return;
+    }
+  }
+  // The generator's segment, assigned into seen_'s storage (no allocation once sized).
+  seen_.W = batch.W;
+  seen_.V = batch.V;
+  seen_.w = col;
 }
 
 void PlantService::integrate_interval(const Eigen::VectorXd& u) {
   const double t0 = time_.time_of(k_), t1 = time_.time_of(k_ + 1);
   if (!actuator_) {
-    x_ = stepper_.step(t0, t1, x_, u, seen_);
+    static const std::vector<sim::InputSwitch> none;
+    stepper_.advance(t0, t1, x_, u, none, seen_);
     u_prev_ = u;
     return;
   }
@@ -271,7 +318,7 @@ void PlantService::integrate_interval(const Eigen::VectorXd& u) {
     u_in_effect_ = it->second;
     in_flight_.erase(in_flight_.begin(), it);  // older commands can only arrive late now
   }
-  x_ = stepper_.step(t0, t1, x_, u0, switches, seen_);
+  stepper_.advance(t0, t1, x_, u0, switches, seen_);
   u_prev_ = u_in_effect_;
 }
 

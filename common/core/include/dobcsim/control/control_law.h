@@ -23,6 +23,9 @@ class ControlLaw {
 
   /// u = −d̂ + K x (DOBC) or u = K x; d_hat is ignored for state feedback. Sizes are checked.
   Eigen::VectorXd evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d_hat) const;
+  /// The same into u (resized to m if it is not: no allocation once it is).
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d_hat,
+                Eigen::VectorXd& u) const;
 
  private:
   LawKind kind_;

@@ -30,6 +30,7 @@ class DisturbanceObserver {
                       double h, Discretization discretization = Discretization::ZeroOrderHold);
 
   const Eigen::MatrixXd& L() const { return L_; }
+  const Eigen::MatrixXd& V() const { return V_; }
   /// M = W + L B0 V, the error dynamics matrix of (14).
   const Eigen::MatrixXd& error_dynamics() const { return M_; }
   const Eigen::MatrixXd& Phi() const { return Phi_; }
@@ -45,6 +46,9 @@ class DisturbanceObserver {
   /// v_{k+1} from v_k and the inputs held over [t_k, t_k + h).
   Eigen::VectorXd next_v(double t_k, const Eigen::Ref<const Eigen::VectorXd>& v_k,
                          const Eigen::Ref<const Eigen::VectorXd>& x_k, const Eigen::Ref<const Eigen::VectorXd>& u_k) const;
+  /// next_v() into v_next (resized once; must not alias v_k): allocates nothing once sized.
+  void next_v(double t_k, const Eigen::Ref<const Eigen::VectorXd>& v_k, const Eigen::Ref<const Eigen::VectorXd>& x_k,
+              const Eigen::Ref<const Eigen::VectorXd>& u_k, Eigen::VectorXd& v_next) const;
   /// ŵ = v − L x.
   Eigen::VectorXd w_hat(const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& x) const {
     return v - L_ * x;

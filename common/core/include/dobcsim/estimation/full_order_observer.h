@@ -35,6 +35,10 @@ class FullOrderObserver {
   /// ẑ_{k+1} from ẑ_k and u_k, y_k held over [t_k, t_k + h).
   Eigen::VectorXd next_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k, const Eigen::Ref<const Eigen::VectorXd>& u_k,
                          const Eigen::Ref<const Eigen::VectorXd>& y_k) const;
+  /// next_z() into z_next (resized once; must not alias z_k): allocates nothing once sized.
+  void next_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k, const Eigen::Ref<const Eigen::VectorXd>& u_k,
+              const Eigen::Ref<const Eigen::VectorXd>& y_k, Eigen::VectorXd& z_next) const;
+  const Eigen::MatrixXd& V() const { return V_; }
   /// ẑ_{k+1} open loop, when no y_k came: y_k replaced by its prediction ŷ_k = C ẑ_k + F2 f2(x̂_k, t_k), so that the
   /// innovation is zero and only the model A ẑ + F1 f1 + B u is propagated.
   Eigen::VectorXd predict_z(double t_k, const Eigen::Ref<const Eigen::VectorXd>& z_k, const Eigen::Ref<const Eigen::VectorXd>& u_k) const;

@@ -64,6 +64,9 @@ class NonlinearFunction {
   /// out = f(x, t); out must have size q.
   void evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const;
   Eigen::VectorXd operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// out += F f(x, t), term by term (F has q columns): no temporary, so it allocates nothing.
+  void accumulate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& F,
+                  Eigen::Ref<Eigen::VectorXd> out) const;
 
  private:
   int q_ = 0;

@@ -15,6 +15,9 @@
 
 #include <Eigen/Core>
 
+#include <stdexcept>
+#include <string>
+
 namespace dobcsim::model {
 
 class PlantDynamics {
@@ -29,6 +32,17 @@ class PlantDynamics {
   /// y = h(t, x, d).
   virtual Eigen::VectorXd output(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                  const Eigen::Ref<const Eigen::VectorXd>& d) const = 0;
+  /// y = h(t, x, d) into y (size p). The plant service calls this once per step; the default calls output().
+  /// Override it too to keep the real-time step path free of heap allocations (as LinearPlantDynamics does).
+  virtual void output_into(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d,
+                           Eigen::Ref<Eigen::VectorXd> y) const {
+    const Eigen::VectorXd v = output(t, x, d);
+    if (v.size() != y.size()) {  // y is sized p by the caller: a plant whose output() disagrees with outputs()
+      throw std::invalid_argument("the plant's output y has " + std::to_string(v.size()) + " entries, its outputs() says " +
+                                  std::to_string(y.size()));
+    }
+    y = v;
+  }
 };
 
 /// Model (1) as PlantDynamics.
@@ -47,6 +61,10 @@ class LinearPlantDynamics final : public PlantDynamics {
   Eigen::VectorXd output(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                          const Eigen::Ref<const Eigen::VectorXd>& d) const override {
     return model_.output(t, x, d);
+  }
+  void output_into(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d,
+                   Eigen::Ref<Eigen::VectorXd> y) const override {
+    model_.output(t, x, d, y);
   }
 
  private:

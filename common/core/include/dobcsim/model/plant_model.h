@@ -43,6 +43,9 @@ struct PlantModel {
   /// y = C0 x + F02 f02(x,t) + D0 d.
   Eigen::VectorXd output(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                          const Eigen::Ref<const Eigen::VectorXd>& d) const;
+  /// The same into y (size p, not checked): allocates nothing.
+  void output(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d,
+              Eigen::Ref<Eigen::VectorXd> y) const;
 };
 
 /// Throws std::invalid_argument("<what> has a non-finite entry (r,c) = value") if any entry is NaN or ±inf.

@@ -36,9 +36,10 @@ class CvodeIntegrator {
   Eigen::Index dimension() const;
   /// Re-initialise at (t0, z0). Throws std::runtime_error on a CVODE failure or a non-finite z0.
   void reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& z0);
-  /// Integrate from the current time to t1 > current time; returns z(t1). Throws std::runtime_error with
+  /// Integrate from the current time to t1 > current time; returns z(t1), a view of the solver's state that is
+  /// valid until the next call (no copy: the step path allocates nothing). Throws std::runtime_error with
   /// CVODE's flag name and message on failure, or rethrows the RHS's exception.
-  Eigen::VectorXd advance_to(double t1);
+  Eigen::Map<const Eigen::VectorXd> advance_to(double t1);
   double time() const;
   /// Total RHS evaluations since construction (for benchmarks).
   long rhs_evaluations() const;

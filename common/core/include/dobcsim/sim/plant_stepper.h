@@ -54,8 +54,12 @@ class PlantStepper {
   Eigen::VectorXd step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
                        const Eigen::Ref<const Eigen::VectorXd>& u, const std::vector<InputSwitch>& switches,
                        const ExosystemSegment& segment);
+  /// step() in place: x holds x(t0) on entry and x(t1) on return. Once the solver exists (the first call) and
+  /// while the sizes stay the same, it allocates nothing: the real-time step path.
+  void advance(double t0, double t1, Eigen::Ref<Eigen::VectorXd> x, const Eigen::Ref<const Eigen::VectorXd>& u,
+               const std::vector<InputSwitch>& switches, const ExosystemSegment& segment);
   /// w(t1) of the last step (the exosystem state it integrated alongside x).
-  Eigen::VectorXd last_w() const { return w_end_; }
+  const Eigen::VectorXd& last_w() const { return w_end_; }
 
   long rhs_evaluations() const { return integrator_ ? integrator_->rhs_evaluations() : 0; }
 
@@ -66,6 +70,7 @@ class PlantStepper {
   Eigen::VectorXd u_;
   ExosystemSegment segment_;
   Eigen::VectorXd d_;  // d = V w at the RHS's time (scratch)
+  Eigen::VectorXd z_;  // [x; w] at a (re)start of the solver (scratch)
   Eigen::VectorXd w_end_;
   std::unique_ptr<CvodeIntegrator> integrator_;  // recreated when the segment's size changes
 };

@@ -123,6 +123,10 @@ class Component {
   void dispatch(const Event& event);
   /// One turn of the loop: the event (if any), then, if `timers`, the timers. Never throws.
   void step(const Event* event, bool timers = true);
+  /// The wall-clock upkeep among the timers, driven by time, not by steps: the re-send, the flush of a partial
+  /// record batch (record_latency), the liveliness assertion, the status heartbeat. It may allocate (a status is
+  /// built afresh; a partial batch has another size); the step path does not (tests/system/allocation_test.cpp).
+  void housekeeping(Clock::time_point now);
   /// Inbox::Handler of run(): handles a transport thread's event at once, or returns false to have it queued.
   bool deliver(Event& event);
   void fail(const std::string& why);
@@ -146,8 +150,10 @@ class Component {
   StepStamp record_stamp_;                // of the first row not sent yet
   std::uint64_t record_sent_ = 0;         // rows sent so far (a stopped component says where its record ends)
   std::uint64_t record_last_step_ = 0;    // the step of the last row sent
-  std::vector<std::string> record_text_;  // a text per row
+  std::vector<std::string> record_text_;  // a text per row: the first record_count_ are this batch's
+  std::size_t record_count_ = 0;          // rows not sent yet
   std::vector<double> record_rows_;       // row-major, record_width_ per row
+  Message record_message_{RecordBatch{}};  // the batch is built here (storage reused)
   Eigen::Index record_width_ = 0;
   std::chrono::steady_clock::time_point record_since_;
   bool finished_ = false;

@@ -60,6 +60,9 @@ class Inbox {
   /// Offers every pushed event to `handler` first (nullptr: none). Clearing it waits for calls in progress.
   void set_handler(Handler handler);
   void push(Event event);
+  /// push() of an event the caller keeps: the handler takes it by reference, and only if it declines is it moved
+  /// into the queue. A transport that fills the same event for every sample so allocates nothing per sample.
+  void offer(Event& event);
   /// push() without offering it to the handler: always queued.
   void enqueue(Event event);
   /// While one exists on a thread, that thread's pushes skip every inbox's handler (they are queued). A component's

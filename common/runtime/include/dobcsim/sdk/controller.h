@@ -41,6 +41,9 @@ class ControlLaw {
   /// u_k ∈ Rᵐ; may advance the law's own state. Must not block, do I/O or read clocks; throw std::exception to fail
   /// the component (the verdict names it). A non-finite u fails the component before it is published.
   virtual Eigen::VectorXd update(const ControlInput& in) = 0;
+  /// update() into `u`, which holds the previous u: the service calls this one. The default calls update(); a law
+  /// that fills `u` in place (as the built-ins do) keeps the step path free of heap allocations. Same u either way.
+  virtual void update_into(const ControlInput& in, Eigen::VectorXd& u) { u = update(in); }
 };
 
 /// What a law is built from.

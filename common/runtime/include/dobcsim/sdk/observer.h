@@ -54,6 +54,10 @@ class Observer {
   /// Sample k. The first call (any k₀) starts the observer; later calls come with k = previous k + 1. Must not block,
   /// do I/O or read clocks; throw std::exception to fail the component. Non-finite output fails it before it is sent.
   virtual EstimateValue update(const ObserverInput& in) = 0;
+  /// update() into `out`, whose vectors hold the previous estimate: the service calls this one. The default calls
+  /// update(); an observer that fills `out` in place (as the built-ins do) keeps the step path free of heap
+  /// allocations, which real-time runs want. Both must give the same estimate.
+  virtual void update_into(const ObserverInput& in, EstimateValue& out) { out = update(in); }
   /// Sample k did not arrive (network link, on_missing: predict): run the model one step open loop from the last
   /// sample. Return nothing if the observer cannot predict: it is then given its last sample again (hold).
   virtual std::optional<EstimateValue> predict(std::uint64_t /*k*/, double /*t*/) { return std::nullopt; }

@@ -23,6 +23,7 @@
 #include "dobcsim/net/link.h"
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/runtime/component.h"
+#include "dobcsim/runtime/recycled.h"
 
 #include <algorithm>
 #include <map>
@@ -53,7 +54,7 @@ class ControllerService final : public runtime::Component {
   /// u_k from x and d̂ (d̂ ignored by state feedback).
   void answer(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
   /// Step k's sample, in order: through the link (if any) to answer().
-  void receive(const runtime::StepStamp& stamp, Sample sample);
+  void receive(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
 
   config::TimeSettings time_;
   std::unique_ptr<sdk::ControlLaw> law_;
@@ -66,13 +67,24 @@ class ControllerService final : public runtime::Component {
   std::uint64_t first_step_;  // its first sample: 0, or its timeline start (Scenario::active_steps)
   std::uint64_t end_step_;    // one past its last sample: its timeline stop, or N + 1
   std::optional<std::uint64_t> next_;
-  /// By step: its stamp and the sample of each source (the plant, or each of observers_, by index).
-  std::map<std::uint64_t, std::pair<runtime::StepStamp, std::vector<std::optional<Sample>>>> pending_;
-  std::vector<std::optional<Sample>>& slot(const runtime::StepStamp& stamp);
+  /// A step's stamp and the sample of each source (the plant, or each of observers_, by index), kept in a pool
+  /// whose entries keep their vectors: once sized, a step allocates nothing here.
+  struct Source {
+    bool has = false;
+    Eigen::VectorXd x, d_hat;
+  };
+  struct Pending {
+    runtime::StepStamp stamp;
+    std::vector<Source> sources;
+  };
+  runtime::Recycled<Pending> pending_;
+  /// Step `stamp`'s entry, made (every source empty) if it is not there.
+  Pending& slot(const runtime::StepStamp& stamp);
   std::optional<net::LinkQueue> link_;     // the link of its input, when modelled
   std::map<std::uint64_t, Sample> in_flight_;
   std::optional<Sample> held_;             // the newest sample that arrived
-  runtime::ControlCommand last_;
+  runtime::Message last_message_{runtime::ControlCommand{}};  // the latest command, re-sent as is
+  runtime::ControlCommand& last_ = std::get<runtime::ControlCommand>(last_message_);
 };
 
 }  // namespace dobcsim::services

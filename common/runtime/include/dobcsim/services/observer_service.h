@@ -18,6 +18,8 @@
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/sdk/observer.h"
 
+#include "dobcsim/runtime/recycled.h"
+
 #include <algorithm>
 #include <map>
 #include <memory>
@@ -45,8 +47,10 @@ class ObserverService final : public runtime::Component {
   void update(const runtime::PlantOutput& seen);
   void predict(const runtime::StepStamp& stamp);
   /// last_ = the observer's estimate at `stamp`, its sizes and values checked.
-  void take(const runtime::StepStamp& stamp, sdk::EstimateValue value);
+  void take(const runtime::StepStamp& stamp, const sdk::EstimateValue& value);
   void finish_step(const runtime::StepStamp& stamp);
+  const runtime::PlantOutput* next_pending() const;  // the kept sample that is next, if any
+  runtime::PlantOutput held(const runtime::StepStamp& stamp) const;  // the last sample again, at `stamp`
 
   config::TimeSettings time_;
   std::unique_ptr<sdk::Observer> observer_;
@@ -57,8 +61,13 @@ class ObserverService final : public runtime::Component {
   bool running_ = false;
   bool started_ = false;               // the observer has had its first sample
   runtime::PlantOutput previous_;      // the last sample given to the observer
-  runtime::Estimate last_;
-  std::map<std::uint64_t, runtime::PlantOutput> pending_;
+  runtime::Message last_message_{runtime::Estimate{}};  // the latest estimate, re-sent as is
+  runtime::Estimate& last_ = std::get<runtime::Estimate>(last_message_);
+  sdk::EstimateValue value_;  // the observer's output, filled in place (update_into)
+  Eigen::VectorXd row_;       // the record row (scratch)
+  // Samples that came ahead of the next one (out of order), kept until their turn. Sample k itself, the usual
+  // case, is handled straight from the delivery: no copy, and with update_into no allocation per step.
+  runtime::Recycled<runtime::PlantOutput> pending_;
   std::optional<net::LinkQueue> link_;                       // plant->observer, when modelled
   net::OnMissing on_missing_ = net::OnMissing::Hold;
   std::map<std::uint64_t, runtime::PlantOutput> in_flight_;  // samples on the link, by step

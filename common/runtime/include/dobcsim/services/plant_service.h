@@ -25,9 +25,15 @@
 // liveliness), the one with the highest strength; ties go to the name that sorts first. When the owner changes,
 // the jump u_new − u_applied is blended out linearly over run.bumpless_time (bumpless transfer), and the switch is
 // logged with its wall-clock takeover time.
+//
+// Memory: what arrives ahead (commands, batches) is kept in runtime::Recycled pools and every per-step vector is a
+// member assigned in place, so once the first steps have sized them a step allocates nothing on the heap (with
+// model (1) or a plant that overrides PlantDynamics::output_into, and without a network link: the link's delay
+// computes e^{−Wτ}). tests/runtime/allocation_test.cpp counts it.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/net/link.h"
 #include "dobcsim/runtime/component.h"
+#include "dobcsim/runtime/recycled.h"
 #include "dobcsim/sim/plant_stepper.h"
 
 #include <chrono>
@@ -36,6 +42,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace dobcsim::services {
@@ -67,8 +74,10 @@ class PlantService final : public runtime::Component {
   /// Integrates [t_k, t_{k+1}] with the command `cmd` from `who` (nullptr: hold the previous input) and moves on.
   void integrate(const runtime::ControlCommand* cmd, const std::string& who);
   const runtime::Disturbance* batch_for(std::uint64_t k) const;
-  /// The exosystem segment the plant is subject to over step k (the generator's, or as the network delivers it).
-  sim::ExosystemSegment seen_segment(const runtime::Disturbance& batch, std::uint64_t k);
+  /// seen_ := the exosystem segment the plant is subject to over step k (the generator's, or as the network
+  /// delivers it).
+  void see_segment(const runtime::Disturbance& batch, std::uint64_t k);
+  const std::string* owner_name() const;  // owner() without a copy
   /// Integrates [t_k, t_{k+1}] from the owner's (blended) u_k: held, or through the actuator link.
   void integrate_interval(const Eigen::VectorXd& u);
   const runtime::ControlCommand* owner_command() const;  // the owner's command for k_, if it is there
@@ -84,10 +93,12 @@ class PlantService final : public runtime::Component {
   bool published_ = false;   // output k_ has been published
   std::uint64_t until_ = 0;  // may publish samples k < until_
   bool started_ = false;
-  runtime::PlantOutput last_output_;  // the latest published sample, re-sent as is
+  runtime::Message last_message_{runtime::PlantOutput{}};  // the latest published sample, re-sent as is
+  runtime::PlantOutput& last_output_ = std::get<runtime::PlantOutput>(last_message_);
+  Eigen::VectorXd d_k_, row_, u_;  // per-step scratch: d_k, the record row, u_k as applied
   Eigen::VectorXd u_prev_, u_cmd_prev_;  // u_{k−1} applied and as commanded, and its owner, for output k
   std::string u_prev_source_;
-  std::map<std::uint64_t, runtime::Disturbance> batches_;  // by first sample
+  runtime::Recycled<runtime::Disturbance> batches_;
   sim::ExosystemSegment seen_;                              // the segment of step k_, once output k_ is published
   bool seen_shifted_ = false;                               // seen_ is not the generator's (delayed or held)
   // Network (lockstep): the actuator link and the commands in flight on it; the disturbance link.
@@ -95,7 +106,7 @@ class PlantService final : public runtime::Component {
   std::map<std::uint64_t, Eigen::VectorXd> in_flight_;
   Eigen::VectorXd u_in_effect_;
   std::optional<net::LinkModel> disturbance_link_;
-  std::map<std::uint64_t, std::map<std::string, runtime::ControlCommand>> commands_;
+  runtime::Recycled<runtime::ControlCommand> commands_;  // for steps ≥ k_, one per (step, controller)
   std::vector<runtime::RunCommand::Member> members_;
   std::set<std::string> lost_;                      // controllers whose writer lost liveliness
   std::map<std::string, std::string> writer_owner_;  // DDS writer id → controller name
