@@ -8,6 +8,10 @@
 
 FROM debian:bookworm AS build
 ARG JOBS=""
+# CCACHE_DIR: a compiler cache mounted into the build (scripts/ci-containers.sh passes the host's, read and written:
+# `podman build -v DIR:/ccache --build-arg CCACHE_DIR=/ccache`); empty, the default: no cache. The objects depend
+# on neither path (base directory /src, working directory not hashed), so the native build's cache serves here too.
+ARG CCACHE_DIR=""
 # No Slurm daemons in an image: the sweep's Slurm test (sweep.slurm) runs natively (scripts/test.sh) and is skipped here.
 ENV DOBCSIM_SKIP_SLURM=1
 # The same packages as a native build, from the same script (its apt layer stays cached until it changes).
@@ -27,8 +31,10 @@ COPY tests tests
 # Everything that is installed but the SDK (install component sdk: headers, static libraries, CMake package); the
 # tests are added in the test stage, in the same build folder, so only they are compiled there; RelWithDebInfo
 # like scripts/build.sh, so the container's binaries compute the same bytes as a native build; installed stripped. runtime-packages.txt: the Debian packages of the libraries they load.
-RUN cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/opt/dobcsim \
-      -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF >/dev/null \
+RUN if [ -n "$CCACHE_DIR" ]; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache; else launcher=; fi \
+ && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 \
+ && cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/opt/dobcsim \
+      -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF $launcher >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
  && cmake --install /src/build --strip --component Unspecified >/dev/null \
  && for f in /opt/dobcsim/bin/*; do ldd "$f" 2>/dev/null | awk '/=> \// { print $3 }'; done | sort -u >/tmp/libs \
@@ -41,6 +47,7 @@ RUN cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMA
 
 FROM build AS test
 ARG JOBS=""
+ARG CCACHE_DIR=""
 # Unit, in-process and multi-process tests (Fast DDS on the build container's own loopback); a failing test
 # fails the build. The load tests (Load.*: stress-ng on both cores, 2.5 min) are left to the native stage of
 # .ci/run, which runs them on the same code: here they would only repeat it.
@@ -48,7 +55,8 @@ ARG JOBS=""
 COPY examples examples
 # docs/scenarios.md holds the generated key reference a test compares with the declarations.
 COPY docs docs
-RUN cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
+RUN export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 \
+ && cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
  && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^Load[.]'
 

@@ -11,7 +11,9 @@ done
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  export CCACHE_BASEDIR="$root"  # paths relative to the checkout: a fresh clone elsewhere reuses the cache
+  # Paths relative to the checkout and the working directory not hashed: a fresh clone elsewhere, or the image's
+  # build in /src (docker/Dockerfile, CCACHE_DIR), reuses the cache.
+  export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
 fi
 cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "$@" >/dev/null
 cmake --build "$root/build" -j "$(nproc)" "${targets[@]}"

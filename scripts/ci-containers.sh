@@ -96,18 +96,28 @@ dobcsim_podman_base_image localhost/debian:bookworm
 end
 
 begin "image: build + test stages"
+# The host's compiler cache, mounted into the build (docker/Dockerfile, CCACHE_DIR): the native stage before this one
+# compiled the same sources with the same Debian compiler, so the image compiles little even on a cold machine.
+build_cache=()
+if command -v ccache >/dev/null; then
+  ccache_dir=$(ccache -k cache_dir)
+  mkdir -p "$ccache_dir"
+  build_cache=(-v "$ccache_dir:/ccache" --build-arg CCACHE_DIR=/ccache)
+  ccache -z >/dev/null
+fi
 # The test stage runs the whole suite (ctest) in the image build; a failing test fails the build and this script.
-podman build --pull=never --force-rm -f docker/Dockerfile --target test -t "$test_image" . >"$work/build-test.log" 2>&1 || {
+podman build "${build_cache[@]}" --pull=never --force-rm -f docker/Dockerfile --target test -t "$test_image" . >"$work/build-test.log" 2>&1 || {
   tail -n 80 "$work/build-test.log" >&2
   fail "podman build --target test (log: $work/build-test.log)"
   exit 1
 }
 tests=$(grep -Eo '[0-9]+% tests passed, [0-9]+ tests failed out of [0-9]+' "$work/build-test.log" | tail -1 || true)
 pass "podman build --target test: ${tests:-cached: the tests of this tree passed in an earlier build}"
+((${#build_cache[@]})) && echo "compiler cache in the image's build: $(ccache --print-stats | awk -F'\t' '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 } $1 == "cache_miss" { m = $2 } END { printf "%d hits, %d misses", h, m }')"
 end
 
 begin "image: runtime stage"
-podman build --pull=never --force-rm -f docker/Dockerfile --target runtime -t "$image" . >"$work/build-runtime.log" 2>&1 || {
+podman build "${build_cache[@]}" --pull=never --force-rm -f docker/Dockerfile --target runtime -t "$image" . >"$work/build-runtime.log" 2>&1 || {
   tail -n 60 "$work/build-runtime.log" >&2
   fail "podman build --target runtime (log: $work/build-runtime.log)"
   exit 1

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The test suite built and run under a sanitizer, each in its own build folder:
 #   address         AddressSanitizer + UndefinedBehaviorSanitizer, the whole suite (every label; the Load.* tests
-#                   excepted, as in the container stage: they repeat the native stage's load runs): clang, build-asan.
-#                   Every service the system tests start is instrumented, and the SDK examples are built against the
-#                   instrumented package. About 14 min to build and 9 to test on 2 cores: not in .ci/run.
+#                   excepted, as in the container stage: they repeat the native stage's load runs; the heap count
+#                   under valgrind is not built): clang, build-asan. Every service the system tests start is
+#                   instrumented, and the SDK examples are built against the instrumented package. In .ci/run: about
+#                   9 min to build and 6 to test on 2 cores, cold. The scenario loader's fuzz target is built in the
+#                   same tree (-DDOBCSIM_FUZZ=ON adds libFuzzer's coverage instrumentation), so
+#                   `scripts/fuzz.sh SECONDS build-asan` then fuzzes without a build of its own.
 #   address-layers  the same sanitizers on the unit and integration layers only (the numerical core, the loader,
 #                   the services on the in-memory bus with their threads, the runner's supervision, the signal
-#                   handling, the sweeps): clang, build-asan-layers. In .ci/run. The scenario loader's fuzz target
-#                   is built in the same tree (-DDOBCSIM_FUZZ=ON adds libFuzzer's coverage instrumentation), so
-#                   `scripts/fuzz.sh SECONDS build-asan-layers` then fuzzes without a build of its own.
+#                   handling, the sweeps): clang, build-asan-layers, with the fuzz target too. A quicker local check.
 #   thread          ThreadSanitizer on those layers: gcc, build-tsan. In .ci/run.
 # Both at -O1 with line tables only (-g1): about half the compile time of -O2 -g, and reports still give file:line.
 # A report fails the test that caused it (halt_on_error). Leaks are not checked (LSan would report CSDP's and
@@ -20,7 +21,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 kind=${1:-}
 extra=()
 case $kind in
-  address) flags=address,undefined dir=build-asan compiler=clang++ deps=(--fuzz)
+  address) flags=address,undefined dir=build-asan compiler=clang++ deps=(--fuzz) extra=(-DDOBCSIM_FUZZ=ON)
            targets=(all) select=(-E '^Load[.]') ;;
   address-layers) flags=address,undefined dir=build-asan-layers compiler=clang++ deps=(--fuzz) extra=(-DDOBCSIM_FUZZ=ON)
                   targets=(core_tests config_tests runtime_tests sweep_tests sdk_unit_tests dobcsim-fuzz-scenario)

@@ -56,9 +56,14 @@ set_tests_properties(sweep.slurm PROPERTIES LABELS system TIMEOUT 600 SKIP_RETUR
 add_executable(dobcsim-rogue dds/rogue.cpp)
 target_link_libraries(dobcsim-rogue PRIVATE dobcsim::idl CLI11::CLI11)
 
+# The heap count over Fast DDS runs the services under valgrind, which cannot run sanitized binaries: native only.
+set(dobcsim_valgrind_tests system/allocation_test.cpp)
+if(DOBCSIM_SANITIZE)
+  set(dobcsim_valgrind_tests)
+endif()
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
-          system/nothing_lost_test.cpp system/allocation_test.cpp
+          system/nothing_lost_test.cpp ${dobcsim_valgrind_tests}
   LIBS dobcsim::runtime dobcsim::dds nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 # DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that
