@@ -2,16 +2,13 @@
 #   docker build -f docker/Dockerfile --target runtime -t localhost/dobcsim:runtime .
 #   podman build -f docker/Dockerfile --target runtime -t localhost/dobcsim:runtime .
 #   podman build -f docker/Dockerfile --target test -t localhost/dobcsim:test .   # fails if a test fails
+#     (--build-arg CTEST_LABELS='unit|integration': only those layers; CCACHE_DIR: below)
 # Stages: build (dev packages, compile, install to /opt/dobcsim), test (the whole test suite), runtime (the
 # default: runtime libraries, python3-matplotlib and /opt/dobcsim; entrypoint docker/entrypoint.sh).
 # Only the files the C++ build reads are copied before compiling, so editing docs or docker/ rebuilds nothing.
 
 FROM debian:bookworm AS build
 ARG JOBS=""
-# CCACHE_DIR: a compiler cache mounted into the build (scripts/ci-containers.sh passes the host's, read and written:
-# `podman build -v DIR:/ccache --build-arg CCACHE_DIR=/ccache`); empty, the default: no cache. The objects depend
-# on neither path (base directory /src, working directory not hashed), so the native build's cache serves here too.
-ARG CCACHE_DIR=""
 # No Slurm daemons in an image: the sweep's Slurm test (sweep.slurm) runs natively (scripts/test.sh) and is skipped here.
 ENV DOBCSIM_SKIP_SLURM=1
 # The same packages as a native build, from the same script (its apt layer stays cached until it changes).
@@ -28,10 +25,22 @@ COPY scripts/dobcsim-plot scripts/dobcsim-plot
 COPY common common
 COPY services services
 COPY tests tests
+# CCACHE_DIR: a compiler cache mounted into the build (scripts/ci-containers.sh passes the host's, read and written:
+# `podman build -v DIR:/ccache --build-arg CCACHE_DIR=/ccache`); empty, the default: no cache. The objects depend on
+# neither path (base directory /src, working directory not hashed) and ccache hashes the locale, so the host's is
+# passed (--build-arg LANG=...; empty: unset): the native build's objects serve here when the host's compiler and
+# headers are the image's versions (a host behind the mirror's point release, e.g. its glibc, is not); the image's
+# own objects of an earlier build serve always. Declared here, after the apt layer, so that they do not re-run it.
+ARG CCACHE_DIR=""
+ARG LANG
+ARG LC_ALL
+ARG LC_CTYPE
+ARG LC_MESSAGES
 # Everything that is installed but the SDK (install component sdk: headers, static libraries, CMake package); the
 # tests are added in the test stage, in the same build folder, so only they are compiled there; RelWithDebInfo
 # like scripts/build.sh, so the container's binaries compute the same bytes as a native build; installed stripped. runtime-packages.txt: the Debian packages of the libraries they load.
 RUN if [ -n "$CCACHE_DIR" ]; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache; else launcher=; fi \
+ && for v in LANG LC_ALL LC_CTYPE LC_MESSAGES; do eval "[ -n \"\${$v:-}\" ] || unset $v"; done \
  && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 \
  && cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/opt/dobcsim \
       -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF $launcher >/dev/null \
@@ -48,6 +57,13 @@ RUN if [ -n "$CCACHE_DIR" ]; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache;
 FROM build AS test
 ARG JOBS=""
 ARG CCACHE_DIR=""
+ARG LANG
+ARG LC_ALL
+ARG LC_CTYPE
+ARG LC_MESSAGES
+# CTEST_LABELS: a ctest label regex to run only those tests (CI: unit|integration|sdk, the rest ran natively on the
+# same code); empty, the default: the whole suite.
+ARG CTEST_LABELS=""
 # Unit, in-process and multi-process tests (Fast DDS on the build container's own loopback); a failing test
 # fails the build. The load tests (Load.*: stress-ng on both cores, 2.5 min) are left to the native stage of
 # .ci/run, which runs them on the same code: here they would only repeat it.
@@ -55,10 +71,11 @@ ARG CCACHE_DIR=""
 COPY examples examples
 # docs/scenarios.md holds the generated key reference a test compares with the declarations.
 COPY docs docs
-RUN export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 \
+RUN for v in LANG LC_ALL LC_CTYPE LC_MESSAGES; do eval "[ -n \"\${$v:-}\" ] || unset $v"; done \
+ && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 \
  && cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
- && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^Load[.]'
+ && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^Load[.]' ${CTEST_LABELS:+-L "$CTEST_LABELS"}
 
 FROM debian:bookworm AS runtime
 ENV PATH=/opt/dobcsim/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \

@@ -103,10 +103,15 @@ if command -v ccache >/dev/null; then
   ccache_dir=$(ccache -k cache_dir)
   mkdir -p "$ccache_dir"
   build_cache=(-v "$ccache_dir:/ccache" --build-arg CCACHE_DIR=/ccache)
+  for v in LANG LC_ALL LC_CTYPE LC_MESSAGES; do build_cache+=(--build-arg "$v=${!v-}"); done  # hashed by ccache
   ccache -z >/dev/null
 fi
 # The test stage runs the whole suite (ctest) in the image build; a failing test fails the build and this script.
-podman build "${build_cache[@]}" --pull=never --force-rm -f docker/Dockerfile --target test -t "$test_image" . >"$work/build-test.log" 2>&1 || {
+# In the image: the unit and integration layers and the SDK as a user installs it (install, examples built against
+# the package, run in the loop); the other system tests ran in the native stage on the same code, and the compose
+# and kube runs below check the multi-process loop in containers against native bytes.
+podman build "${build_cache[@]}" --build-arg CTEST_LABELS='unit|integration|sdk' --pull=never --force-rm \
+  -f docker/Dockerfile --target test -t "$test_image" . >"$work/build-test.log" 2>&1 || {
   tail -n 80 "$work/build-test.log" >&2
   fail "podman build --target test (log: $work/build-test.log)"
   exit 1

@@ -104,18 +104,20 @@ else()
 endif()
 
 # The SDK as a user gets it: install this build to a staging prefix, build examples/ against that package as
-# out-of-tree projects (find_package(dobcsim CONFIG)), then run them in the distributed loop (sdk_tests).
+# out-of-tree projects (find_package(dobcsim CONFIG)), then run them in the distributed loop (sdk_tests). Label
+# system-sdk: -L system selects them with the system tests, -L sdk alone (the image's test stage in CI runs the
+# layers and these: scripts/ci-containers.sh).
 set(DOBCSIM_STAGE ${PROJECT_BINARY_DIR}/sdk-stage)
 set(DOBCSIM_EXAMPLES_BIN ${PROJECT_BINARY_DIR}/examples)
 add_test(NAME sdk.install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${DOBCSIM_STAGE})
-set_tests_properties(sdk.install PROPERTIES FIXTURES_SETUP sdk_stage LABELS system)
+set_tests_properties(sdk.install PROPERTIES FIXTURES_SETUP sdk_stage LABELS system-sdk)
 foreach(example saturated_dobc eso dc_motor gust)
   add_test(NAME sdk.example.${example}.build
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}/examples/${example} -DBINARY=${DOBCSIM_EXAMPLES_BIN}/${example}
                    -DPREFIX=${DOBCSIM_STAGE} -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
                    -DSANITIZE=${DOBCSIM_SANITIZE} -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/build_example.cmake)
   set_tests_properties(sdk.example.${example}.build PROPERTIES FIXTURES_REQUIRED sdk_stage FIXTURES_SETUP sdk_examples
-                       LABELS system TIMEOUT 600)
+                       LABELS system-sdk TIMEOUT 600)
 endforeach()
 add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/gust_test.cpp sdk/python_law_test.cpp sdk/python_observer_test.cpp)
 target_link_libraries(sdk_tests PRIVATE dobcsim::runtime nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
@@ -123,7 +125,7 @@ target_compile_definitions(sdk_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURC
                                              DOBCSIM_EXAMPLES_BIN="${DOBCSIM_EXAMPLES_BIN}")
 dobcsim_set_warnings(sdk_tests)
 gtest_discover_tests(sdk_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 600 LABELS system FIXTURES_REQUIRED sdk_examples)
+                     PROPERTIES TIMEOUT 600 LABELS system-sdk FIXTURES_REQUIRED sdk_examples)
 add_dependencies(sdk_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller)
 if(TARGET dobcsim-py-controller)
   add_dependencies(sdk_tests dobcsim-py-controller dobcsim-py-observer)
