@@ -8,6 +8,11 @@
 //                     and prints the round-trip latency p50 / p99 / max and the misses (round k not back by
 //                     T_{k+1}), counted as dobcsim's real-time plant counts them: the floor of bench/realtime.sh
 //   --fifo PRIO     : every hop takes SCHED_FIFO PRIO and mlockall before it makes its participant
+//
+// Before it counts, hop 0 sends probes (step kProbe) every 50 ms until one has come round: the ring is matched
+// end to end (a sample written before the next hop's reader matched is lost, Fast DDS notes). A round that does
+// not come back within --stall-timeout seconds ends the run with exit 1 and the round's number; the hops die with
+// hop 0 (PR_SET_PDEATHSIG).
 #include "dobcsim/msg/dobcsimPubSubTypes.h"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -24,6 +29,7 @@
 #include <CLI/CLI.hpp>
 
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/mman.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -43,6 +49,8 @@ namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+constexpr unsigned long long kProbe = ~0ULL;  // the step of a probe: forwarded by hops 1..n−1, dropped by hop 0
+
 struct Hop : fdds::DataReaderListener, fdds::DataWriterListener {
   int index = 0, hops = 3;
   long rounds = 0;
@@ -50,6 +58,7 @@ struct Hop : fdds::DataReaderListener, fdds::DataWriterListener {
   fdds::DataWriter* writer = nullptr;
   std::atomic<int> w_matched{0}, r_matched{0};
   std::atomic<long> received{0};
+  std::atomic<bool> ring_closed{false};  // hop 0: a probe came round
   std::mutex m;
   std::condition_variable cv;
   std::deque<dobcsim::msg::PlantOutput> queue;
@@ -59,6 +68,10 @@ struct Hop : fdds::DataReaderListener, fdds::DataWriterListener {
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override { w_matched = s.current_count; }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override { r_matched = s.current_count; }
   void forward(dobcsim::msg::PlantOutput& s) {
+    if (index == 0 && s.stamp().step() == kProbe) {
+      ring_closed = true;
+      return;
+    }
     if (index == 0 && arrivals != nullptr) {  // paced: note the arrival; the main thread sends the next round
       const auto k = static_cast<std::size_t>(s.stamp().step());
       if (k < arrivals->size()) (*arrivals)[k] = Clock::now().time_since_epoch().count();
@@ -74,7 +87,7 @@ struct Hop : fdds::DataReaderListener, fdds::DataWriterListener {
     fdds::SampleInfo info;
     while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      ++received;
+      if (sample.stamp().step() != kProbe) ++received;
       if (thread_mode) {
         {
           std::lock_guard l(m);
@@ -108,7 +121,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bare Fast DDS ring (benchmark baseline for dobcsim's lockstep loop)"};
   int hops = 3, domain = 150, index = -1, fifo = 0;
   long rounds = 20000;
-  double rate = 0.0;
+  double rate = 0.0, stall_timeout = 10.0;
   std::string mode = "callback", qos;
   app.add_option("--hops", hops)->check(CLI::Range(2, 16));
   app.add_option("--rounds", rounds);
@@ -117,6 +130,8 @@ int main(int argc, char** argv) {
   app.add_option("--qos", qos)->required();
   app.add_option("--hop", index, "internal: run as hop i");
   app.add_option("--rate", rate, "paced: rounds per second (callback mode; prints latency and misses)")->check(CLI::PositiveNumber);
+  app.add_option("--stall-timeout", stall_timeout, "seconds a round may take before the run ends with exit 1")
+      ->check(CLI::PositiveNumber);
   app.add_option("--fifo", fifo, "SCHED_FIFO priority and mlockall in every hop (0: default scheduler)")->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
   if (rate > 0.0 && mode != "callback") {
@@ -130,6 +145,8 @@ int main(int argc, char** argv) {
     for (int i = 1; i < hops; ++i) {
       const pid_t pid = fork();
       if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGTERM);  // a hop dies with the driver, however the driver ends
+        if (getppid() == 1) _exit(1);       // the driver died before prctl
         const std::string hi = std::to_string(i), hs = std::to_string(hops), ds = std::to_string(domain), rs = std::to_string(rounds);
         execl("/proc/self/exe", argv[0], "--hop", hi.c_str(), "--hops", hs.c_str(), "--domain", ds.c_str(), "--rounds",
               rs.c_str(), "--mode", mode.c_str(), "--qos", qos.c_str(), "--fifo", std::to_string(fifo).c_str(), nullptr);
@@ -141,7 +158,10 @@ int main(int argc, char** argv) {
     struct Reap {
       std::vector<pid_t>& k;
       ~Reap() {
-        for (pid_t p : k) kill(p, SIGTERM);
+        for (pid_t p : k) {
+          kill(p, SIGTERM);
+          kill(p, SIGCONT);  // a stopped hop wakes to take it
+        }
         for (pid_t p : k) waitpid(p, nullptr, 0);
       }
     } reap{kids};
@@ -168,16 +188,14 @@ int main(int argc, char** argv) {
       sub->get_datareader_qos_from_profile("dobcsim/data", rq);
       hop.writer = pub->create_datawriter(out, wq, &hop, fdds::StatusMask::publication_matched());
       sub->create_datareader(in, rq, &hop, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
-      const auto give_up = Clock::now() + std::chrono::seconds(30);
-      while ((hop.w_matched < 1 || hop.r_matched < 1) && Clock::now() < give_up) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      std::this_thread::sleep_for(std::chrono::seconds(1));  // the other hops match each other
+      std::atomic<bool> stop{false};
       std::thread worker;
       if (hop.thread_mode) {
         worker = std::thread([&] {
-          while (true) {
+          while (!stop) {
             std::unique_lock l(hop.m);
-            hop.cv.wait(l, [&] { return !hop.queue.empty() || hop.received >= rounds; });
-            if (hop.queue.empty()) return;
+            hop.cv.wait_for(l, std::chrono::milliseconds(100), [&] { return !hop.queue.empty() || stop.load(); });
+            if (hop.queue.empty()) continue;
             auto s = hop.queue.front();
             hop.queue.pop_front();
             l.unlock();
@@ -185,11 +203,30 @@ int main(int argc, char** argv) {
           }
         });
       }
+      const auto finish = [&](int code) {
+        stop = true;
+        hop.cv.notify_all();
+        if (worker.joinable()) worker.join();
+        p->delete_contained_entities();
+        f->delete_participant(p);
+        return code;
+      };
       dobcsim::msg::PlantOutput s;
       s.x({0.2, -0.2, 0.3, -0.2});
       s.y({0.2, -0.2, 0.3, -0.2});
       s.u_applied({1.0});
       s.u_source("bench");
+      // Probes until one has come round (30 s at most), then 200 ms for those still on their way.
+      s.stamp().step(kProbe);
+      for (const auto give_up = Clock::now() + std::chrono::seconds(30); !hop.ring_closed;) {
+        if (Clock::now() > give_up) {
+          std::fprintf(stderr, "bare_chain: the ring of %d hops did not close within 30 s (discovery)\n", hops);
+          return finish(1);
+        }
+        hop.writer->write(&s);
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
       s.stamp().step(0);
       if (rate > 0.0) {  // paced rounds: send k at T_k, then latencies and misses as dobcsim's plant counts them
         std::vector<std::atomic<std::int64_t>> arrivals(static_cast<std::size_t>(rounds));
@@ -222,21 +259,28 @@ int main(int argc, char** argv) {
                     "misses=%ld (%.2f %%) wakeup_late_ms p99=%.3f max=%.3f\n",
                     hops, rate, rounds, fifo, quantile(latency, 0.5), quantile(latency, 0.99), quantile(latency, 1.0), misses,
                     100.0 * static_cast<double>(misses) / static_cast<double>(rounds), quantile(late, 0.99), quantile(late, 1.0));
-        p->delete_contained_entities();
-        f->delete_participant(p);
-        return 0;
+        return finish(0);
       }
       const auto t0 = Clock::now();
       hop.writer->write(&s);
-      while (hop.received < rounds && Clock::now() < t0 + std::chrono::minutes(5)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      long seen = 0;
+      auto last_progress = t0;
+      while (hop.received < rounds) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const auto now = Clock::now();
+        if (hop.received != seen) {
+          seen = hop.received;
+          last_progress = now;
+        } else if (std::chrono::duration<double>(now - last_progress).count() > stall_timeout) {
+          std::fprintf(stderr, "bare_chain: round %ld did not come back within %.1f s (mode %s)\n", seen, stall_timeout,
+                       mode.c_str());
+          return finish(1);
+        }
+      }
       const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-      hop.cv.notify_all();
-      if (worker.joinable()) worker.join();
       std::printf("bare_chain mode=%s hops=%d rounds=%ld seconds=%.3f rounds_per_second=%.1f\n", mode.c_str(), hops,
                   hop.received.load(), el, static_cast<double>(hop.received.load()) / el);
-      p->delete_contained_entities();
-      f->delete_participant(p);
-      return hop.received >= rounds ? 0 : 1;
+      return finish(0);
     }();
   }
 

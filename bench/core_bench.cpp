@@ -56,6 +56,7 @@ void PlantStep(benchmark::State& state, sim::IntegrationMethod method) {
 }
 BENCHMARK_CAPTURE(PlantStep, bdf, sim::IntegrationMethod::Bdf);
 BENCHMARK_CAPTURE(PlantStep, adams, sim::IntegrationMethod::Adams);
+BENCHMARK_CAPTURE(PlantStep, dopri5, sim::IntegrationMethod::Dopri5);
 
 void ObserverUpdate(benchmark::State& state) {
   const auto& s = scenario();

@@ -86,7 +86,7 @@ ENV PATH=/opt/dobcsim/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbi
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       libfastrtps2.9 libfastcdr1 libfoonathan-memory0.7.2 libtinyxml2-9 libssl3 libsqlite3-0 \
-      libsundials-cvode6 libyaml-cpp0.7 libsdp0 liblapack3 libblas3 libgfortran5 \
+      libsundials-cvode6 libsundials-arkode5 libyaml-cpp0.7 libsdp0 liblapack3 libblas3 libgfortran5 \
       python3 python3-matplotlib python3-munkres python3-numpy \
       fastdds-tools openssl \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \

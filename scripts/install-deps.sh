@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build make pkg-config ccache
   libfastrtps-dev fastddsgen fastdds-tools     # Fast DDS 2.9.1 and its IDL generator
-  libsundials-dev                              # CVODE
+  libsundials-dev                              # CVODE, ARKODE
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libsdp-dev                                   # CSDP, the SDP solver behind the LMI design tools
   libgtest-dev libbenchmark-dev

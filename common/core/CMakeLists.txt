@@ -4,7 +4,9 @@ add_library(dobcsim_core
   src/nonlinear_term.cpp
   src/plant_model.cpp
   src/exosystem.cpp
+  src/integrator.cpp
   src/cvode_integrator.cpp
+  src/erk_integrator.cpp
   src/plant_stepper.cpp
   src/disturbance_observer.cpp
   src/full_order_observer.cpp
@@ -42,7 +44,7 @@ target_link_libraries(dobcsim_core PRIVATE ${CSDP_LIBRARY} LAPACK::LAPACK)
 target_link_libraries(dobcsim_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 set_target_properties(dobcsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 dobcsim_set_warnings(dobcsim_core)

@@ -23,7 +23,10 @@ plant:
        [0, 1, 0, 0],
        [0, 0, 0, 0]]
   x0: [0.2, -0.2, 0.3, -0.2]
-  integrator: {method: adams, rtol: 1.0e-10, atol: 1.0e-12}   # non-stiff: Adams needs 1/3 of BDF's work
+  # Non-stiff: Dormand-Prince 5(4) takes one step of 7 stages per sample (2.3 us), Adams restarts at order 1 each
+  # sample (17 RHS, 12 us), BDF 37 RHS (34 us); at these tolerances dopri5 is also 100x closer to a 1e-13 solution
+  # (docs/benchmarks.md).
+  integrator: {method: dopri5, rtol: 1.0e-10, atol: 1.0e-12}
 
 # Harmonic disturbance d = 25 sin-type at 5 rad/s; the paper does not state w(0), we take [1, 0].
 disturbance:

@@ -46,7 +46,9 @@ class PlantStepperAllocations : public ::testing::TestWithParam<std::string> {};
 TEST_P(PlantStepperAllocations, AStepAllocatesNothingOnceTheSolverExistsAndEqualsTheCopyingStep) {
   const auto& s = a4d();
   auto opts = s.plant.integrator;
-  opts.method = GetParam() == "Bdf" ? sim::IntegrationMethod::Bdf : sim::IntegrationMethod::Adams;
+  opts.method = GetParam() == "Bdf"     ? sim::IntegrationMethod::Bdf
+                : GetParam() == "Adams" ? sim::IntegrationMethod::Adams
+                                        : sim::IntegrationMethod::Dopri5;
   sim::PlantStepper inplace(s.plant.model, opts), copying(s.plant.model, opts);
   const sim::ExosystemSegment seg{s.disturbance.W, s.disturbance.V, s.disturbance.w0};
   const std::vector<sim::InputSwitch> none;
@@ -68,7 +70,7 @@ TEST_P(PlantStepperAllocations, AStepAllocatesNothingOnceTheSolverExistsAndEqual
   EXPECT_EQ(allocations([&] { dyn.output_into(0.5, x, d, y); }), 0u);
   EXPECT_EQ(y, dyn.output(0.5, x, d));
 }
-INSTANTIATE_TEST_SUITE_P(Methods, PlantStepperAllocations, ::testing::Values("Bdf", "Adams"),
+INSTANTIATE_TEST_SUITE_P(Methods, PlantStepperAllocations, ::testing::Values("Bdf", "Adams", "Dopri5"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 class ObserverAllocations : public ::testing::TestWithParam<std::string> {};

@@ -1,5 +1,8 @@
 #include "dobcsim/sim/plant_stepper.h"
 
+#include "dobcsim/sim/cvode_integrator.h"
+#include "dobcsim/sim/erk_integrator.h"
+
 #include "test_plants.h"
 
 #include <gtest/gtest.h>
@@ -89,6 +92,70 @@ TEST(CvodeIntegrator, AdamsAndBdfAgreeOnExponentialDecay) {
     EXPECT_NEAR(integ.advance_to(1.5)[0], std::exp(-3.0), 1e-9);
   }
 }
+
+// dopri5 (ARKODE ERKStep) against the closed forms the CVODE methods are held to.
+TEST(ErkIntegrator, ExponentialDecayAndRestartsMatchTheClosedForm) {
+  ErkIntegrator integ(1, [](double, const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> zdot) {
+    zdot[0] = -2.0 * z[0];
+  }, IntegratorOptions{IntegrationMethod::Dopri5, 1e-11, 1e-13, 100000});
+  integ.reset(0.0, Eigen::VectorXd::Ones(1));
+  EXPECT_NEAR(integ.advance_to(1.5)[0], std::exp(-3.0), 1e-10);
+  // A restart at an earlier time with another state: the kept step-size history must not carry the old solution.
+  integ.reset(0.25, Eigen::VectorXd::Constant(1, 3.0));
+  EXPECT_DOUBLE_EQ(integ.time(), 0.25);
+  EXPECT_NEAR(integ.advance_to(0.75)[0], 3.0 * std::exp(-1.0), 1e-10);
+  EXPECT_DOUBLE_EQ(integ.time(), 0.75);  // stopped at t1 exactly, not past it
+}
+
+TEST(ErkIntegrator, RhsExceptionsAndNonFiniteDerivativesComeBackOutOfAdvance) {
+  const IntegratorOptions dopri{IntegrationMethod::Dopri5, 1e-10, 1e-12, 100000};
+  ErkIntegrator integ(1, [](double t, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> zdot) {
+    zdot[0] = t < 0.45 ? 1.0 : std::nan("");
+  }, dopri);
+  integ.reset(0.0, Eigen::VectorXd::Zero(1));
+  EXPECT_NEAR(integ.advance_to(0.4)[0], 0.4, 1e-12);
+  EXPECT_THROW(integ.advance_to(1.0), std::runtime_error);
+  ErkIntegrator thrower(1, [](double t, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> zdot) {
+    if (t > 0.5) throw std::domain_error("boom at t > 0.5");
+    zdot[0] = 1.0;
+  }, dopri);
+  thrower.reset(0.0, Eigen::VectorXd::Zero(1));
+  EXPECT_THROW(thrower.advance_to(1.0), std::domain_error);
+}
+
+TEST(ErkIntegrator, EachClassRefusesTheOthersMethods) {
+  const auto rhs = [](double, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> zdot) { zdot.setZero(); };
+  EXPECT_THROW(ErkIntegrator(1, rhs, IntegratorOptions{IntegrationMethod::Adams}), std::invalid_argument);
+  EXPECT_THROW(CvodeIntegrator(1, rhs, IntegratorOptions{IntegrationMethod::Dopri5}), std::invalid_argument);
+  EXPECT_THROW(ErkIntegrator(1, rhs, IntegratorOptions{IntegrationMethod::Dopri5, 0.0, 1e-12, 10}), std::invalid_argument);
+  EXPECT_NE(dynamic_cast<ErkIntegrator*>(make_integrator(2, rhs, {IntegrationMethod::Dopri5}).get()), nullptr);
+  EXPECT_NE(dynamic_cast<CvodeIntegrator*>(make_integrator(2, rhs, {IntegrationMethod::Adams}).get()), nullptr);
+}
+
+// The sampled-data plant under each method, step after step with a held input that jumps at every sample, against
+// the closed form of the scalar plant under a harmonic disturbance (as above, for every method).
+class PlantStepperMethods : public ::testing::TestWithParam<IntegrationMethod> {};
+
+TEST_P(PlantStepperMethods, ScalarPlantUnderHarmonicDisturbanceMatchesClosedForm) {
+  const double a = -0.7, b = 1.3, c = 2.0, omega = 5.0, h = 0.001;
+  PlantStepper stepper(testing::scalar_plant(a, b), IntegratorOptions{GetParam(), 1e-12, 1e-14, 100000});
+  const Eigen::MatrixXd W = (Eigen::MatrixXd(2, 2) << 0, omega, -omega, 0).finished();
+  const Eigen::MatrixXd V = (Eigen::MatrixXd(1, 2) << c, 0).finished();
+  double x = 0.4, x_exact = 0.4;
+  const Eigen::Vector2d w0(1.0, 0.0);
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * h;
+    const double u = (k % 2 == 0 ? 1.0 : -1.0) - 0.2 * x;  // jumps at every sample
+    const Eigen::Vector2d wk((Eigen::Matrix2d() << std::cos(omega * t), std::sin(omega * t), -std::sin(omega * t),
+                              std::cos(omega * t)).finished() * w0);
+    x = stepper.step(t, t + h, Eigen::VectorXd::Constant(1, x), Eigen::VectorXd::Constant(1, u), {W, V, wk})[0];
+    x_exact = closed_form(a, b, c, omega, x_exact, u, wk, h);
+    ASSERT_NEAR(x, x_exact, 1e-9 * (1.0 + std::abs(x_exact))) << "step " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Each, PlantStepperMethods,
+                         ::testing::Values(IntegrationMethod::Bdf, IntegrationMethod::Adams, IntegrationMethod::Dopri5));
 
 }  // namespace
 }  // namespace dobcsim::sim

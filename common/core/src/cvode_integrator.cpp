@@ -114,6 +114,9 @@ struct CvodeIntegrator::Impl {
 CvodeIntegrator::CvodeIntegrator(Eigen::Index dimension, Rhs rhs, IntegratorOptions options)
     : impl_(std::make_unique<Impl>()) {
   if (dimension <= 0) throw std::invalid_argument("CVODE: dimension must be positive");
+  if (options.method != IntegrationMethod::Bdf && options.method != IntegrationMethod::Adams) {
+    throw std::invalid_argument("CVODE: the method must be bdf or adams");
+  }
   if (!(options.rtol > 0.0) || !(options.atol > 0.0)) throw std::invalid_argument("CVODE: tolerances must be > 0");
   auto& im = *impl_;
   im.n = dimension;

@@ -47,7 +47,7 @@ void PlantStepper::advance(double t0, double t1, Eigen::Ref<Eigen::VectorXd> x0,
   segment_ = segment;
   d_.resize(m);
   if (!integrator_ || integrator_->dimension() != n + q) {
-    integrator_ = std::make_unique<CvodeIntegrator>(
+    integrator_ = make_integrator(
         n + q,
         [this, n, q](double t, const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> zdot) {
           const auto x = z.head(n);

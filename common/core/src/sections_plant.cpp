@@ -316,9 +316,11 @@ const Section<model::NonlinearTerm, TermShape>& term() {
 
 const Section<sim::IntegratorOptions>& integrator() {
   static const Section<sim::IntegratorOptions> section = [] {
-    Section<sim::IntegratorOptions> r("plant.integrator", "CVODE, which integrates the plant over each sample interval");
-    r.choice("method", &sim::IntegratorOptions::method, {{"bdf", sim::IntegrationMethod::Bdf}, {"adams", sim::IntegrationMethod::Adams}},
-             "bdf: BDF + dense Newton (stiff-safe); adams: Adams + fixed point (non-stiff, cheaper)")
+    Section<sim::IntegratorOptions> r("plant.integrator", "the SUNDIALS integrator of the plant over each sample interval");
+    r.choice("method", &sim::IntegratorOptions::method,
+             {{"bdf", sim::IntegrationMethod::Bdf}, {"adams", sim::IntegrationMethod::Adams}, {"dopri5", sim::IntegrationMethod::Dopri5}},
+             "bdf: CVODE BDF + dense Newton (stiff-safe); adams: CVODE Adams + fixed point (non-stiff); dopri5: ARKODE "
+             "explicit Dormand-Prince 5(4), adaptive (non-stiff; restarts at full order at each sample: the cheapest)")
         .number("rtol", &sim::IntegratorOptions::rtol, "1", "relative tolerance", Bound::above(0.0), Bound::at_most(0.1))
         .number("atol", &sim::IntegratorOptions::atol, "state units", "absolute tolerance", Bound::above(0.0), Bound::at_most(1.0))
         .integer("max_steps", &sim::IntegratorOptions::max_steps, "internal steps allowed per sample interval", 1, 100000000);

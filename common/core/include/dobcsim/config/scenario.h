@@ -22,7 +22,7 @@
 #include "dobcsim/estimation/disturbance_observer.h"
 #include "dobcsim/model/plant_model.h"
 #include "dobcsim/net/link.h"
-#include "dobcsim/sim/cvode_integrator.h"
+#include "dobcsim/sim/integrator.h"
 
 #include <Eigen/Core>
 

@@ -3,7 +3,7 @@
 // interval [t_k, t_{k+1}] with the control u_k held (zero-order hold) and the disturbance d(t) = V w(t) evaluated
 // continuously inside the interval.
 //
-// CVODE integrates the augmented state z = [x; w]:
+// The integrator of the scenario (integrator.h: CVODE or ARKODE) integrates the augmented state z = [x; w]:
 //   ẋ = f(t, x, u_k, V w)      (model (1): A0 x + F01 f01(x, t) + B0 (u_k + V w))
 //   ẇ = W w
 // re-initialised at t_k with w(t_k) = w_k from the exosystem segment (W, V, w_k) that the disturbance
@@ -11,7 +11,7 @@
 // knows nothing of the exosystem beyond the segment it is given.
 #include "dobcsim/model/plant_dynamics.h"
 #include "dobcsim/model/plant_model.h"
-#include "dobcsim/sim/cvode_integrator.h"
+#include "dobcsim/sim/integrator.h"
 
 #include <Eigen/Core>
 
@@ -45,12 +45,12 @@ class PlantStepper {
   const model::PlantDynamics& dynamics() const { return *dynamics_; }
 
   /// x(t1) from x(t0) = x0 under u held on [t0, t1] and the segment's disturbance. Throws
-  /// std::invalid_argument on a size mismatch and std::runtime_error if CVODE fails.
+  /// std::invalid_argument on a size mismatch and std::runtime_error if the integrator fails.
   Eigen::VectorXd step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
                        const Eigen::Ref<const Eigen::VectorXd>& u, const ExosystemSegment& segment);
 
   /// As step(), with u held from t0 and then each switch's input from its time on (times increasing, in
-  /// (t0, t1)): the solver is re-initialised at every switch, since the input jumps there.
+  /// (t0, t1)): the solver is restarted at every switch, since the input jumps there.
   Eigen::VectorXd step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,
                        const Eigen::Ref<const Eigen::VectorXd>& u, const std::vector<InputSwitch>& switches,
                        const ExosystemSegment& segment);
@@ -72,7 +72,7 @@ class PlantStepper {
   Eigen::VectorXd d_;  // d = V w at the RHS's time (scratch)
   Eigen::VectorXd z_;  // [x; w] at a (re)start of the solver (scratch)
   Eigen::VectorXd w_end_;
-  std::unique_ptr<CvodeIntegrator> integrator_;  // recreated when the segment's size changes
+  std::unique_ptr<Integrator> integrator_;  // recreated when the segment's size changes
 };
 
 }  // namespace dobcsim::sim
