@@ -159,6 +159,9 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
+    <!-- A heartbeat every 50 ms while a status is unacknowledged (Fast DDS's default: 3 s). A reader in the writer's
+         own participant (the disturbance generator reads the statuses) acknowledges only on a periodic heartbeat:
+         with 3 s, a component's last status waited out its 1 s flush at exit in 2 runs of 3 (docs/benchmarks.md). -->
     <data_writer profile_name="dobcsim/run/status">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -166,6 +169,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="dobcsim/run/status">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>

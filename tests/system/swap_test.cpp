@@ -202,6 +202,10 @@ TEST_F(Swap, AShortRealTimeRunCompletesAndReportsItsLatency) {
   EXPECT_NE(r.output.find("latency p50"), std::string::npos) << "the live view shows the latency";
   // Paced by the wall clock at 1/h: 2000 steps cannot take much less than 2 s.
   EXPECT_GT(double(j["wall_seconds"]), 1.9);
+  // The loop's own time (release to the last row) is as paced, and part of the run's: the exit and files follow.
+  EXPECT_GT(double(j["loop_seconds"]), 1.9);
+  EXPECT_LE(double(j["loop_seconds"]), double(j["wall_seconds"]));
+  EXPECT_NEAR(double(j["loop_steps_per_second"]), double(j["rows"]) / double(j["loop_seconds"]), 1e-9 * double(j["rows"]));
 }
 
 // run.priority and run.lock_memory: every component process tries SCHED_FIFO and mlockall before it makes its

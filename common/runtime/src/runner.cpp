@@ -67,6 +67,7 @@ struct Runner::Impl {
   std::uint64_t command_seq = 0;
   RunCommand last_command;
   Clock::time_point started = Clock::now();
+  double loop_seconds = 0.0;  // from the release to the last row recorded (0 if the run did not complete)
   Clock::time_point last_progress = Clock::now();
   Clock::time_point last_print = Clock::now();
   Clock::time_point last_command_sent = Clock::now();
@@ -576,6 +577,7 @@ struct Runner::Impl {
         return;
       }
       case A::Finish:
+        loop_seconds = seconds_since(started);
         print_progress(true);
         send(RunCommandKind::Stop, 0, "complete");
         last_progress = now;
@@ -655,6 +657,7 @@ struct Runner::Impl {
     }
     result.rows = recorder.rows_written();
     result.wall_seconds = seconds_since(started);
+    result.loop_seconds = loop_seconds;
     if (const auto it = seen.find("plant"); it != seen.end()) result.stats = it->second.status.stats;
     result.exit_code = failed ? kRunFailed : kRunOk;
     result.verdict = failed ? verdict
@@ -685,6 +688,9 @@ struct Runner::Impl {
     j["steps"] = s.time.steps;
     j["wall_seconds"] = result.wall_seconds;
     j["steps_per_second"] = result.wall_seconds > 0 ? static_cast<double>(result.rows) / result.wall_seconds : 0.0;
+    // The loop alone: from the release to the last row recorded, without the components' exit and the files.
+    j["loop_seconds"] = result.loop_seconds;
+    j["loop_steps_per_second"] = result.loop_seconds > 0 ? static_cast<double>(result.rows) / result.loop_seconds : 0.0;
     // Samples dropped by every member (its last report) and the runner: per topic, from participants that are not
     // admitted members, and malformed ones from non-members. Never inputs to a result.
     std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> dropped;

@@ -55,7 +55,8 @@ struct RunResult {
   int exit_code = kRunOk;
   std::string verdict;
   std::uint64_t rows = 0;
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;  ///< from the release to the end: the loop, the components' exit, the files
+  double loop_seconds = 0.0;  ///< from the release to the last row recorded (0: the run did not complete)
   runtime::LoopStats stats;  ///< the plant's last report
   std::vector<std::filesystem::path> files;  ///< outputs written, fsync'd and renamed to their final names
 };
