@@ -10,9 +10,6 @@ scenario=${2:-$root/scenarios/a4d/dobc.yaml}
 repeats=${3:-3}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-per_step_ns=$("$bin/dobcsim-bench-core" --benchmark_filter='PlantStep/adams|ObserverUpdate|ControlLaw' \
-  --benchmark_format=json --benchmark_min_time=0.5 2>/dev/null |
-  python3 -c 'import json,sys; print(sum(b["real_time"] for b in json.load(sys.stdin)["benchmarks"]))')
 best() {  # the best steps/s of `repeats` runs in a mode
   local mode=$1 best=0
   for i in $(seq "$repeats"); do
@@ -27,12 +24,17 @@ best() {  # the best steps/s of `repeats` runs in a mode
 }
 inproc=$(best in-process)
 dist=$(best distributed)
+# The plant step of the scenario's own integrator (plant.integrator.method of the resolved scenario).
+method=$(sed -n 's/^ *method: *\([a-z0-9]*\).*/\1/p' "$out/in-process-1/scenario.yaml" | head -1)
+per_step_ns=$("$bin/dobcsim-bench-core" --benchmark_filter="PlantStep/$method\$|ObserverUpdate|ControlLaw" \
+  --benchmark_format=json --benchmark_min_time=0.5 2>/dev/null |
+  python3 -c 'import json,sys; b=json.load(sys.stdin)["benchmarks"]; assert len(b) == 3, b; print(sum(x["real_time"] for x in b))')
 cmp -s "$out/in-process-1/recording.csv" "$out/distributed-1/recording.csv" && same=yes || same=NO
-python3 - "$per_step_ns" "$inproc" "$dist" "$same" <<'PY'
+python3 - "$per_step_ns" "$inproc" "$dist" "$same" "$method" <<'PY'
 import sys
-ns, ip, d, same = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+ns, ip, d, same, method = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4], sys.argv[5]
 ceiling = 1e9 / ns
-print(f"numerics per step (plant adams + observer + law): {ns / 1000:.2f} µs → ceiling {ceiling:,.0f} steps/s")
+print(f"numerics per step (plant {method} + observer + law): {ns / 1000:.2f} µs → ceiling {ceiling:,.0f} steps/s")
 print(f"in-process : {ip:>9,.0f} steps/s   ratio to the ceiling {ip / ceiling:.2f}")
 print(f"distributed: {d:>9,.0f} steps/s   ratio to the ceiling {d / ceiling:.2f}   in-process / distributed {ip / d:.1f}×")
 print(f"recordings in-process = distributed, byte for byte: {same}")

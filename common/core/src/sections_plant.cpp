@@ -130,7 +130,7 @@ Section<PlantSettings> declare_plant() {
         [](const ConfigNode& n, PlantSettings& p, const Ctx&) { p.x0 = as_vector(n, p.model.A0.rows()); },
         [](YAML::Emitter& e, const PlantSettings& p) { kvv(e, "x0", p.x0); })
       .required();
-  s.key("integrator", {"section", "", "its keys' defaults", "`plant.integrator`"}, "how CVODE integrates the plant",
+  s.key("integrator", {"section", "", "its keys' defaults", "`plant.integrator`"}, "how the plant is integrated (CVODE or ARKODE)",
         [](const ConfigNode& n, PlantSettings& p, const Ctx&) { integrator().parse(n, p.integrator, 0.0); },
         [](YAML::Emitter& e, const PlantSettings& p) {
           e << YAML::Key << "integrator" << YAML::Value;
