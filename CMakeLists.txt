@@ -69,6 +69,14 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/config)
 include(DobcsimPackage)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/scenarios)
 install(PROGRAMS scripts/dobcsim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Install component "extras", files no build step reads (the image copies them after its compile: docker/Dockerfile):
+# the examples, sources and scenarios, whose scenarios include a4d/*.yaml from the installed scenarios above, found
+# by the executables relative to themselves (docs/scenarios.md, "Includes and the search path"); and
+# scripts/networked-study.sh as bin/dobcsim-networked-study, which installed runs the dobcsim-sweep beside it on
+# share/dobcsim/scenarios/networked and builds nothing.
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dobcsim/examples COMPONENT extras)
+install(PROGRAMS scripts/networked-study.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME dobcsim-networked-study
+        COMPONENT extras)
 
 # Counts a process's heap allocations (tests/support/alloc_counter.cpp): linked by the allocation tests and the core
 # benchmark. Not under sanitizers, which replace malloc themselves.

@@ -54,9 +54,11 @@ void PlantStep(benchmark::State& state, sim::IntegrationMethod method) {
   count.report(state, static_cast<double>(k));
   state.counters["rhs_per_step"] = static_cast<double>(stepper.rhs_evaluations()) / static_cast<double>(k + 1);
 }
-BENCHMARK_CAPTURE(PlantStep, bdf, sim::IntegrationMethod::Bdf);
-BENCHMARK_CAPTURE(PlantStep, adams, sim::IntegrationMethod::Adams);
-BENCHMARK_CAPTURE(PlantStep, dopri5, sim::IntegrationMethod::Dopri5);
+// 20,000 steps each (the A4D run's 20 s): a fixed count, so rhs_per_step and allocs_per_step are the same numbers in
+// every run (docs/benchmarks.md quotes them through scripts/doc-figures benchmarks-counts).
+BENCHMARK_CAPTURE(PlantStep, bdf, sim::IntegrationMethod::Bdf)->Iterations(20000);
+BENCHMARK_CAPTURE(PlantStep, adams, sim::IntegrationMethod::Adams)->Iterations(20000);
+BENCHMARK_CAPTURE(PlantStep, dopri5, sim::IntegrationMethod::Dopri5)->Iterations(20000);
 
 void ObserverUpdate(benchmark::State& state) {
   const auto& s = scenario();

@@ -17,7 +17,12 @@ using namespace dobcsim;
 const config::Scenario& scenario(const std::string& file) {
   static std::map<std::string, config::Scenario> cache;
   auto it = cache.find(file);
-  if (it == cache.end()) it = cache.emplace(file, config::load_scenario(std::string(DOBCSIM_SOURCE_DIR) + "/" + file)).first;
+  // The examples include a4d/dobc.yaml from the include path: here the source tree's scenarios/.
+  static const auto include_path = config::IncludePath::from(
+      {}, "", config::IncludeDir{std::string(DOBCSIM_SOURCE_DIR) + "/scenarios", "the source tree's scenarios"});
+  if (it == cache.end()) {
+    it = cache.emplace(file, config::load_scenario(std::string(DOBCSIM_SOURCE_DIR) + "/" + file, include_path)).first;
+  }
   return it->second;
 }
 

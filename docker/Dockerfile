@@ -55,6 +55,11 @@ RUN if [ -n "$CCACHE_DIR" ]; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache;
     done </tmp/libs \
  && cut -d: -f1 /tmp/pkgs | sort -u >/opt/dobcsim/share/dobcsim/runtime-packages.txt && rm -f /tmp/libs /tmp/pkgs \
  && echo "runtime packages: $(tr '\n' ' ' </opt/dobcsim/share/dobcsim/runtime-packages.txt)"
+# Install component extras, read by no build step, so copied after the compile: share/dobcsim/examples and
+# bin/dobcsim-networked-study. (The test stage builds examples/ against the SDK the tests install: sdk.install.)
+COPY examples examples
+COPY scripts/networked-study.sh scripts/networked-study.sh
+RUN cmake --install /src/build --component extras >/dev/null
 
 FROM build AS test
 ARG JOBS=""
@@ -69,10 +74,8 @@ ARG CTEST_LABELS=""
 # Unit, in-process and multi-process tests (Fast DDS on the build container's own loopback); a failing test
 # fails the build. The load tests (Load.*: stress-ng on both cores, 2.5 min) are left to the native stage of
 # .ci/run, which runs them on the same code: here they would only repeat it.
-# examples/ are built against the SDK installed by the tests themselves (sdk.install).
 # The tests' independent readers of the recordings (scipy, node + npm), which the build stage skipped.
 RUN DOBCSIM_SKIP_TEST_READERS=0 DOBCSIM_SKIP_SLURM=1 /src/scripts/install-deps.sh && apt-get clean && rm -rf /var/lib/apt/lists/*
-COPY examples examples
 # docs/scenarios.md holds the generated key reference a test compares with the declarations.
 COPY docs docs
 RUN for v in LANG LC_ALL LC_CTYPE LC_MESSAGES; do eval "[ -n \"\${$v:-}\" ] || unset $v"; done \

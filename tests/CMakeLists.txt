@@ -19,10 +19,10 @@ endfunction()
 dobcsim_add_gtest(core_tests
   SOURCES core/nonlinear_term_test.cpp core/exosystem_test.cpp core/plant_stepper_test.cpp
           core/disturbance_observer_test.cpp core/riccati_test.cpp core/metrics_test.cpp core/design_test.cpp core/full_order_observer_test.cpp
-          core/atomic_file_test.cpp core/link_test.cpp
-  LIBS dobcsim::core LABELS unit)
+          core/atomic_file_test.cpp core/link_test.cpp core/step_timing_test.cpp
+  LIBS dobcsim::core nlohmann_json::nlohmann_json LABELS unit)
 dobcsim_add_gtest(config_tests
-  SOURCES config/scenario_test.cpp
+  SOURCES config/scenario_test.cpp config/include_path_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(runtime_tests
   SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp runtime/network_test.cpp
@@ -36,8 +36,10 @@ if(TARGET dobcsim-alloc-counter)
 endif()
 
 dobcsim_add_gtest(sdk_unit_tests
-  SOURCES sdk/stop_signals_test.cpp sdk/exit_codes_test.cpp
-  LIBS dobcsim::sdk LABELS unit)
+  SOURCES sdk/stop_signals_test.cpp sdk/exit_codes_test.cpp sdk/convert_test.cpp
+  LIBS dobcsim::sdk dobcsim::idl LABELS unit)
+# convert_test.cpp tests the SDK's one IDL ↔ core conversion per message (common/sdk/src/dds/convert.h, private).
+target_include_directories(sdk_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/sdk/src)
 
 dobcsim_add_gtest(sweep_tests
   SOURCES sweep/spec_test.cpp
@@ -63,7 +65,7 @@ if(DOBCSIM_SANITIZE)
 endif()
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
-          system/nothing_lost_test.cpp ${dobcsim_valgrind_tests}
+          system/nothing_lost_test.cpp system/timing_test.cpp ${dobcsim_valgrind_tests}
   LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 # DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that
@@ -104,7 +106,8 @@ else()
 endif()
 
 # The SDK as a user gets it: install this build to a staging prefix, build examples/ against that package as
-# out-of-tree projects (find_package(dobcsim CONFIG)), then run them in the distributed loop (sdk_tests). Label
+# out-of-tree projects (find_package(dobcsim CONFIG)), then run them in the distributed loop (sdk_tests), and run
+# the installed executables themselves on scenarios copied out of the tree (sdk/installed_test.cpp). Label
 # system-sdk: -L system selects them with the system tests, -L sdk alone (the image's test stage in CI runs the
 # layers and these: scripts/ci-containers.sh).
 set(DOBCSIM_STAGE ${PROJECT_BINARY_DIR}/sdk-stage)
@@ -119,10 +122,11 @@ foreach(example saturated_dobc eso dc_motor gust)
   set_tests_properties(sdk.example.${example}.build PROPERTIES FIXTURES_REQUIRED sdk_stage FIXTURES_SETUP sdk_examples
                        LABELS system-sdk TIMEOUT 600)
 endforeach()
-add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/gust_test.cpp sdk/python_law_test.cpp sdk/python_observer_test.cpp)
+add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/gust_test.cpp sdk/python_law_test.cpp sdk/python_observer_test.cpp
+                         sdk/installed_test.cpp)
 target_link_libraries(sdk_tests PRIVATE dobcsim::orchestrator nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(sdk_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-                                             DOBCSIM_EXAMPLES_BIN="${DOBCSIM_EXAMPLES_BIN}")
+                                             DOBCSIM_EXAMPLES_BIN="${DOBCSIM_EXAMPLES_BIN}" DOBCSIM_STAGE="${DOBCSIM_STAGE}")
 dobcsim_set_warnings(sdk_tests)
 gtest_discover_tests(sdk_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 LABELS system-sdk FIXTURES_REQUIRED sdk_examples)
@@ -135,3 +139,22 @@ endif()
 # independent readers (node's @mcap/core, scipy.io.loadmat).
 add_subdirectory(fmi)
 add_subdirectory(formats)
+
+# The figures README.md, docs/sweeps.md, docs/networked.md and docs/benchmarks.md (its counts) quote, against the runs that give them
+# (scripts/doc-figures; the 1,000-run uncertainty table is left to `scripts/doc-figures sweeps-uncertainty`).
+add_test(NAME docs.figures COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/doc-figures --check
+         --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} readme sweeps-frequency networked-delay benchmarks-counts)
+set_tests_properties(docs.figures PROPERTIES LABELS system TIMEOUT 600)
+
+# Long runs (issue 27 item 4): over a 100,000-step A4D DOBC run the runner's and every component's resident memory
+# and open file descriptors stay flat — at the end at most 1.1 × their figure at a fifth of the run + 4 MiB (+ 4
+# descriptors) — in one process and over Fast DDS (bench/long_run.sh; a TERM stops the run it started). Label slow
+# only: scripts/test.sh and .ci/run run it with the rest, `ctest -LE slow` leaves it out. Native only: under a
+# sanitizer the memory is the sanitizer's (AddressSanitizer holds freed memory in its quarantine).
+if(NOT DOBCSIM_SANITIZE)
+  add_test(NAME long_run.in_process
+           COMMAND bash ${PROJECT_SOURCE_DIR}/bench/long_run.sh 100000 --in-process --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+  add_test(NAME long_run.distributed  # DDS domain 228: no other test's
+           COMMAND bash ${PROJECT_SOURCE_DIR}/bench/long_run.sh 100000 --domain 228 --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+  set_tests_properties(long_run.in_process long_run.distributed PROPERTIES LABELS slow TIMEOUT 300)
+endif()

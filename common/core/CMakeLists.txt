@@ -15,6 +15,7 @@ add_library(dobcsim_core
   src/control_law.cpp
   src/riccati.cpp
   src/config_node.cpp
+  src/include_path.cpp
   src/readers.cpp
   src/scenario.cpp
   src/sections_plant.cpp
@@ -24,6 +25,7 @@ add_library(dobcsim_core
   src/link.cpp
   src/network_report.cpp
   src/metrics.cpp
+  src/step_timing.cpp
   src/atomic_file.cpp
   src/reference.cpp
   src/sdp.cpp
@@ -46,5 +48,11 @@ target_link_libraries(dobcsim_core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+# The include search path's default for an executable of this build tree (no share/ beside it): the source tree's
+# scenarios/ (include_path.h, default_scenario_dir). On the one file that uses them, so core is not rebuilt for them.
+if(CMAKE_RUNTIME_OUTPUT_DIRECTORY)
+  set_source_files_properties(src/include_path.cpp PROPERTIES COMPILE_DEFINITIONS
+    "DOBCSIM_BUILD_BIN_DIR=\"${CMAKE_RUNTIME_OUTPUT_DIRECTORY}\";DOBCSIM_SOURCE_SCENARIO_DIR=\"${PROJECT_SOURCE_DIR}/scenarios\"")
+endif()
 set_target_properties(dobcsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 dobcsim_set_warnings(dobcsim_core)

@@ -2,6 +2,7 @@
 # header: each run is a dobcsim-run process.
 add_library(dobcsim_sweep
   src/spec.cpp
+  src/expression.cpp
   src/case_file.cpp
   src/results.cpp
   src/local_executor.cpp

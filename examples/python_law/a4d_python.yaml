@@ -1,6 +1,6 @@
 # A4D (paper Section 5) with the DOBC written in Python (saturated_dobc.py, no limit here): the same loop as the
 # built-in DOBC up to rounding. dobcsim-run examples/python_law/a4d_python.yaml --out out/python
-include: ../../scenarios/a4d/dobc.yaml
+include: [a4d/dobc.yaml]
 name: a4d-python-dobc
 description: A4D, the paper's DOBC as a Python law (examples/python_law)
 controllers:

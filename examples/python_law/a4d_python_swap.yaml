@@ -1,6 +1,6 @@
 # Live swap to a Python law: the built-in DOBC drives A4D from 0 to 10 s; at 10 s the Python DOBC, limited to
 # ±20 deg, is started and, being stronger, takes over.
-include: ../../scenarios/a4d/dobc.yaml
+include: [a4d/dobc.yaml]
 name: a4d-swap-to-python
 description: built-in DOBC 0–10 s, then the Python DOBC with |u| <= 20 deg
 controllers:

@@ -50,9 +50,11 @@ int main(int argc, char** argv) {
   CLI::App app{"dobcsim-design: synthesise K and L from the LMIs of Guo & Chen (2002) — (16)/(11) for K, (17) for the "
                "disturbance observer, (12) for the full-order observer — or verify given gains; writes a gains file"};
   std::string scenario_file, out_file;
+  std::vector<std::string> include_dirs;
   bool redesign = false;
   double alpha_k = -1, alpha_l = -1;
   app.add_option("scenario", scenario_file, "Scenario file")->required()->check(CLI::ExistingFile);
+  app.add_option("--include-path", include_dirs, config::kIncludePathHelp)->type_name("DIR");
   app.add_option("-o,--out", out_file, "Write the gains and certificates to this YAML file (includable by scenarios)");
   app.add_flag("--redesign", redesign, "Design every K and L anew instead of verifying given ones");
   // α [1/s]: the closed loop's eigenvalues are to the left of −α. A finite number ≥ 0 (NaN and ∞ are refused; CLI's
@@ -76,7 +78,7 @@ int main(int argc, char** argv) {
 
   config::Scenario s;
   try {
-    s = config::load_scenario(scenario_file);
+    s = config::load_scenario(scenario_file, config::IncludePath::standard(include_dirs));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dobcsim-design: %s\n", e.what());
     return kExitBadInput;

@@ -20,11 +20,13 @@ int main(int argc, char** argv) {
                "dobcsim-pki scenarios/a4d/dobc.yaml --run-id lab-1 --domain 7 --out lab-pki"};
   std::string scenario_file, run_id;
   std::string out;
+  std::vector<std::string> include_dirs;
   int domain = 0;
   app.add_option("scenario", scenario_file, "Scenario file: its components get identities")->required()->check(CLI::ExistingFile);
   app.add_option("--run-id", run_id, "The run's id (its DDS partition; permissions hold for it only)")->required();
   app.add_option("-d,--domain", domain, "DDS domain id (0..232); permissions hold for it only")->check(CLI::Range(0, 232));
   app.add_option("-o,--out", out, "Folder to write (must not hold a PKI already)")->required();
+  app.add_option("--include-path", include_dirs, config::kIncludePathHelp)->type_name("DIR");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -32,7 +34,7 @@ int main(int argc, char** argv) {
   }
   try {
     runtime::require_valid_run_id(run_id);
-    const auto scenario = config::load_scenario(scenario_file);
+    const auto scenario = config::load_scenario(scenario_file, config::IncludePath::standard(include_dirs));
     const auto spec = dds::pki_spec_for(scenario, domain, run_id);
     dds::make_pki(out, spec);
     std::printf("PKI of run %s (domain %d) in %s:", run_id.c_str(), domain, out.c_str());

@@ -40,6 +40,8 @@ py::array_t<double> to_numpy(const Eigen::MatrixXd& m, bool vector) {
 }
 
 Eigen::VectorXd to_vector(const py::handle& value, Eigen::Index size, const std::string& what) {
+  // numpy turns None into NaN, which would be reported later as a non-finite number: say what happened instead.
+  if (value.is_none()) throw std::runtime_error(what + " is None (no `return`?); expected a 1-D array of " + std::to_string(size) + " numbers");
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
   if (!a || a.ndim() > 1) throw std::runtime_error(what + " must be a 1-D array of " + std::to_string(size) + " numbers");
   if (a.size() != size) {

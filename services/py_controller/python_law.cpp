@@ -25,8 +25,10 @@ class PythonLaw final : public sdk::ControlLaw {
   Eigen::VectorXd update(const sdk::ControlInput& in) override {
     const Gil gil;
     try {
-      const auto u = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
-          update_(in.k, in.t, to_numpy(in.x, true), to_numpy(in.d_hat, true)));
+      const py::object result = update_(in.k, in.t, to_numpy(in.x, true), to_numpy(in.d_hat, true));
+      // numpy turns None into NaN, which would be reported as a non-finite input: say what happened instead.
+      if (result.is_none()) throw std::runtime_error("Law.update returned None (no `return u`?); expected a 1-D array of the inputs u_k");
+      const auto u = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
       if (!u || u.ndim() > 1) throw std::runtime_error("Law.update must return a 1-D array of the inputs u_k");
       return Eigen::Map<const Eigen::VectorXd>(u.data(), u.size());
     } catch (const py::error_already_set& e) {

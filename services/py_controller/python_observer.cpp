@@ -66,6 +66,7 @@ class PythonObserver final : public sdk::Observer {
   // (d_hat, w_hat or None, x_hat), sizes checked here (the service checks them again, with the step).
   sdk::EstimateValue value_of(const py::object& r, const char* method) const {
     const std::string who = std::string("Observer.") + method;
+    if (r.is_none()) throw std::runtime_error(who + " returned None (no `return`?); expected (d_hat, w_hat, x_hat)");
     if (!py::isinstance<py::tuple>(r) || py::len(r) != 3) throw std::runtime_error(who + " must return (d_hat, w_hat, x_hat)");
     const auto t = r.cast<py::tuple>();
     sdk::EstimateValue v;

@@ -18,8 +18,10 @@ int main(int argc, char** argv) {
   CLI::App app{"dobcsim-reference: continuous-time reference of a scenario's closed loop (CVODE, tight tolerance, one "
                "process, no sampled-data code), compared with a run's metrics"};
   std::string scenario_file, controller, metrics_file;
+  std::vector<std::string> include_dirs;
   double tolerance = 0.05, rtol = 1e-12;
   app.add_option("scenario", scenario_file, "Scenario file")->required()->check(CLI::ExistingFile);
+  app.add_option("--include-path", include_dirs, config::kIncludePathHelp)->type_name("DIR");
   app.add_option("-c,--controller", controller, "Controller whose loop to simulate (default: the scenario's first)");
   app.add_option("-m,--metrics", metrics_file, "A run's metrics.json to compare with")->check(CLI::ExistingFile);
   app.add_option("--tolerance", tolerance, "Largest accepted relative difference of a peak or RMS figure")->check(CLI::PositiveNumber);
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;  // bad arguments: exit 2, as for a bad scenario
   }
   try {
-    const auto s = config::load_scenario(scenario_file);
+    const auto s = config::load_scenario(scenario_file, config::IncludePath::standard(include_dirs));
     if (controller.empty()) controller = s.controllers.front().name;
     const auto ref = record::compute_metrics(record::simulate_reference(s, controller, {rtol, rtol / 10}), s.time.duration,
                                              s.metrics.window_start, s.metrics.estimate_window);

@@ -6,6 +6,7 @@
 #include "dobcsim/dds/pki.h"
 #include "dobcsim/orchestrator/make_pki.h"
 #include "dobcsim/orchestrator/record_formats.h"
+#include "dobcsim/orchestrator/spawn.h"
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/runtime/run_id.h"
@@ -26,6 +27,7 @@
 #include <system_error>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <thread>
 #include <map>
@@ -95,13 +97,17 @@ struct Options {
   bool plots = true;
   bool quiet = false;
   bool accept_degraded = false;  ///< --accept-degraded: a degraded real-time run exits 0 (still reported DEGRADED)
+  bool timing = false;           ///< --timing: <out>/timing.json (as run.timing: on)
   fs::path bin_dir = self_dir();
   dds::DdsOptions dds;
   std::string run_id;  ///< --run-id or $DOBCSIM_RUN_ID; empty: a new id per run
   std::vector<fs::path> component_path;  ///< --component-path, then $DOBCSIM_COMPONENT_PATH, bin_dir, $PATH
+  std::vector<std::string> include_dirs;  ///< --include-path
+  config::IncludePath include_path;       ///< --include-path, then $DOBCSIM_PATH, the default folder (include_path.h)
+  bool check_only = false;                ///< --check: load and check, run nothing
   std::vector<std::string> faults;
   std::string record = "csv";  ///< --record: csv,mcap,mat (orchestrator/record_formats.h)
-  std::vector<orchestrator::RecordFormat> record_formats{orchestrator::RecordFormat::Csv};
+  std::optional<std::vector<orchestrator::RecordFormat>> record_formats;  ///< given: overrides each scenario's run.record
   std::vector<services::InjectedFault> injected;  // parsed from `faults`, checked against every scenario
 };
 
@@ -170,6 +176,8 @@ int check_components(const config::Scenario& s, const std::string& file, const O
     std::vector<std::string> check = {exe.string()};
     for (auto& a : services::component_args(c)) check.push_back(std::move(a));
     check.insert(check.end(), {"--check", "--scenario", file, "--name", c.name});
+    // The component loads the same file: it looks for its includes where this runner found them.
+    for (auto& a : o.include_path.as_arguments()) check.push_back(std::move(a));
     int code = 0;
     // A check loads the scenario, builds the part and exits: as long as a component may take to start.
     const double limit = o.start_timeout > 0 ? o.start_timeout : s.run.start_timeout;
@@ -228,6 +236,11 @@ std::pair<std::string, std::vector<std::string>> parse_wrap(const std::string& t
   if (eq == std::string::npos || eq == 0 || words.empty()) {
     throw CLI::ValidationError("--wrap '" + text + "': expected NAME=COMMAND (e.g. plant='ip netns exec lab-a', or *=...)");
   }
+  try {  // the wrapper runs here: a missing one is a mistake in the command line, not a component that exits 127
+    runtime::find_program(words.front());
+  } catch (const std::runtime_error& e) {
+    throw CLI::ValidationError("--wrap '" + text + "': the wrapper " + e.what());
+  }
   return {text.substr(0, eq), words};
 }
 
@@ -276,6 +289,7 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
   ropt.progress = !o.quiet;
   ropt.faults = o.injected;
   ropt.accept_degraded = o.accept_degraded;
+  ropt.timing = o.timing;
   if (s.run.security && !o.in_process) {
     if (!o.dds.discovery_server.empty() || !o.start_discovery_server.empty()) {
       throw std::runtime_error("a secure run cannot use a discovery server: Fast DDS 2.9.1 does not relay secure endpoint "
@@ -298,6 +312,7 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
     discovery = std::make_unique<DiscoveryServer>(o.start_discovery_server, dir / "logs" / "discovery-server.log");
     o.dds.discovery_server = o.start_discovery_server;
   }
+  ropt.discovery_server = o.dds.discovery_server;  // named by a start timeout
   for (const auto& c : services::plan_components(s)) {
     if (c.cpu >= 0 && (o.in_process || o.external)) {
       std::fprintf(stderr, "[%s] note: %s's cpu: %d does not apply %s\n", s.name.c_str(), c.name.c_str(), c.cpu,
@@ -358,6 +373,10 @@ int main(int argc, char** argv) {
                                       "in containers join with the same --run-id. With several scenarios: ID.NAME each");
   app.add_option("--component-path", o.component_path, "Folder to look in for user components (component: NAME), "
                                                       "before $DOBCSIM_COMPONENT_PATH, the --bin-dir and $PATH; repeatable");
+  app.add_option("--include-path", o.include_dirs, config::kIncludePathHelp)->type_name("DIR");
+  app.add_flag("--check", o.check_only, "Load the scenarios and check them as a run would (includes, keys, the components' "
+                                        "own --check, --fault and --wrap names), then exit: 0 if they would run, 2 or 3 "
+                                        "with the error otherwise. Runs nothing and writes nothing");
   app.add_option("--bin-dir", o.bin_dir, "Folder of the dobcsim-* service executables (default: beside dobcsim-run)");
   app.add_option("--qos", o.dds.qos_file, "Fast DDS XML profile file (default: the installed config/dds/dobcsim_qos.xml)");
   app.add_option("--dds-profile", o.dds.participant_profile, "Participant profile: dobcsim.loopback or dobcsim.network");
@@ -383,7 +402,7 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-plots", o.plots, "Do not draw the PNG plots");
   app.add_option("--record", o.record,
                  "Recording formats beside recording.csv (always written): csv,mcap,mat — recording.mcap (Foxglove, "
-                 "PlotJuggler) and recording.mat (MATLAB, scipy), converted when a run ends")
+                 "PlotJuggler) and recording.mat (MATLAB, scipy), converted when a run ends (overrides the scenario's run.record)")
       ->each([&o](const std::string& v) {
         try {
           o.record_formats = orchestrator::parse_record_formats(v);
@@ -394,10 +413,25 @@ int main(int argc, char** argv) {
   app.add_flag("--accept-degraded", o.accept_degraded, "A real-time run below the scenario's run.quality thresholds "
                                                       "(misses, held inputs, latency) exits 0 instead of 5; it is still "
                                                       "reported DEGRADED (as run.quality.accept: on)");
+  app.add_flag("--timing", o.timing, "Measure each component's compute time per step (steady clock, around the plant's "
+                                      "integrator step incl. an FMU's, the observer's update, the control law incl. a "
+                                      "Python law, the disturbance source; never the wait for messages) and write "
+                                      "<out>/timing.json: per component role, steps, mean, p50, p99, min, max, total "
+                                      "in seconds (as run.timing: on). recording.csv and metrics.json stay the same "
+                                      "bytes, and run.json gains nothing. Not with --external")
+      ->excludes("--external");
   app.add_flag("-q,--quiet", o.quiet, "No progress line");
   app.add_option("--fault", o.faults, "Inject a fault to test supervision: kill:NAME@STEP (SIGKILL) or stop:NAME@STEP "
                                      "(SIGSTOP) once STEP steps are recorded; NAME a component of the scenario, STEP 0..N in decimal digits")
       ->each([](const std::string& f) { parse_fault(f); });
+  // An option given with an empty value ('' from an unset shell variable) is a mistake, never "use the default".
+  const CLI::Validator not_empty(
+      [](const std::string& v) { return v.empty() ? std::string("an empty value; give one, or leave the option out") : std::string(); },
+      "NOT EMPTY");
+  for (const char* name : {"--run-id", "--component-path", "--include-path", "--bin-dir", "--qos", "--dds-profile", "--pki",
+                           "--discovery-server", "--start-discovery-server", "--peers", "--wrap", "--fault", "--record"}) {
+    app.get_option(name)->check(not_empty);
+  }
   try {
     app.parse(argc, argv);
     if (key_reference) {
@@ -446,7 +480,8 @@ int main(int argc, char** argv) {
   // Load everything first: a bad scenario is reported before anything runs.
   std::vector<config::Scenario> scenarios;
   try {
-    for (const auto& f : o.scenarios) scenarios.push_back(config::load_scenario(f));
+    o.include_path = config::IncludePath::standard(o.include_dirs);
+    for (const auto& f : o.scenarios) scenarios.push_back(config::load_scenario(f, o.include_path));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dobcsim-run: %s\n", e.what());
     return kExitBadInput;
@@ -489,6 +524,20 @@ int main(int argc, char** argv) {
                          " (the run writes scenario.yaml and its results there); expected another folder");
       }
     }
+    if (!o.pki.empty()) {  // a lab's PKI must be this run's: said here, not left to Fast DDS's log and a start timeout
+      try {
+        dds::check_pki(o.pki, dds::pki_spec_for(scenarios[i], o.dds.domain, o.run_id.empty() ? "" : run_id_for(scenarios[i], o, several)));
+      } catch (const std::invalid_argument& e) {
+        return bad_input(e.what());
+      }
+    }
+  }
+  if (o.check_only) {
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      std::fprintf(stderr, "[%s] OK: %s loads and its components pass their checks\n", scenarios[i].name.c_str(),
+                   o.scenarios[i].c_str());
+    }
+    return kExitOk;
   }
   int exit_code = kExitOk;
   std::vector<fs::path> done;
@@ -534,7 +583,7 @@ int main(int argc, char** argv) {
     keep_worst(r.exit_code);
     if (r.exit_code != kExitFailed) {  // a complete recording (a failed run's stays recording.csv.partial)
       try {
-        for (const auto& f : orchestrator::write_recording_formats(s, dir, o.record_formats)) {
+        for (const auto& f : orchestrator::write_recording_formats(s, dir, o.record_formats ? *o.record_formats : s.run.record)) {
           if (!o.quiet) std::fprintf(stderr, "[%s] wrote %s\n", s.name.c_str(), f.c_str());
         }
       } catch (const std::exception& e) {

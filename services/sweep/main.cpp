@@ -3,6 +3,7 @@
 #include "dobcsim/util/exit_codes.h"
 #include "dobcsim/config/config_node.h"
 #include "dobcsim/sweep/executor.h"
+#include "dobcsim/sweep/results.h"
 #include "dobcsim/sweep/spec.h"
 
 #include <CLI/CLI.hpp>
@@ -44,6 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("-d,--domain", domain, "First DDS domain id of distributed runs (one per job)")->check(CLI::Range(0, 232));
   app.add_option("--bin-dir", bin_dir, "Folder of dobcsim-run and dobcsim-plot (default: beside dobcsim-sweep)");
   app.add_option("--component-path", component_path, "Passed to each dobcsim-run: where user components are");
+  std::vector<std::string> include_dirs;
+  app.add_option("--include-path", include_dirs, config::kIncludePathHelp)->type_name("DIR");
   app.add_flag("--keep-recordings", keep, "Keep each run's recording.csv (about 5 MB for the A4D 20 s case)");
   app.add_option("--worst-metric", worst_metric, "The metric whose worst case is run again with plots (default x1.peak)");
   app.add_flag("--no-plots", no_plots, "No plots, and no re-run of the worst cases");
@@ -61,10 +64,16 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;  // bad arguments: exit 2, as for a bad scenario
   }
 
+  // The metric's form, before any run (which runs have it is known only after them: gather reports that).
+  if (!sweep::is_metric_form(worst_metric)) {
+    std::fprintf(stderr, "dobcsim-sweep: --worst-metric '%s': expected SIGNAL.peak, SIGNAL.rms, SIGNAL.peak_all (x1.peak, u1.rms), "
+                         "OBSERVER.max_abs_error or LINK.loss_rate / LINK.delay_mean, as in results.csv's columns\n", worst_metric.c_str());
+    return kExitBadInput;
+  }
   sweep::SweepSpec spec;
   std::vector<sweep::Case> cases;
   try {
-    spec = sweep::load_sweep(file);
+    spec = sweep::load_sweep(file, config::IncludePath::standard(include_dirs));
     cases = sweep::expand(spec);
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "dobcsim-sweep: %s\n", e.what());
@@ -77,6 +86,7 @@ int main(int argc, char** argv) {
     for (const auto& c : cases) {
       std::printf("%llu %s", static_cast<unsigned long long>(c.index), c.id.c_str());
       for (const auto& s : c.settings) std::printf(" %s=%.17g", s.path.c_str(), s.value);
+      for (const auto& s : c.derived) std::printf(" %s=%.17g", s.path.c_str(), s.value);
       std::printf("\n");
     }
     return kExitOk;
@@ -136,7 +146,7 @@ int main(int argc, char** argv) {
     const auto res = sweep::gather(spec, cases, g);
     for (const auto& p : res.problems) std::fprintf(stderr, "[sweep %s] %s\n", spec.name.c_str(), p.c_str());
     std::fprintf(stderr, "[sweep %s] %s: %llu ok, %llu failed, %llu missing; %s\n", spec.name.c_str(),
-                 res.failed + res.missing == 0 ? "OK" : "INCOMPLETE", static_cast<unsigned long long>(res.ok),
+                 res.failed + res.missing > 0 ? "INCOMPLETE" : res.problems.empty() ? "OK" : "DONE WITH PROBLEMS (above)", static_cast<unsigned long long>(res.ok),
                  static_cast<unsigned long long>(res.failed), static_cast<unsigned long long>(res.missing),
                  (out / "summary.md").c_str());
     return res.failed + res.missing == 0 && res.problems.empty() ? kExitOk : kExitFailed;

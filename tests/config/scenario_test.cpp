@@ -125,6 +125,42 @@ TEST_F(ScenarioFiles, MalformedYamlNamesFileAndLine) {
   EXPECT_NE(msg.find("malformed YAML"), std::string::npos) << msg;
 }
 
+// A quote left open is reported where it opens, whatever yaml-cpp made of the rest: the file ends inside the value,
+// or the value runs on to the next quote of the file (the keys in between vanish; a missing key was reported).
+TEST_F(ScenarioFiles, AnUnterminatedQuoteIsReportedWhereItOpens) {
+  const std::string tail = std::string(kDobcTail).substr(std::string(kDobcTail).find("controllers:"));
+  // The file ends inside the value.
+  auto msg = error_of("include: a4d.yaml\nname: \"abc\n" + tail);
+  EXPECT_EQ(msg.find((dir_ / "s.yaml").string() + ":2:7: malformed YAML: unterminated quote: the \" that opens the value of "
+                     "name is never closed; expected a closing \" on the same line"), 0u) << msg;
+  // The value runs on to the next quote, three lines down: yaml-cpp fails there, or not at all.
+  msg = error_of("include: a4d.yaml\nname: \"abc\n" + tail + "description: \"a run\"\n");
+  EXPECT_EQ(msg.find((dir_ / "s.yaml").string() + ":2:7: malformed YAML: unterminated quote: the \" that opens a value is "
+                     "not closed on its line (the next \" is at line 5, column 14"), 0u) << msg;
+  msg = error_of("include: a4d.yaml\ndescription: \"the\nname: t\"\n" + tail);
+  EXPECT_EQ(msg.find((dir_ / "s.yaml").string() + ":2:14: malformed YAML: unterminated quote: the \" that opens the value "
+                     "of description is not closed on its line (the next \" is at line 3, column 8"), 0u) << msg;
+  EXPECT_EQ(msg.find("missing"), std::string::npos) << msg;
+  // In a flow sequence, and single quotes ('' is a quote inside them).
+  msg = error_of("include: a4d.yaml\nname: t\ncontrollers:\n  dobc: {law: dobc, K: [[2.3165, \"9.9455, 4.0004, 13.8525]], "
+                 "observer: dob}\n");
+  EXPECT_EQ(msg.find((dir_ / "s.yaml").string() + ":4:34: malformed YAML: unterminated quote: the \" that opens a value is "
+                     "never closed"), 0u) << msg;
+  msg = error_of("include: a4d.yaml\nname: 'it''s\n" + tail);
+  EXPECT_EQ(msg.find((dir_ / "s.yaml").string() + ":2:7: malformed YAML: unterminated quote: the ' that opens the value of "
+                     "name is never closed; expected a closing ' on the same line"), 0u) << msg;
+  msg = error_of("include: a4d.yaml\n\"name: t\n" + tail);
+  EXPECT_EQ(msg.find((dir_ / "s.yaml").string() + ":2:1: malformed YAML: unterminated quote"), 0u) << msg;
+  // Quotes that close on their line, and quotes inside plain values, are fine; so is a quote in a comment.
+  const auto fine = write("fine.yaml", "include: a4d.yaml  # the paper's \"A4D\n" + tail +
+                                           "name: 'fine'\ndescription: the paper's law, \"as is\"\n"
+                                           "signals: {u: [{name: 'δe (it''s)', unit: \"deg\"}]}\n");
+  const auto loaded = load_scenario(fine);
+  EXPECT_EQ(loaded.description, "the paper's law, \"as is\"");
+  ASSERT_EQ(loaded.signals.u.size(), 1u);
+  EXPECT_EQ(loaded.signals.u[0].name, "δe (it's)");
+}
+
 TEST_F(ScenarioFiles, UnknownKeyIsNamedWithTheExpectedOnes) {
   const auto msg = error_of(std::string("include: a4d.yaml\nplant: {gain: 3}\n") + kDobcTail);
   EXPECT_NE(msg.find("s.yaml:2:"), std::string::npos) << msg;
@@ -636,10 +672,12 @@ network:
                                         "inputs: {u: u+d}, state: x, output: y, substeps: 2, logging: true}\n"));
   std::set<std::string> visited;
   int loaded = 0;
+  // The examples include scenarios/a4d/*.yaml by the include path, as dobcsim-run of this tree finds them.
+  const auto include_path = IncludePath::from({}, "", IncludeDir{fs::path(DOBCSIM_SOURCE_DIR) / "scenarios", "the source tree's scenarios"});
   for (const auto& f : files) {
     Scenario s;
     try {
-      s = load_scenario(f);
+      s = load_scenario(f, include_path);
     } catch (const ConfigError&) {
       continue;  // a fragment for includes (time: missing …); the scenarios that load are tested elsewhere
     }

@@ -149,7 +149,7 @@ TEST(Link, SampleInstantReceiversGetTheNewestArrivedSampleAndCountTheRest) {
   EXPECT_EQ(q.counts().sent, n);
   EXPECT_EQ(q.counts().delivered, used);
   EXPECT_EQ(q.counts().lost, lost);
-  EXPECT_EQ(q.counts().sent, q.counts().delivered + q.counts().lost + q.counts().late);
+  EXPECT_EQ(q.counts().sent, q.counts().delivered + q.counts().lost + q.counts().late + q.counts().unarrived);
   EXPECT_GT(q.counts().late, 0u);  // delays up to 4.5 h overtake each other
 }
 
@@ -167,6 +167,12 @@ TEST(Link, EventDrivenArrivalsKeepTheirTimeInsideTheInterval) {
     EXPECT_EQ(due[0].sample, k - 2);
     EXPECT_NEAR(due[0].offset, 0.5 * kH, 1e-15);
   }
+  // Samples 8 and 9 would arrive after the end (at 10.5 h and 11.5 h): unarrived, not late (none was overtaken).
+  q.finish();
+  EXPECT_EQ(q.counts().sent, 10u);
+  EXPECT_EQ(q.counts().delivered, 8u);
+  EXPECT_EQ(q.counts().late, 0u);
+  EXPECT_EQ(q.counts().unarrived, 2u);
   // A delay of exactly one step arrives at the next instant, not inside the interval before it.
   LinkQueue whole(LinkModel(delay_spec(delay(DelayModel::Kind::Constant, kH)), 1, "c->plant"), kH, LinkQueue::Receiver::EventDriven);
   whole.send(0);

@@ -23,3 +23,15 @@ add_dependencies(fmu_plant_tests dobcsim-run dobcsim-plant dobcsim-disturbance d
 if(TARGET dobcsim-test-fmus)
   add_dependencies(fmu_plant_tests dobcsim-test-fmus)
 endif()
+
+# Everything else with an FMU plant (docs/fmi.md, "What runs"): reruns, one process = four, live swap, standby
+# failover, timelines, a sweep of an FMU parameter, network links, real time. DDS domains 183, 185–189, 197.
+dobcsim_add_gtest(fmu_system_tests
+  SOURCES fmu_system_test.cpp
+  LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
+  LABELS system TIMEOUT 600)
+target_compile_definitions(fmu_system_tests PRIVATE DOBCSIM_TEST_FMU_DIR="${CMAKE_BINARY_DIR}/fmus")
+add_dependencies(fmu_system_tests dobcsim-run dobcsim-sweep dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller)
+if(TARGET dobcsim-test-fmus)
+  add_dependencies(fmu_system_tests dobcsim-test-fmus)
+endif()

@@ -13,6 +13,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <optional>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -242,12 +245,24 @@ TEST_F(FmuPlant, EachBadFmuIsANamedErrorAndTheRunnerSurvivesAnFmuThatFailsOrCras
   for (const std::string s : {"Faulty.fmu", "fmi3", "Error", "step"}) EXPECT_NE(error.output.find(s), std::string::npos) << s << "\n" << error.output;
   // A crash inside the FMU (SIGSEGV) takes the plant's process, not the runner's: its verdict names the plant and
   // the signal, and run.json is written.
+  // The runner's TMPDIR is a folder of this test's while it runs, so that an unpacked FMU left by the crash is seen.
+  const auto tmpdir = dir_ / "tmpdir";
+  fs::create_directories(tmpdir);
+  const char* old_tmpdir = std::getenv("TMPDIR");
+  const std::optional<std::string> saved = old_tmpdir != nullptr ? std::optional<std::string>(old_tmpdir) : std::nullopt;
+  ::setenv("TMPDIR", tmpdir.c_str(), 1);
   const auto crash = run(one_state("fmu-crash", fmu("Faulty.fmu", "    parameters: {mode: 4, at: 0.5}\n    state: x\n")), "fmu-crash",
                          {"--domain", "212"});
+  saved ? ::setenv("TMPDIR", saved->c_str(), 1) : ::unsetenv("TMPDIR");
   EXPECT_EQ(crash.exit_code, dobcsim::kExitFailed) << crash.output;
   EXPECT_NE(crash.output.find("plant"), std::string::npos) << crash.output;
   EXPECT_NE(crash.output.find("signal"), std::string::npos) << crash.output;
   EXPECT_TRUE(fs::exists(dir_ / "fmu-crash" / "run.json"));
+  // The crashed plant could not remove its unpacked FMU; it was in the plant's own TMPDIR under the run's logs, which
+  // the runner removes when the plant ends (launcher.cpp): nothing of it is left, there or in the runner's TMPDIR.
+  EXPECT_FALSE(fs::exists(dir_ / "fmu-crash" / "logs" / "tmp")) << "the components' TMPDIR folder is left";
+  EXPECT_TRUE(fs::is_empty(tmpdir)) << "an unpacked FMU is left in TMPDIR: " << fs::directory_iterator(tmpdir)->path();
+  EXPECT_TRUE(fs::exists(dir_ / "fmu-crash" / "logs" / "plant.log"));
 }
 
 }  // namespace

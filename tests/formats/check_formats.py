@@ -407,7 +407,7 @@ def write_run_scenario(work, include):
 
 def dobcsim_run(a, scenario, out, mode, record="csv,mcap,mat"):
     """Runs dobcsim-run; returns (exit code, stdout + stderr)."""
-    cmd = [a.run, scenario, "--out", out, "--no-plots", "-q", "--record", record]
+    cmd = [a.run, scenario, "--out", out, "--no-plots", "-q"] + (["--record", record] if record is not None else [])
     cmd += ["--in-process"] if mode == "in-process" else ["--domain", str(a.domain)]
     print("+", " ".join(cmd), flush=True)
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=240)
@@ -597,6 +597,22 @@ def check_run(a):
                 f"--record csv,xls: the message does not name 'xls' and the formats expected: {text!r}")
         f.check(not any(os.path.exists(os.path.join(bad, n)) for n in ("recording.csv", *RUN_FORMATS)),
                 f"--record csv,xls recorded something in {bad}")
+        # The scenario's run.record chooses the formats; --record overrides it.
+        with open(scenario, encoding="utf-8") as fh:
+            text = fh.read()
+        keyed = os.path.join(a.work, "a4d-short-record.yaml")
+        with open(keyed, "w", encoding="utf-8") as fh:
+            fh.write(text + "run: {record: [csv, mat]}\n")
+        by_key = os.path.join(a.work, "run-record")
+        rc, _ = dobcsim_run(a, keyed, by_key, "in-process", record=None)
+        f.check(rc == 0, f"run.record [csv, mat]: exit {rc}")
+        f.check(os.path.exists(os.path.join(by_key, "recording.mat")) and not os.path.exists(os.path.join(by_key, "recording.mcap")),
+                f"run.record [csv, mat]: expected recording.mat and no recording.mcap in {by_key}")
+        same_bytes(f, "run.record [csv, mat] vs --record csv,mcap,mat", first, by_key, ("recording.csv", "recording.mat"))
+        overridden = os.path.join(a.work, "run-record-overridden")
+        rc, _ = dobcsim_run(a, keyed, overridden, "in-process", record="csv")
+        f.check(rc == 0 and not os.path.exists(os.path.join(overridden, "recording.mat")),
+                f"--record csv over run.record [csv, mat]: exit {rc}, or a recording.mat in {overridden}")
     else:
         dist = os.path.join(a.work, "distributed")
         rc, _ = dobcsim_run(a, scenario, dist, "distributed")

@@ -57,7 +57,7 @@ class ScriptedLauncher final : public services::Launcher {
 // The runner of `s` in a thread, the test as every component.
 class Supervision : public ::testing::Test {
  protected:
-  void start(config::Scenario scenario) {
+  void start(config::Scenario scenario, const std::string& discovery_server = {}) {
     s_ = std::move(scenario);
     runner_ep_ = bus_.connect(endpoint_spec(Role::Runner, "runner"));
     for (const auto& c : services::plan_components(s_)) parts_[c.name] = {c, bus_.connect(c.endpoint())};
@@ -68,6 +68,7 @@ class Supervision : public ::testing::Test {
     o.out_dir = testing::fresh_dir("supervision");
     o.progress = false;
     o.heartbeat_timeout = 30s;
+    o.discovery_server = discovery_server;
     runner_ = std::make_unique<services::Runner>(s_, *runner_ep_, *launcher_, o);
     thread_ = std::thread([this] { result_ = runner_->run(); });
   }
@@ -190,6 +191,73 @@ TEST_F(Supervision, TheStartBarrierTimesOutNamingWhoNeverReported) {
   EXPECT_EQ(r.exit_code, kExitFailed);
   EXPECT_NE(r.verdict.find("the components did not start within 0.3 s: observer 'dob' (scripted): no status received"),
             std::string::npos) << r.verdict;
+}
+
+// Whom an endpoint has not matched: every peer of the topic when it matched none; when it matched some, the peers
+// that reported nothing or are short themselves if they account for the missing ones, else every peer of the topic.
+TEST(Wiring, AnEndpointShortOfPeersNamesWhomItHasNotMatched) {
+  const std::vector<EndpointSpec> all = {endpoint_spec(Role::Plant, "plant"), endpoint_spec(Role::Observer, "dob"),
+                                         endpoint_spec(Role::Observer, "spare"), endpoint_spec(Role::Controller, "dobc", true),
+                                         endpoint_spec(Role::Runner, "runner")};
+  std::map<std::string, std::vector<EndpointMatch>> reported;
+  for (const auto& e : all) reported[e.name] = expected_matches(e, all);  // everyone matched everyone
+  const auto have = [&](const std::string& name) -> const std::vector<EndpointMatch>* {
+    const auto it = reported.find(name);
+    return it == reported.end() ? nullptr : &it->second;
+  };
+  const auto label = [](const std::string& name) { return "<" + name + ">"; };
+  const auto set = [&](const std::string& name, Topic t, bool writer, std::int32_t n) {
+    for (auto& m : reported[name]) {
+      if (m.topic == t && m.writer == writer) m.matched = n;
+    }
+  };
+  EXPECT_TRUE(unmatched_peers(all[0], all, have, label).empty());
+  set("plant", Topic::PlantOutput, true, 1);  // of dob and spare; spare's reader is short too
+  set("spare", Topic::PlantOutput, false, 0);
+  EXPECT_EQ(unmatched_peers(all[0], all, have, label),
+            std::vector<std::string>{"writer dobcsim/plant/output: 1 of 2 matched, not with <spare>"});
+  reported.erase("spare");  // one that reported nothing is as good a suspect
+  EXPECT_EQ(unmatched_peers(all[0], all, have, label),
+            std::vector<std::string>{"writer dobcsim/plant/output: 1 of 2 matched, not with <spare>"});
+  reported["spare"] = expected_matches(all[2], all);  // nobody else is short: every peer of the topic
+  EXPECT_EQ(unmatched_peers(all[0], all, have, label),
+            std::vector<std::string>{"writer dobcsim/plant/output: 1 of 2 matched, expected <dob> and <spare>"});
+  set("plant", Topic::PlantOutput, true, 0);  // none matched: all of them
+  set("plant", Topic::Control, false, 0);
+  EXPECT_EQ(unmatched_peers(all[0], all, have, label),
+            (std::vector<std::string>{"writer dobcsim/plant/output: 0 of 2 matched, not with <dob> and <spare>",
+                                      "reader dobcsim/control: 0 of 1 matched, not with <dobc>"}));
+  set("runner", Topic::Record, false, 1);  // of plant, dob, spare, dobc
+  set("dob", Topic::Record, true, 0);
+  set("dobc", Topic::Record, true, 0);
+  EXPECT_EQ(unmatched_peers(all[4], all, have, label),
+            std::vector<std::string>{"reader dobcsim/record: 1 of 4 matched, expected <plant>, <dob>, <spare> and <dobc>"})
+      << "the plant is short elsewhere, not on record: 2 suspects for 3 missing";
+  reported.erase("dobc");
+  EXPECT_TRUE(unmatched_peers(all[3], all, have, label).empty()) << "reported nothing: said as such by the runner";
+}
+
+// The start timeout says whom a component has not matched, and through which discovery server it waited.
+TEST_F(Supervision, TheStartTimeoutSaysWhomAComponentHasNotMatchedAndNamesTheDiscoveryServer) {
+  start(dobc(0.3), "10.0.0.9:11811");
+  for (const char* c : {"disturbance", "dob", "dobc"}) status(c, ComponentState::Ready);
+  auto& [c, ep] = parts_.at("plant");
+  Status st;
+  st.name = "plant";
+  st.role = c.role;
+  st.state = ComponentState::Ready;
+  st.matches = ep->matches();
+  for (auto& m : st.matches) {
+    if (m.topic == Topic::Control && !m.writer) m.matched = 0;  // as if the controller's writer were not discovered
+  }
+  ep->publish(st);
+  const auto r = finish();
+  EXPECT_EQ(r.exit_code, kExitFailed);
+  EXPECT_NE(r.verdict.find("the components did not start within 0.3 s: plant (scripted): reader dobcsim/control: 0 of 1 "
+                           "matched, not with controller 'dobc'; discovery is through the server 10.0.0.9:11811 "
+                           "(--discovery-server)"),
+            std::string::npos) << r.verdict;
+  EXPECT_EQ(r.verdict.find("no participant of the run was discovered"), std::string::npos) << "some were: " << r.verdict;
 }
 
 TEST_F(Supervision, AnUnexpectedExitWhileRunningEndsTheRunNamingItsCause) {

@@ -98,6 +98,19 @@ TEST_F(PythonLaw, AnExceptionInPythonFailsTheRunNamingTheController) {
   EXPECT_NE(p.output.find("'u_max' = -3 is out of range"), std::string::npos) << p.output;
 }
 
+// An update() without a return gives None, which numpy would turn into NaN: the error says None, not "nan".
+TEST_F(PythonLaw, AnUpdateThatReturnsNoneIsReportedAsNoneNotAsNan) {
+  std::ofstream(dir_ / "none.py") << "class Law:\n    def __init__(self, params, context):\n        pass\n"
+                                     "    def update(self, k, t, x, d_hat):\n        u = -d_hat\n";
+  const auto s = scenario("none", "include: " + testing::a4d("dobc.yaml") +
+                                      "\ntime: {duration: 1}\nmetrics: {window_start: 0.5, estimate_window: 0.5}\n"
+                                      "controllers:\n  dobc: null\n  none: {component: python:none.py, observer: dob}\n");
+  const auto r = run(s, "none", 229);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("Law.update returned None (no `return u`?)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;
+}
+
 // A loop that still moves but crawls (here a law that takes 0.1 s a step; in the field, a saturated transport
 // thread) is a stall the runner reports, naming who waits for what — not a run that never ends.
 TEST_F(PythonLaw, ALockstepThatCrawlsIsReportedAsAStall) {

@@ -141,5 +141,44 @@ TEST_F(Sweep, ACaseThatCannotRunIsListedWithItsErrorAndTheOthersComplete) {
   EXPECT_NE(help.output.find("--executor"), std::string::npos);
 }
 
+// A one-key grid of a variable written into two entries of W (set:), with draws: the case files have both entries,
+// by_point.csv has each point's statistics over its draws, summary.md says along the key which is smaller, and
+// dobcsim-plot draws lines.png with the key and its unit on the x axes.
+TEST_F(Sweep, AOneKeyGridOfATiedVariableAnswersAlongItsKeyInTablesAndALinePlot) {
+  const auto file = sweep_file("s.yaml", draws(2) + "grid:\n  omega: [2, 5]\nset:\n  disturbance.W[1][2]: omega\n"
+                                                    "  disturbance.W[2][1]: -omega\nunits: {omega: rad/s}\n");
+  const auto out = dir_ / "out";
+  const auto r = sweep({file, "--out", out.string(), "--jobs", "2", "-q"}, "s.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto case_text = testing::read_file(out / "cases/a4d-dobc/0-1.yaml");
+  EXPECT_NE(case_text.find("  W:\n    - [0, 2]\n    - [-2, 0]\n"), std::string::npos) << case_text;
+  const auto points = testing::read_file(out / "by_point.csv");
+  EXPECT_EQ(points.substr(0, points.find('\n')), "scenario,point,omega,metric,runs,n,mean,q05,q50,q95");
+  EXPECT_NE(points.find("\na4d-dobc,1,5,x1.peak,2,2,"), std::string::npos) << points;
+  const auto results = testing::read_file(out / "results.csv");
+  EXPECT_NE(results.find(",status,omega,plant.f01[1].seed,disturbance.w0[2],disturbance.W[1][2],disturbance.W[2][1],"), std::string::npos) << results;
+  const auto paired = testing::read_file(out / "by_point_paired.csv");
+  EXPECT_NE(paired.find("\na4d-robust,a4d-dobc,0,2,x1.peak,2,"), std::string::npos) << paired;
+  const auto md = testing::read_file(out / "summary.md");
+  EXPECT_NE(md.find("x1.peak vs `a4d-dobc` along `omega` [rad/s]: `a4d-dobc` smaller at every value (2 … 5)"), std::string::npos) << md;
+  ASSERT_TRUE(fs::exists(out / "lines.png")) << testing::read_file(out / "plots.log");
+  const auto described = testing::read_file(out / "plots.json");
+  EXPECT_NE(described.find("\"xlabel\": \"omega [rad/s]\""), std::string::npos) << described;
+  EXPECT_NE(described.find("q05\u2013q95"), std::string::npos) << "the band over the draws is in the legend: " << described;
+  EXPECT_NE(testing::read_file(out / "sweep.json").find("\"key\": \"omega\""), std::string::npos);
+}
+
+// --worst-metric is checked for its form before anything runs, and one no run has is a problem, not a silent OK.
+TEST_F(Sweep, AWorstMetricThatNoRunHasIsAnErrorNotASilentOk) {
+  const auto file = sweep_file("s.yaml", "grid:\n  disturbance.w0[1]: [1]\n");
+  const auto form = sweep({file, "--out", (dir_ / "a").string(), "--worst-metric", "x1"}, "a.log");
+  EXPECT_EQ(form.exit_code, 2) << form.output;
+  EXPECT_NE(form.output.find("--worst-metric 'x1': expected SIGNAL.peak"), std::string::npos) << form.output;
+  const auto none = sweep({file, "--out", (dir_ / "b").string(), "--worst-metric", "x9.peak", "-q"}, "b.log");
+  EXPECT_EQ(none.exit_code, 1) << none.output;
+  EXPECT_NE(none.output.find("--worst-metric 'x9.peak' is no metric of these runs (they have: x1.peak"), std::string::npos) << none.output;
+  EXPECT_EQ(none.output.find("] OK:"), std::string::npos) << none.output;
+}
+
 }  // namespace
 }  // namespace dobcsim

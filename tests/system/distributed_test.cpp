@@ -206,6 +206,39 @@ TEST_F(Distributed, ASignalWhileTheRunIsStillBeingSetUpStopsTheRunnerAtOnce) {
   EXPECT_TRUE(testing::processes_mentioning(law.string()).empty()) << "the component's check must end with the runner";
 }
 
+// A component that fails while starting (its --check passed): the verdict names it and quotes the line of its log
+// that says why (runtime::error_line), with the log's name; the others are stopped.
+TEST_F(Distributed, AComponentThatFailsWhileStartingIsNamedWithTheErrorLineOfItsLog) {
+  const auto law = dir_ / "failing-law";
+  std::ofstream(law) << "#!/bin/sh\nfor a in \"$@\"; do [ \"$a\" = --check ] && exit 0; done\n"
+                        "echo 'loading the gains'\necho 'failing-law: error: cannot open /nonexistent/gains.csv' >&2\n"
+                        "echo 'giving up'\nexit 1\n";
+  fs::permissions(law, fs::perms::owner_all);
+  const auto s = scenario("dobc.yaml", 1.0, "controllers:\n  dobc: null\n  mine: {component: " + law.string() + ", observer: dob}\n");
+  const auto r = run({s, "--out", (dir_ / "out").string(), "--domain", "171", "--no-plots", "-q"}, "fails.log");
+  EXPECT_EQ(r.exit_code, kExitFailed) << r.output;
+  const std::string quoted = "exited with code 1; its log says: \"failing-law: error: cannot open /nonexistent/gains.csv\" (" +
+                             (dir_ / "out/logs/mine.log").string() + ")";
+  EXPECT_NE(r.output.find("FAILED: controller 'mine' (pid "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(quoted), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(testing::read_file(dir_ / "out/run.json"));
+  EXPECT_NE(j["verdict"].get<std::string>().find(quoted), std::string::npos) << j.dump(1);
+  EXPECT_NE(testing::read_file(dir_ / "out/logs/mine.log").find("giving up"), std::string::npos) << "the whole log is kept";
+
+  // A wrapper (--wrap) that fails before it starts the component: named with the component, its last line quoted.
+  const auto wrapper = dir_ / "enter-lab";
+  std::ofstream(wrapper) << "#!/bin/sh\necho \"enter-lab: cannot enter the namespace lab-a\"\nexit 2\n";
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const auto w = run({scenario("dobc.yaml", 1.0), "--out", (dir_ / "wrapped").string(), "--domain", "171", "--no-plots", "-q",
+                      "--wrap", "plant=" + wrapper.string()},
+                     "wrapped.log");
+  EXPECT_EQ(w.exit_code, kExitFailed) << w.output;
+  EXPECT_NE(w.output.find("FAILED: plant (pid "), std::string::npos) << w.output;
+  EXPECT_NE(w.output.find(", started under the wrapper '" + wrapper.string() + "') exited with code 2; its log says: \"enter-lab: "
+                          "cannot enter the namespace lab-a\" (" + (dir_ / "wrapped/logs/plant.log").string() + ")"),
+            std::string::npos) << w.output;
+}
+
 TEST_F(Distributed, BadInputsGiveAClearErrorAndStartNothing) {
   const auto bad = dir_ / "bad.yaml";
   std::ofstream(bad) << "include: " << testing::a4d("dobc.yaml") << "\ntime: {step: 0.001, duration: [1, 2}\n";

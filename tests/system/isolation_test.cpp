@@ -100,5 +100,24 @@ TEST_F(Isolation, TheNetworkProfileAndADiscoveryServerGiveTheLoopbackBytesOnAPla
   EXPECT_NE(bad.output.find("expected HOST:PORT"), std::string::npos) << bad.output;
 }
 
+// A discovery server that is not there: the start times out naming it, and who had discovered nobody.
+TEST_F(Isolation, AStartThroughADiscoveryServerThatIsNotThereTimesOutNamingTheServer) {
+  auto args = runner_args(scenario("dobc.yaml", 1.0), dir_ / "absent", 179);
+  args.insert(args.end(), {"--discovery-server", "127.0.0.1:11979", "--start-timeout", "3"});
+  const auto r = testing::run(args, dir_ / "absent.log");
+  EXPECT_EQ(r.exit_code, dobcsim::kExitFailed) << r.output;
+  EXPECT_NE(r.output.find("FAILED: the components did not start within 3 s: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("plant (pid "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("): no status received"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("runner: reader dobcsim/record: 0 of 3 matched, not with observer 'dob', controller 'dobc' and plant"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("; discovery is through the server 127.0.0.1:11979 (--discovery-server), and no participant of the "
+                          "run was discovered through it (is a Fast DDS discovery server, fast-discovery-server -i 0, running "
+                          "at 127.0.0.1:11979 and reachable from every host?); no step was recorded"),
+            std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(testing::read_file(dir_ / "absent/run.json"));
+  EXPECT_NE(j["verdict"].get<std::string>().find("127.0.0.1:11979"), std::string::npos) << j.dump(1);
+}
+
 }  // namespace
 }  // namespace dobcsim

@@ -3,6 +3,7 @@
 // the value and what was expected. In-process runs: no DDS domain needed.
 #include "../runtime/test_support.h"
 #include "subprocess.h"
+#include "dobcsim/util/exit_codes.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <sys/mount.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -179,6 +181,30 @@ TEST_F(NothingLost, BadDecayRatesOfTheDesignToolAreErrorsSayingWhatWasExpected) 
                 std::string::npos);
     }
   }
+}
+
+// A loop that diverges fails at the step where the plant finds it; the recording keeps every step before it, the rows
+// of the components' last partial batches included (they are sent as the components stop, after the verdict), in
+// one process and over Fast DDS alike.
+TEST_F(NothingLost, ADivergedRunKeepsEveryStepBeforeTheFailure) {
+  const auto s = scenario("diverging.yaml", "dobc.yaml", 20.0,
+                          "network:\n  links:\n    controller->plant: {delay: 0.011}\nrun: {divergence_limit: 1000}\n");
+  for (const std::string mode : {"in-process", "distributed"}) {
+    std::vector<std::string> args = {s, "--out", (dir_ / mode).string(), "--no-plots", "-q"};
+    if (mode == "in-process") args.push_back("--in-process");
+    else args.insert(args.end(), {"--domain", "190"});
+    const auto r = run(args, mode + ".log");
+    ASSERT_EQ(r.exit_code, kExitFailed) << r.output;
+    const auto j = nlohmann::json::parse(testing::read_file(dir_ / mode / "run.json"));
+    const auto failed_at = j["failed_at"]["step"].get<std::uint64_t>();
+    // Row k holds u_k, which the plant reports with sample k + 1: the last complete row is failed_at − 1.
+    EXPECT_EQ(j["rows"].get<std::uint64_t>(), failed_at) << j.dump(1);
+    const auto csv = testing::read_file(dir_ / mode / "recording.csv");
+    EXPECT_EQ(static_cast<std::uint64_t>(std::count(csv.begin(), csv.end(), '\n')), failed_at + 1) << "header and rows 0.." << failed_at - 1;
+    EXPECT_NE(j["verdict"].get<std::string>().find("the recording keeps steps 0–" + std::to_string(failed_at - 1) + " of 20000"),
+              std::string::npos) << j.dump(1);
+  }
+  EXPECT_EQ(testing::read_file(dir_ / "in-process/recording.csv"), testing::read_file(dir_ / "distributed/recording.csv"));
 }
 
 }  // namespace

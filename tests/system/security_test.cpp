@@ -1,5 +1,5 @@
 // DDS Security (docs/security.md): the PKI a secure run makes, and a secure run with outsiders and insiders trying
-// to read and write. Each test has its own domain ids (156 and 157).
+// to read and write. Each test has its own domain ids (156, 157, 172 and 173).
 #include "../runtime/test_support.h"
 #include "dobcsim/dds/pki.h"
 #include "process_test.h"
@@ -79,6 +79,72 @@ TEST_F(Security, APkiHasVerifiableCertificatesAndSignedGrantsAndNoCaKey) {
                                   dir_ / "again.log");
   EXPECT_EQ(again.exit_code, 3) << again.output;
   EXPECT_TRUE(has(again.output, "already holds a PKI")) << again.output;
+}
+
+// A PKI made ahead (dobcsim-pki) for another run id, another domain or another scenario, or with a file missing, is
+// refused before anything starts (exit 2), naming the folder, what the PKI was made for and what this run is.
+TEST_F(Security, APkiMadeForAnotherRunIsRefusedBeforeAnythingStarts) {
+  const auto pki = dir_ / "lab-pki";
+  ASSERT_EQ(testing::run({kBin + "/dobcsim-pki", testing::a4d("dobc.yaml"), "--run-id", "lab-1", "--domain", "173", "--out",
+                          pki.string()},
+                         dir_ / "pki.log").exit_code,
+            0);
+  const auto s = scenario("dobc.yaml", 1.0);
+  auto refused = [&](std::vector<std::string> extra, const std::string& name) {
+    std::vector<std::string> args = {kBin + "/dobcsim-run", s, "--out", (dir_ / name).string(), "--no-plots", "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = testing::run(args, dir_ / (name + ".log"));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / name)) << "nothing may start: " << r.output;
+    return r.output;
+  };
+  const std::string head = "dobcsim-run: --pki " + pki.string() + ": ";
+  const std::string made = head + "this PKI was made for run id 'lab-1' on domain 173 (runner/permissions.p7s grants partition "
+                                  "dobcsim/lab-1 on domain 173), and this run is ";
+  auto out = refused({"--pki", pki.string(), "--run-id", "lab-2", "--domain", "173"}, "run-id");
+  EXPECT_TRUE(has(out, made + "run id 'lab-2' on domain 173; expected a PKI made for this run (dobcsim-pki SCENARIO --run-id "
+                              "lab-2 --domain 173 --out DIR), or run with --run-id lab-1 --domain 173")) << out;
+  out = refused({"--pki", pki.string(), "--run-id", "lab-1", "--domain", "0"}, "domain");
+  EXPECT_TRUE(has(out, made + "run id 'lab-1' on domain 0;")) << out;
+  out = refused({"--pki", pki.string(), "--domain", "173"}, "no-id");
+  EXPECT_TRUE(has(out, made + "a new run id (no --run-id or $DOBCSIM_RUN_ID given) on domain 173;")) << out;
+  out = refused({"--pki", pki.string(), "--run-id", "lab-2", "--domain", "173", "--check"}, "check");
+  EXPECT_TRUE(has(out, made + "run id 'lab-2'")) << "--check checks it too: " << out;
+  // A PKI with a file gone, or without a member of this scenario (made for another), is refused naming what is missing.
+  fs::rename(pki / "plant/key.pem", dir_ / "plant-key.pem");
+  out = refused({"--pki", pki.string(), "--run-id", "lab-1", "--domain", "173"}, "key");
+  EXPECT_TRUE(has(out, head + "DDS Security: missing " + (pki / "plant/key.pem").string())) << out;
+  fs::rename(dir_ / "plant-key.pem", pki / "plant/key.pem");
+  fs::remove_all(pki / "controller.dobc");
+  out = refused({"--pki", pki.string(), "--run-id", "lab-1", "--domain", "173"}, "member");
+  EXPECT_TRUE(has(out, head + "the PKI " + pki.string() + " has no identity 'controller.dobc'")) << out;
+}
+
+// A component whose certificate is refused (here the plant's, from another CA) stops while starting: the verdict names
+// it and quotes the first error line of its log (runtime::error_line).
+TEST_F(Security, AComponentWhoseCertificateIsRefusedIsNamedWithTheErrorLineOfItsLog) {
+  const auto pki = dir_ / "pki", other = dir_ / "other";
+  for (const auto& [dir, id] : {std::pair{pki, "swap"}, std::pair{other, "swap"}}) {
+    ASSERT_EQ(testing::run({kBin + "/dobcsim-pki", testing::a4d("dobc.yaml"), "--run-id", id, "--domain", "172", "--out",
+                            dir.string()},
+                           dir_ / "pki.log").exit_code,
+              0);
+  }
+  fs::copy_file(other / "plant/cert.pem", pki / "plant/cert.pem", fs::copy_options::overwrite_existing);
+  const auto r = testing::run({kBin + "/dobcsim-run", scenario("dobc.yaml", 1.0), "--out", (dir_ / "out").string(), "--pki",
+                               pki.string(), "--run-id", "swap", "--domain", "172", "--no-plots", "-q"},
+                              dir_ / "run.log");
+  EXPECT_EQ(r.exit_code, kExitFailed) << r.output;
+  const std::string says = "exited with code 1; its log says: \"";
+  const auto at = r.output.find("FAILED: plant (pid ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const auto from = r.output.find(says, at);
+  ASSERT_NE(from, std::string::npos) << r.output;
+  const auto to = r.output.find("\" (" + (dir_ / "out/logs/plant.log").string() + ")", from);
+  ASSERT_NE(to, std::string::npos) << r.output;
+  const std::string quoted = r.output.substr(from + says.size(), to - from - says.size());
+  EXPECT_TRUE(has(quoted, "rror") || quoted.rfind("dobcsim-plant: ", 0) == 0) << quoted;
+  EXPECT_TRUE(has(testing::read_file(dir_ / "out/logs/plant.log"), quoted)) << quoted;
 }
 
 TEST_F(Security, ASecureRunGivesThePlainBytesAndOnlyItsMembersReadOrWrite) {

@@ -81,14 +81,18 @@ void CheckedFile::close() {
 }
 
 void write_file_atomic(const fs::path& path, std::string_view bytes) {
+  write_file_atomic_streamed(path, [bytes](const std::function<void(std::string_view)>& append) { append(bytes); });
+}
+
+void write_file_atomic_streamed(const fs::path& path, const std::function<void(const std::function<void(std::string_view)>&)>& write) {
   const fs::path tmp = with_suffix(path, ".tmp");
   try {
     CheckedFile f(tmp);
-    f.append(bytes);
+    write([&f](std::string_view piece) { f.append(piece); });
     f.sync();
     f.close();
     rename_checked(tmp, path);
-  } catch (const FileWriteError&) {
+  } catch (...) {  // a failed write, or the producer's own error: no <path>.tmp is left
     std::error_code ignored;
     fs::remove(tmp, ignored);
     throw;

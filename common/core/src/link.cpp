@@ -131,8 +131,8 @@ Fate LinkModel::fate(std::uint64_t k) {
   return {false, draw_delay(k)};
 }
 
-LinkQueue::LinkQueue(std::optional<LinkModel> model, double step, Receiver receiver)
-    : model_(std::move(model)), h_(step), receiver_(receiver) {
+LinkQueue::LinkQueue(std::optional<LinkModel> model, double step, Receiver receiver, bool keep_delays)
+    : model_(std::move(model)), h_(step), receiver_(receiver), keep_delays_(keep_delays) {
   if (!(h_ > 0.0)) throw std::invalid_argument("link queue: the step must be positive");
 }
 
@@ -143,7 +143,7 @@ bool LinkQueue::send(std::uint64_t k) {
     ++counts_.lost;
     return false;
   }
-  if (model_) counts_.delays.push_back(f.delay);
+  if (model_ && keep_delays_) counts_.delays.push_back(f.delay);
   // a_k = t_k + τ = t_{k+n} + θ, 0 ≤ θ < h
   auto n = static_cast<std::uint64_t>(std::floor(f.delay / h_ + kInstantTolerance));
   double theta = f.delay - static_cast<double>(n) * h_;
@@ -186,7 +186,7 @@ std::optional<std::uint64_t> LinkQueue::take(std::uint64_t k) {
 }
 
 void LinkQueue::finish() {
-  counts_.late += in_flight_.size();
+  counts_.unarrived += in_flight_.size();
   in_flight_.clear();
 }
 
@@ -206,7 +206,7 @@ LinkCounts replay(LinkKind kind, LinkModel model, double step, std::uint64_t fir
     return c;
   }
   const auto receiver = kind == LinkKind::ControllerToPlant ? LinkQueue::Receiver::EventDriven : LinkQueue::Receiver::SampleInstants;
-  LinkQueue queue(std::move(model), step, receiver);
+  LinkQueue queue(std::move(model), step, receiver, true);
   for (std::uint64_t k = first; k < last; ++k) {
     queue.send(k);
     queue.due(k);

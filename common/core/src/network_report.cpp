@@ -43,6 +43,7 @@ std::vector<LinkFigures> link_figures(const config::Scenario& s) {
     f.delivered = c.delivered;
     f.lost = c.lost;
     f.late = c.late;
+    f.unarrived = c.unarrived;
     if (!c.delays.empty()) {
       std::sort(c.delays.begin(), c.delays.end());
       f.delay_mean = std::accumulate(c.delays.begin(), c.delays.end(), 0.0) / static_cast<double>(c.delays.size());
@@ -55,7 +56,8 @@ std::vector<LinkFigures> link_figures(const config::Scenario& s) {
   return out;
 }
 
-std::string network_csv(const config::Scenario& s) {
+void network_csv(const config::Scenario& s, const std::function<void(std::string_view)>& sink) {
+  constexpr std::size_t kBlock = 1 << 16;  // bytes of rows handed to the sink at once
   const auto instances = link_instances(s);
   std::vector<net::LinkModel> models;
   std::string out = "step";
@@ -73,7 +75,17 @@ std::string network_csv(const config::Scenario& s) {
       if (!f.lost) out += config::format_double(f.delay);
     }
     out += "\n";
+    if (out.size() >= kBlock) {
+      sink(out);
+      out.clear();
+    }
   }
+  if (!out.empty()) sink(out);
+}
+
+std::string network_csv(const config::Scenario& s) {
+  std::string out;
+  network_csv(s, [&out](std::string_view block) { out += block; });
   return out;
 }
 

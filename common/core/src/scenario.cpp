@@ -371,7 +371,9 @@ std::uint64_t estimated_recording_bytes(const Scenario& s) {
   return (s.time.steps + 1) * (numbers * kNumberBytes + name + 1);
 }
 
-Scenario load_scenario(const std::string& path) { return parse_scenario(ConfigNode::load_file(path), path); }
+Scenario load_scenario(const std::string& path, const IncludePath& include_path) {
+  return parse_scenario(ConfigNode::load_file(path, include_path), path);
+}
 
 void write_scenario(const Scenario& s, std::ostream& out) {
   YAML::Emitter e;

@@ -1,6 +1,7 @@
 // The sections timeline, metrics and run, declared once (section.h), and the lifetimes the timeline implies.
 #include "scenario_sections.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dobcsim::config::sections {
@@ -155,6 +156,34 @@ const Section<RunSettings>& run() {
         .choice("dispatch", &RunSettings::dispatch_in_callback, {{"callback", true}, {"thread", false}},
                 "distributed: a component handles a sample in the DDS callback that received it (callback: a thread "
                 "wake-up less per hop), or on its own thread (thread); results are the same")
+        .choice("timing", &RunSettings::timing, {{"on", true}, {"off", false}},
+                "timing.json: each component's compute time per step (steady clock: steps, mean, p50, p99, max), apart "
+                "from recording.csv, metrics.json and run.json, which it leaves as they are (as dobcsim-run --timing)")
+        .key("record", {"list", "", "[csv]", "csv, mcap, mat; each once"},
+             "the recording's formats: recording.csv always, recording.mcap (Foxglove, PlotJuggler) and recording.mat "
+             "(MATLAB, scipy) converted from it when the run ends (as dobcsim-run --record, which overrides it)",
+             [](const ConfigNode& n, RunSettings& s, const double&) {
+               if (!n.is_sequence() || n.items().empty()) n.fail("expected a list of formats, e.g. [csv, mcap, mat]");
+               s.record = {RecordFormat::Csv};
+               std::vector<std::string> seen;
+               for (const auto& item : n.items()) {
+                 const auto name = as_choice(item, {"csv", "mcap", "mat"});
+                 if (std::find(seen.begin(), seen.end(), name) != seen.end()) item.fail("format '" + name + "' is named twice");
+                 seen.push_back(name);
+                 for (const auto& [f, text] : kRecordFormatNames) {
+                   if (text == name && f != RecordFormat::Csv) s.record.push_back(f);
+                 }
+               }
+             },
+             [](YAML::Emitter& e, const RunSettings& s) {
+               e << YAML::Key << "record" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+               for (const auto f : s.record) {
+                 for (const auto& [g, text] : kRecordFormatNames) {
+                   if (g == f) e << std::string(text);
+                 }
+               }
+               e << YAML::EndSeq;
+             })
         .key("quality", {"section", "", "its keys' defaults", "`run.quality`"},
              "what a real-time run must meet to be judged ok (run.json `quality`); a degraded run exits 5 unless accepted",
              [](const ConfigNode& n, RunSettings& s, const double& T) { quality().parse(n, s.quality, T); },

@@ -1,6 +1,8 @@
 #include "dobcsim/orchestrator/launcher.h"
 
 #include "dobcsim/orchestrator/spawn.h"
+#include "dobcsim/record/step_timing.h"
+#include "dobcsim/util/exit_codes.h"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -61,7 +63,9 @@ fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, cons
   }
   const fs::path given(c.component);
   if (given.is_absolute()) {
-    if (::access(given.c_str(), X_OK) != 0) throw std::runtime_error("component " + given.string() + " of " + c.name + " is not an executable file");
+    if (const auto why = runtime::program_problem(given); !why.empty()) {
+      throw std::runtime_error("component " + given.string() + " of " + std::string(runtime::role_name(c.role)) + " '" + c.name + "' " + why);
+    }
     return given;
   }
   std::string looked;
@@ -74,6 +78,16 @@ fs::path executable_for(const PlannedComponent& c, const fs::path& bin_dir, cons
   throw std::runtime_error("component '" + c.component + "' of " + std::string(runtime::role_name(c.role)) + " '" + c.name +
                            "' was not found on the component " +
                            "path (looked in: " + looked + "); build or install it, or pass --component-path DIR");
+}
+
+std::string exit_text(int status, const fs::path& log, const std::string& program) {
+  std::string text = runtime::describe_wait_status(status);
+  // An end the runner asked for (a stop, a kill, its SIGTERM) has nothing to quote; any other failure does.
+  const bool asked = WIFEXITED(status) ? WEXITSTATUS(status) == kExitOk || WEXITSTATUS(status) == kExitStopped
+                                       : WIFSIGNALED(status) && (WTERMSIG(status) == SIGKILL || WTERMSIG(status) == SIGTERM);
+  if (asked) return text;
+  const std::string line = runtime::log_error_line(log, program);
+  return text + (line.empty() ? "; its log " + log.string() + " is empty" : "; its log says: \"" + line + "\" (" + log.string() + ")");
 }
 
 ProcessLauncher::ProcessLauncher(ProcessOptions options, const std::vector<PlannedComponent>& components,
@@ -125,8 +139,13 @@ void ProcessLauncher::start(const PlannedComponent& c) {
   if (!options_.participant_profile.empty()) args.insert(args.end(), {"--dds-profile", options_.participant_profile});
   if (!options_.discovery_server.empty()) args.insert(args.end(), {"--discovery-server", options_.discovery_server});
   if (!options_.peers.empty()) args.insert(args.end(), {"--peers", options_.peers});
+  if (!timing_folder_.empty()) args.insert(args.end(), {"--timing", record::timing_file(timing_folder_, c.name).string()});
   const fs::path log = options_.log_dir / (c.name + ".log");
-  const pid_t pid = runtime::spawn(args, log, SIGKILL, c.cpu);  // dies with the runner, even if stopped
+  // Its own TMPDIR under the run's logs, removed when it ends: what it leaves there when it is killed or crashes (an
+  // FMU plant's unpacked FMU) goes with it, and the folder of the run's temporary files with the last of them.
+  const fs::path tmp = options_.log_dir / "tmp" / (c.name + "-" + std::to_string(++starts_));
+  fs::create_directories(tmp);
+  const pid_t pid = runtime::spawn(args, log, SIGKILL, c.cpu, {"TMPDIR=" + tmp.string()});  // dies with the runner, even if stopped
   auto child = std::make_unique<Child>();
   child->pid = pid;
   Child* raw = child.get();
@@ -136,7 +155,7 @@ void ProcessLauncher::start(const PlannedComponent& c) {
     earlier = std::exchange(children_[c.name], std::move(child));
   }
   if (earlier && earlier->reaper.joinable()) earlier->reaper.join();
-  raw->reaper = std::thread([this, raw, pid, name = c.name] {
+  raw->reaper = std::thread([this, raw, pid, name = c.name, log, tmp, program = exe.string()] {
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
@@ -145,7 +164,10 @@ void ProcessLauncher::start(const PlannedComponent& c) {
       raw->exited = true;
     }
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    events_.push(LocalEvent{LocalEvent::Kind::ChildExited, name, code, runtime::describe_wait_status(status)});
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    fs::remove(tmp.parent_path(), ec);  // only once empty: the last component to end removes it
+    events_.push(LocalEvent{LocalEvent::Kind::ChildExited, name, code, exit_text(status, log, program)});
   });
 }
 
@@ -196,7 +218,16 @@ int ProcessLauncher::pid_of(const std::string& name) const {
 std::string ProcessLauncher::describe(const std::string& name) const {
   std::lock_guard lock(mutex_);
   const auto it = children_.find(name);
-  return it == children_.end() ? std::string() : "pid " + std::to_string(it->second->pid);
+  if (it == children_.end()) return {};
+  std::string out = "pid " + std::to_string(it->second->pid);
+  auto w = options_.wrap.find(name);
+  if (w == options_.wrap.end()) w = options_.wrap.find("*");
+  if (w != options_.wrap.end()) {  // the pid is the wrapper's: its failure is the component's
+    std::string words;
+    for (const auto& word : w->second) words += (words.empty() ? "" : " ") + word;
+    out += ", started under the wrapper '" + words + "'";
+  }
+  return out;
 }
 
 InlineLauncher::InlineLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events)
@@ -208,7 +239,9 @@ void InlineLauncher::start(const PlannedComponent& c) {
   Entry e;
   e.name = c.name;
   e.endpoint = bus_.connect(c.endpoint());
-  e.component = make_service(scenario_, c, *e.endpoint, component_options(scenario_));
+  auto options = component_options(scenario_);
+  if (!timing_folder_.empty()) options.timing_file = record::timing_file(timing_folder_, c.name);
+  e.component = make_service(scenario_, c, *e.endpoint, std::move(options));
   e.component->begin();
   entries_.push_back(std::move(e));
 }

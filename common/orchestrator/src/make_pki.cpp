@@ -8,8 +8,10 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dobcsim::dds {
@@ -70,6 +72,67 @@ void make_pki(const fs::path& dir, const PkiSpec& spec) {
     sign(d / "permissions.xml", d / "permissions.p7s");
   }
   fs::remove(ca_key);  // nothing can be signed for this run any more
+}
+
+PkiGrant read_grant(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();  // S/MIME with the signed XML in clear text (smime -sign -text)
+  // The text between the first `open` after `from` and the `close` after it; npos: none.
+  auto between = [&](const std::string& open, const std::string& close, std::size_t from) -> std::pair<std::string, std::size_t> {
+    const auto a = s.find(open, from);
+    if (a == std::string::npos) return {{}, std::string::npos};
+    const auto b = s.find(close, a + open.size());
+    if (b == std::string::npos) return {{}, std::string::npos};
+    return {s.substr(a + open.size(), b - a - open.size()), b};
+  };
+  const auto domains = between("<domains>", "</domains>", 0);
+  const auto id = between("<id>", "</id>", domains.second == std::string::npos ? 0 : s.find("<domains>"));
+  const auto partition = between("<partition>", "</partition>", 0);
+  const std::string prefix = run_partition("");
+  PkiGrant g;
+  try {
+    if (domains.second != std::string::npos && id.second != std::string::npos) g.domain = std::stoi(id.first);
+  } catch (const std::exception&) {
+    g.domain = -1;
+  }
+  if (g.domain < 0 || partition.second == std::string::npos || partition.first.rfind(prefix, 0) != 0) {
+    throw std::runtime_error(file.string() + " holds no dobcsim grant (expected <domains><id>N</id></domains> and <partition>" +
+                             prefix + "RUN-ID</partition>)");
+  }
+  g.run_id = partition.first.substr(prefix.size());
+  return g;
+}
+
+void check_pki(const fs::path& dir, const PkiSpec& spec) {
+  const std::string head = "--pki " + dir.string() + ": ";
+  const std::string run = (spec.run_id.empty() ? std::string("a new run id (no --run-id or $DOBCSIM_RUN_ID given)")
+                                               : "run id '" + spec.run_id + "'") +
+                          " on domain " + std::to_string(spec.domain);
+  for (const auto& m : spec.members) {
+    SecurityFiles files;
+    try {
+      files = security_files(dir, m.identity);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(head + e.what());
+    }
+    PkiGrant g;
+    try {
+      g = read_grant(files.permissions);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(head + e.what() + "; expected a PKI made by dobcsim-pki or dobcsim-run --secure");
+    }
+    if (g.domain == spec.domain && g.run_id == spec.run_id) continue;
+    const std::string made = "run id '" + g.run_id + "' on domain " + std::to_string(g.domain);
+    throw std::invalid_argument(head + "this PKI was made for " + made + " (" + (fs::path(m.identity) / "permissions.p7s").string() +
+                                " grants partition " + run_partition(g.run_id) + " on domain " + std::to_string(g.domain) +
+                                "), and this run is " + run + "; expected a PKI made for this run (dobcsim-pki SCENARIO" +
+                                (spec.run_id.empty() ? std::string(" --run-id ID") : " --run-id " + spec.run_id) + " --domain " +
+                                std::to_string(spec.domain) + " --out DIR), or run with --run-id " + g.run_id + " --domain " +
+                                std::to_string(g.domain));
+  }
 }
 
 }  // namespace dobcsim::dds

@@ -24,14 +24,13 @@ std::vector<RecordFormat> parse_record_formats(const std::string& list) {
       throw std::invalid_argument("--record '" + list + "': '" + item + "' is named twice");
     }
     seen.push_back(item);
-    if (item == "csv") continue;
-    if (item == "mcap") {
-      out.push_back(RecordFormat::Mcap);
-    } else if (item == "mat") {
-      out.push_back(RecordFormat::Mat);
-    } else {
-      throw std::invalid_argument("--record '" + list + "': '" + item + "' is not a format (expected csv, mcap or mat)");
+    bool known = false;
+    for (const auto& [f, name] : config::kRecordFormatNames) {
+      if (name != item) continue;
+      known = true;
+      if (f != RecordFormat::Csv) out.push_back(f);
     }
+    if (!known) throw std::invalid_argument("--record '" + list + "': '" + item + "' is not a format (expected csv, mcap or mat)");
   }
   if (list.back() == ',') throw std::invalid_argument("--record '" + list + "': ends with ','");
   return out;

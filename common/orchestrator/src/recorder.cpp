@@ -63,6 +63,14 @@ std::string csv_header(const config::Scenario& s) {
   return h + "\n";
 }
 
+namespace {
+std::vector<std::string> observer_names(const config::Scenario& s) {
+  std::vector<std::string> names;
+  for (const auto& o : s.observers) names.push_back(o.name);
+  return names;
+}
+}  // namespace
+
 Recorder::Recorder(const config::Scenario& scenario, record::PartialFile* csv)
     : steps_(scenario.time.steps),
       step_(scenario.time.step),
@@ -71,18 +79,30 @@ Recorder::Recorder(const config::Scenario& scenario, record::PartialFile* csv)
       m_(scenario.plant.model.inputs()),
       q_(scenario.disturbance.W.rows()),
       width_(Layout{n_, p_, m_, q_}.estimate(scenario.observers.size())),
-      csv_(csv) {
-  // Room for every row at once: the recording grows by a row per step (no reallocation and copy as it grows).
-  const auto rows = static_cast<std::size_t>(steps_);
-  recording_.t.reserve(rows);
-  for (auto* v : {&recording_.x, &recording_.u, &recording_.u_cmd, &recording_.d}) v->reserve(rows);
-  recording_.source.reserve(rows);
+      csv_(csv),
+      metrics_(scenario.time.duration, scenario.metrics.window_start, scenario.metrics.estimate_window, 2.0,
+               observer_names(scenario), true),
+      d_hat_(scenario.observers.size(), Eigen::VectorXd(m_)) {
   for (const auto& o : scenario.observers) {
     observers_.push_back(o.name);
     active_.push_back(scenario.active_steps(o.name));
-    recording_.d_hat[o.name].reserve(rows);
   }
+  for (const auto& e : d_hat_) d_hat_of_.push_back(&e);
   if (csv_ != nullptr) csv_->append(csv_header(scenario));
+}
+
+void Recorder::HeldInputs::add(const std::string& source) {
+  static const std::string suffix = " (held)";
+  const bool h = source.size() >= suffix.size() && source.compare(source.size() - suffix.size(), suffix.size(), suffix) == 0;
+  const std::uint64_t k = rows++;
+  held += h ? 1 : 0;
+  if (!started_up) {
+    started_up = !h;
+    startup += h ? 1 : 0;
+    return;
+  }
+  run = h ? run + 1 : 0;
+  if (run > longest) longest = run, longest_at = k + 1 - run;
 }
 
 void Recorder::on_message(const Message& message) {
@@ -208,6 +228,12 @@ bool Recorder::ready(const Row& row) const {
 void Recorder::write_ready_rows() {
   const Layout at{n_, p_, m_, q_};
   block_.clear();  // the rows ready now, appended in one write
+  for (auto& r : done_) {  // rows of an earlier block whose write failed
+    std::fill(r.have.begin(), r.have.end(), 0);
+    spare_.push_back(std::move(r));
+  }
+  done_.clear();
+  const std::uint64_t first = next_row_;
   while (!rows_.empty() && ready(rows_.front())) {
     Row& r = rows_.front();
     const double t = static_cast<double>(next_row_) * step_;  // t_k = k h, as every component computes it
@@ -219,21 +245,33 @@ void Recorder::write_ready_rows() {
     block_ += r.u_source;
     append(block_, r.values.data() + at.dw(), width_ - at.dw());  // d, w, each observer's d̂, ŵ
     block_ += '\n';
-    recording_.t.push_back(t);
-    recording_.x.emplace_back(part(r.values, 0, n_));
-    recording_.u.emplace_back(part(r.values, at.u(), m_));
-    recording_.u_cmd.emplace_back(part(r.values, at.u() + m_, m_));
-    recording_.source.push_back(r.u_source);
-    recording_.d.emplace_back(part(r.values, at.dw(), m_));
-    for (std::size_t o = 0; o < observers_.size(); ++o) {
-      recording_.d_hat.find(observers_[o])->second.emplace_back(part(r.values, at.estimate(o), m_));
-    }
-    std::fill(r.have.begin(), r.have.end(), 0);
-    spare_.push_back(std::move(r));
+    held_.add(r.u_source);
+    done_.push_back(std::move(r));
     rows_.pop_front();
     ++next_row_;
   }
-  if (!block_.empty() && csv_ != nullptr) csv_->append(block_);
+  if (!block_.empty() && csv_ != nullptr) {
+    try {
+      csv_->append(block_);
+    } catch (...) {
+      lost_ = true;
+      throw;
+    }
+  }
+  if (lost_) return;  // a write failed: no later row is in the file (nor in the metrics), rows_written() stays
+  // Written: into the metrics, in order; then the rows' storage is kept for the rows to come.
+  for (std::size_t i = 0; i < done_.size(); ++i) {
+    Row& r = done_[i];
+    x_ = part(r.values, 0, n_);
+    u_ = part(r.values, at.u(), m_);
+    u_cmd_ = part(r.values, at.u() + m_, m_);
+    d_ = part(r.values, at.dw(), m_);
+    for (std::size_t o = 0; o < observers_.size(); ++o) d_hat_[o] = part(r.values, at.estimate(o), m_);
+    metrics_.add(static_cast<double>(first + i) * step_, x_, u_, &u_cmd_, d_, d_hat_of_, r.u_source);
+    std::fill(r.have.begin(), r.have.end(), 0);
+    spare_.push_back(std::move(r));
+  }
+  done_.clear();
   written_ = next_row_;
 }
 

@@ -4,6 +4,7 @@
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/record/metrics.h"
 #include "dobcsim/record/network_report.h"
+#include "dobcsim/record/step_timing.h"
 #include "dobcsim/orchestrator/recorder.h"
 #include "dobcsim/orchestrator/supervision.h"
 
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -74,6 +76,7 @@ struct Runner::Impl {
   Clock::time_point last_command_sent = Clock::now();
   std::uint64_t rows_at_last_progress = 0;
   std::string verdict;
+  std::string fault_reason;  // the verdict without its note on the rows recorded (fault())
   bool interrupted = false;  // a stop signal ended the run (kExitInterrupted, unless something else failed first)
   bool failed = false;
   std::uint64_t fail_step = 0;  // the step the run failed at: the plant's last reported step, or the rows recorded
@@ -85,6 +88,8 @@ struct Runner::Impl {
   std::vector<PendingFault> pending_faults;
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   int last_decile = -1;
+  const bool timing = (options.timing || s.run.timing) && launcher.kind() != LaunchKind::External;
+  std::set<std::string> launched;  // every component the launcher started (timing: each leaves its figures)
 
   Impl(const config::Scenario& scenario, Endpoint& ep, Launcher& l, const RunnerOptions& o)
       : s(scenario), endpoint(ep), launcher(l), options(o),
@@ -97,14 +102,17 @@ struct Runner::Impl {
     }
   }
 
-  // metrics.json, metrics.partial.json, network.csv and run.json of an earlier run in the same folder must not pass
-  // for this run's (the recording's PartialFile removes the earlier recording.csv).
+  // metrics.json, metrics.partial.json, network.csv, run.json, timing.json and timing/ of an earlier run in the same
+  // folder must not pass for this run's (the recording's PartialFile removes the earlier recording.csv).
   static const fs::path& remove_earlier_outputs(const fs::path& dir) {
-    for (const char* f : {"metrics.json", "metrics.partial.json", "network.csv", "run.json"}) {
+    for (const char* f : {"metrics.json", "metrics.partial.json", "network.csv", "run.json", "timing.json"}) {
       std::error_code ec;
       fs::remove(dir / f, ec);
       if (ec) throw record::FileWriteError(dir / f, "remove the earlier", ec.value());
     }
+    std::error_code ec;
+    fs::remove_all(record::timing_folder(dir), ec);  // an earlier run's components' files
+    if (ec) throw record::FileWriteError(record::timing_folder(dir), "remove the earlier", ec.value());
     return dir;
   }
 
@@ -139,9 +147,22 @@ struct Runner::Impl {
                      : "; the recording keeps steps 0–" + std::to_string(rows - 1) + " of " + std::to_string(s.time.steps);
   }
 
+  // After a failure: the rows the components sent as they stopped (a failing component flushes its partial batch,
+  // the others theirs on the abort) may still be queued or on their way. Join them (records only, until none has
+  // come for 200 ms), so that the recording keeps every step all of them completed, and say so in the verdict.
+  void join_last_rows() {
+    const auto before = recorder.rows_written();
+    while (auto ev = endpoint.inbox().pop_until(Clock::now() + std::chrono::milliseconds(200))) {
+      const auto* d = std::get_if<Delivery>(&*ev);
+      if (d != nullptr && std::holds_alternative<RecordBatch>(d->message)) on_event(*ev);  // errors: csv_lost, as in the run
+    }
+    if (recorder.rows_written() != before) verdict = fault_reason + step_note();
+  }
+
   void fault(const std::string& why) {
     if (failed) return;
     failed = true;
+    fault_reason = why;
     fail_step = recorder.rows_written();
     if (const auto it = seen.find(kPlantName); it != seen.end()) fail_step = std::max(fail_step, it->second.status.step);
     fail_step = std::min(fail_step, s.time.steps);
@@ -388,18 +409,39 @@ struct Runner::Impl {
   std::vector<std::string> not_ready() const {
     std::vector<std::string> out;
     const auto all = specs();
+    // Whom each endpoint short of peers has not matched: a peer that reported nothing, or is short itself.
+    const auto runner_matches = endpoint.matches();
+    const auto have = [&](const std::string& name) -> const std::vector<EndpointMatch>* {
+      if (name == endpoint.spec().name) return &runner_matches;
+      const auto it = seen.find(name);
+      return it == seen.end() ? nullptr : &it->second.status.matches;
+    };
+    const auto label = [&](const std::string& name) {
+      if (name == endpoint.spec().name) return std::string("the runner");
+      const auto w = who(name);  // without the pid: "plant", "observer 'dob'"
+      return w.substr(0, w.find(" ("));
+    };
     for (const auto& [name, c] : running) {
       const auto it = seen.find(name);
       if (it == seen.end()) {
         out.push_back(who(name) + ": no status received");
         continue;
       }
-      for (const auto& m : missing_matches(expected_matches(c.endpoint(), all), it->second.status.matches)) {
-        out.push_back(who(name) + ": " + m);
-      }
+      for (const auto& m : unmatched_peers(c.endpoint(), all, have, label)) out.push_back(who(name) + ": " + m);
     }
-    for (const auto& m : missing_matches(expected_matches(endpoint.spec(), all), endpoint.matches())) out.push_back("runner: " + m);
+    for (const auto& m : unmatched_peers(endpoint.spec(), all, have, label)) out.push_back("runner: " + m);
     return out;
+  }
+
+  // A start or join that timed out through a discovery server names it; nobody discovered at all points at it.
+  std::string discovery_note() const {
+    if (options.discovery_server.empty()) return {};
+    bool none = seen.empty();
+    for (const auto& m : endpoint.matches()) none = none && m.matched == 0;
+    return "; discovery is through the server " + options.discovery_server + " (--discovery-server)" +
+           (none ? ", and no participant of the run was discovered through it (is a Fast DDS discovery server, "
+                   "fast-discovery-server -i 0, running at " + options.discovery_server + " and reachable from every host?)"
+                 : std::string());
   }
 
   static std::string join(const std::vector<std::string>& v) {
@@ -456,6 +498,7 @@ struct Runner::Impl {
         running[c.name] = c;
         joining.insert(c.name);
         killed.erase(c.name);  // a new process: how it ends is judged by its own stop or kill
+        launched.insert(c.name);
         launcher.start(c);
       } else {
         expected_exit.insert(e.target);
@@ -547,7 +590,8 @@ struct Runner::Impl {
         last_progress = now;
         return;
       case A::FailStart:
-        fault("the components did not start within " + config::format_double(s.run.start_timeout) + " s: " + join(missing));
+        fault("the components did not start within " + config::format_double(s.run.start_timeout) + " s: " + join(missing) +
+              discovery_note());
         return;
       case A::FailHold:
         fault("the plant did not hold at a step boundary within " + config::format_double(s.run.stall_timeout) + " s");
@@ -574,7 +618,8 @@ struct Runner::Impl {
         last_progress = now;
         return;
       case A::FailJoin:
-        fault("a component did not join within " + config::format_double(s.run.start_timeout) + " s: " + join(missing));
+        fault("a component did not join within " + config::format_double(s.run.start_timeout) + " s: " + join(missing) +
+              discovery_note());
         return;
       case A::FailStall: {
         std::string states;
@@ -615,7 +660,17 @@ struct Runner::Impl {
 
   RunResult run() {
     print_join_commands();
-    for (const auto& [name, c] : running) launcher.start(c);
+    if (timing) {
+      fs::create_directories(record::timing_folder(options.out_dir));
+      launcher.time_components(record::timing_folder(options.out_dir));
+    } else if (options.timing || s.run.timing) {
+      std::fprintf(stderr, "[%s] note: timing does not apply to components started elsewhere (--external): no timing.json\n",
+                   s.name.c_str());
+    }
+    for (const auto& [name, c] : running) {
+      launched.insert(name);
+      launcher.start(c);
+    }
     started = Clock::now();
     while (!failed && machine.phase() != Phase::Done) {
       // In-process components run here (InlineLauncher); while they have work the runner only takes what is queued.
@@ -639,6 +694,7 @@ struct Runner::Impl {
       } catch (...) {
       }
       launcher.stop_all(std::chrono::milliseconds(2000));
+      join_last_rows();
     }
     RunResult result;
     // Keep the data, each file checked: the recording (whole rows, also of a failed run) becomes recording.csv only
@@ -654,12 +710,11 @@ struct Runner::Impl {
       }
     }
     if (!failed) {
-      auto m = record::compute_metrics(recorder.recording(), s.time.duration, s.metrics.window_start,
-                                       s.metrics.estimate_window);
+      auto m = recorder.metrics().metrics();  // accumulated as the rows were written (recorder.h)
       try {
         if (!s.network.empty()) {
           m.links = record::link_figures(s);
-          record::write_file_atomic(options.out_dir / "network.csv", record::network_csv(s));
+          record::write_file_atomic_streamed(options.out_dir / "network.csv", [&](const auto& append) { record::network_csv(s, append); });
           result.files.push_back(options.out_dir / "network.csv");
         }
         record::write_file_atomic(options.out_dir / "metrics.json", record::metrics_json(m, s.name));
@@ -683,6 +738,7 @@ struct Runner::Impl {
                                   config::format_double(std::round(result.wall_seconds * 1000) / 1000) + " s";
     result.verdict = failed ? verdict : degraded ? quality.figures + "; " + completed : completed;
     result.status = failed ? "failed" : degraded && !accepted ? "degraded" : "ok";
+    if (timing) write_timing(result);
     try {
       write_run_json(result, quality, accepted);
       result.files.push_back(options.out_dir / "run.json");
@@ -694,22 +750,65 @@ struct Runner::Impl {
     return result;
   }
 
+  // timing.json from the components' timing/<name>.json (every component has ended: the launcher waited), in the
+  // scenario's order; then the folder goes. Never a fault: timing is about the run, not of it.
+  void write_timing(RunResult& result) {
+    const fs::path folder = record::timing_folder(options.out_dir);
+    std::vector<record::TimingSummary> figures;
+    std::vector<std::string> absent;  // launched, no figures
+    bool all_read = true;
+    for (const auto& c : plan_components(s)) {
+      if (launched.count(c.name) == 0) continue;
+      const fs::path file = record::timing_file(folder, c.name);
+      std::error_code ec;
+      if (!fs::exists(file, ec)) {
+        absent.push_back(c.name);
+        continue;
+      }
+      try {
+        std::ifstream in(file, std::ios::binary);
+        std::stringstream text;
+        text << in.rdbuf();
+        figures.push_back(record::parse_timing_component(text.str()));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "[%s] timing: %s: %s\n", s.name.c_str(), file.c_str(), e.what());
+        absent.push_back(c.name);
+        all_read = false;
+      }
+    }
+    try {
+      record::write_file_atomic(options.out_dir / "timing.json", record::timing_json(figures, absent));
+      result.files.push_back(options.out_dir / "timing.json");
+    } catch (const record::FileWriteError& e) {
+      std::fprintf(stderr, "[%s] could not write the timing: %s\n", s.name.c_str(), e.what());
+      return;
+    }
+    if (all_read) {
+      std::error_code ec;
+      fs::remove_all(folder, ec);
+    }
+    std::string line;  // said even without the progress line: it was asked for
+    char buf[200];
+    for (const auto& f : figures) {
+      std::snprintf(buf, sizeof buf, "%s%s %.3g µs (p99 %.3g µs)", line.empty() ? "" : "; ", f.name.c_str(), f.mean * 1e6, f.p99 * 1e6);
+      line += buf;
+    }
+    for (const auto& m : absent) line += (line.empty() ? "" : "; ") + m + " (no figures)";
+    std::fprintf(stderr, "[%s] compute per step (timing.json): %s\n", s.name.c_str(), line.c_str());
+  }
+
   // A failed run: the metrics over the rows it recorded, in metrics.partial.json (never metrics.json, which only a
   // complete run has): the same keys, and "complete": false, the step and time it failed at, what was recorded, and
   // null for the window's figures when no recorded row falls in the window. network.csv as for a complete run.
   void write_partial_metrics(RunResult& result) {
     // The rows the recording file holds: a row joined but not written (the write failed) is not the run's.
-    const std::uint64_t rows = std::min<std::uint64_t>(recorder.rows_written(), recorder.recording().t.size());
-    record::Recording rec = recorder.recording();
-    const auto cut = [rows](auto& v) {
-      if (v.size() > rows) v.resize(rows);
-    };
-    cut(rec.t), cut(rec.x), cut(rec.u), cut(rec.d), cut(rec.u_cmd), cut(rec.source);
-    for (auto& [name, d_hat] : rec.d_hat) cut(d_hat);
+    // (The recorder's metrics take a row once its write succeeded: they are over exactly these rows.)
+    const auto& acc = recorder.metrics();
+    const std::uint64_t rows = std::min<std::uint64_t>(recorder.rows_written(), acc.samples());
     nlohmann::ordered_json j;
     try {
       if (rows > 0) {
-        const auto m = record::compute_metrics(rec, s.time.duration, s.metrics.window_start, s.metrics.estimate_window);
+        const auto m = acc.metrics();
         j = nlohmann::ordered_json::parse(record::metrics_json(m, s.name));
       } else {
         j = {{"scenario", s.name}, {"samples", 0}, {"window", {s.metrics.window_start, s.time.duration}},
@@ -720,7 +819,7 @@ struct Runner::Impl {
       notes.push_back(std::string("no partial metrics: ") + e.what());
       return;
     }
-    const double t_last = rows > 0 ? rec.t.back() : 0.0;  // [s]
+    const double t_last = rows > 0 ? acc.last_t() : 0.0;  // [s]
     const bool window_recorded = rows > 0 && t_last >= s.metrics.window_start - 1e-12;
     if (!window_recorded) {  // no recorded row in [window_start, T]: the window's figures do not exist (not 0)
       for (const char* list : {"states", "inputs"}) {
@@ -729,12 +828,12 @@ struct Runner::Impl {
     }
     j["complete"] = false;
     j["failed_at"] = {{"step", fail_step}, {"t", s.time.time_of(fail_step)}};
-    j["recorded"] = {{"rows", rows}, {"t", rows > 0 ? nlohmann::ordered_json{rec.t.front(), t_last} : nlohmann::ordered_json(nullptr)}};
+    j["recorded"] = {{"rows", rows}, {"t", rows > 0 ? nlohmann::ordered_json{acc.first_t(), t_last} : nlohmann::ordered_json(nullptr)}};
     j["window_recorded"] = window_recorded ? nlohmann::ordered_json{s.metrics.window_start, t_last} : nlohmann::ordered_json(nullptr);
     j["verdict"] = verdict;
     try {
       if (!s.network.empty()) {
-        record::write_file_atomic(options.out_dir / "network.csv", record::network_csv(s));
+        record::write_file_atomic_streamed(options.out_dir / "network.csv", [&](const auto& append) { record::network_csv(s, append); });
         result.files.push_back(options.out_dir / "network.csv");
       }
       record::write_file_atomic(options.out_dir / "metrics.partial.json", j.dump(2) + "\n");
@@ -766,24 +865,9 @@ struct Runner::Impl {
                  "results are the loop's exactly (modelled network delay and loss are part of the scenario)";
       return q;
     }
-    const auto& source = recorder.recording().source;
-    static const std::string held = " (held)";
-    const auto is_held = [&](const std::string& c) {
-      return c.size() >= held.size() && c.compare(c.size() - held.size(), held.size(), held) == 0;
-    };
-    std::uint64_t held_rows = 0, startup = 0, longest = 0, longest_at = 0, run = 0;
-    bool started_up = false;
-    for (std::uint64_t k = 0; k < source.size(); ++k) {
-      const bool h = is_held(source[k]);
-      held_rows += h ? 1 : 0;
-      if (!started_up) {
-        started_up = !h;
-        startup += h ? 1 : 0;
-        continue;
-      }
-      run = h ? run + 1 : 0;
-      if (run > longest) longest = run, longest_at = k + 1 - run;
-    }
+    const auto& h = recorder.held_inputs();  // tallied row by row as the rows were joined (recorder.h)
+    const std::uint64_t held_rows = h.held, startup = h.startup, longest = h.longest, longest_at = h.longest_at;
+    const bool started_up = h.started_up;
     const std::uint64_t steps = std::max<std::uint64_t>(1, recorder.rows_written());
     const double miss_fraction = static_cast<double>(st.deadline_misses) / static_cast<double>(steps);
     std::vector<std::string> reasons;
@@ -794,8 +878,8 @@ struct Runner::Impl {
                     100.0 * th.max_miss_fraction);
       reasons.push_back(buf);
     }
-    if (!started_up && !source.empty()) {
-      reasons.push_back("no command came in time: every one of the " + std::to_string(source.size()) + " steps recorded held its input");
+    if (!started_up && h.rows > 0) {
+      reasons.push_back("no command came in time: every one of the " + std::to_string(h.rows) + " steps recorded held its input");
     } else if (static_cast<std::int64_t>(longest) > th.max_held_steps) {
       std::snprintf(buf, sizeof buf, "an input held for %llu consecutive steps from step %llu (t = %.6g s; at most %lld, run.quality.max_held_steps)",
                     static_cast<unsigned long long>(longest), static_cast<unsigned long long>(longest_at), s.time.time_of(longest_at),

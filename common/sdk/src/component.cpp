@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include "dobcsim/record/atomic_file.h"
 #include "dobcsim/runtime/wiring.h"
 
 #include <algorithm>
@@ -26,7 +27,9 @@ static_assert(kTopicCount <= 32, "members_ holds a member's topics as the bits o
 }  // namespace
 
 Component::Component(std::string name, Role role, Endpoint& endpoint, ComponentOptions options)
-    : name_(std::move(name)), role_(role), endpoint_(endpoint), options_(options) {}
+    : name_(std::move(name)), role_(role), endpoint_(endpoint), options_(std::move(options)) {
+  if (!options_.timing_file.empty()) timing_ = std::make_unique<record::StepTiming>();
+}
 
 void Component::request_stop() { endpoint_.inbox().push(LocalEvent{LocalEvent::Kind::StopRequested, name_, 0, "stop requested"}); }
 
@@ -340,12 +343,26 @@ int Component::end() {
     endpoint_.flush(Topic::Status, std::chrono::milliseconds(1000));
   } catch (...) {
   }
+  write_timing();
   if (exit_code_ == kExitStopped) {  // stopped (a timeline stop, a signal, the runner's abort): say where it ended
     std::fprintf(stderr, "%s: %s; at step %llu, record rows sent: %s\n", name_.c_str(), state_message_.c_str(),
                  static_cast<unsigned long long>(step_),
                  record_sent_ == 0 ? "none" : ("to step " + std::to_string(record_last_step_)).c_str());
   }
   return exit_code_;
+}
+
+void Component::write_timing() const {
+  if (!timing_) return;
+  // Figures about the run, not of it: a file that cannot be written is said, and changes neither the component's
+  // exit code nor anything of the run (the runner lists the component under timing.json's "missing").
+  try {
+    const std::string role(role_name(role_));
+    record::write_file_atomic(options_.timing_file,
+                              record::timing_component_json(record::summarize(name_, role, record::timing_measures(role), *timing_)));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: could not write its timing: %s\n", name_.c_str(), e.what());
+  }
 }
 
 bool Component::deliver(Event& event) {

@@ -26,9 +26,14 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
   dds::DdsOptions dds;
   bool check = false;
   bool list_params = false;
+  std::vector<std::string> include_dirs;
+  std::string timing_file;
   const bool named = role == runtime::Role::Observer || role == runtime::Role::Controller;
   auto* scenario_opt = app.add_option("-s,--scenario", scenario_file, "Scenario file (YAML), usually the resolved one the runner wrote")
                            ->check(CLI::ExistingFile);
+  app.add_option("--include-path", include_dirs, std::string(config::kIncludePathHelp) +
+                                                 " (a resolved scenario has no includes; dobcsim-run passes its own to --check)")
+      ->type_name("DIR");
   CLI::Option* name_opt = nullptr;
   if (named) {
     name_opt = app.add_option("-n,--name", name, "Which of the scenario's " + std::string(runtime::role_name(role)) + "s to run");
@@ -46,6 +51,11 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
                                                              "run through (no multicast needed; docs/hosts.md)");
   app.add_option("--peers", dds.peers, "IPv4 addresses of the other participants' hosts, comma-separated: unicast "
                                        "discovery (no multicast, no server; docs/hosts.md)");
+  app.add_option("--timing", timing_file, "Measure this component's compute time per step (steady clock; not the wait "
+                                          "for messages) and write its statistics to FILE (JSON) when it ends; "
+                                          "dobcsim-run --timing passes <out>/timing/<name>.json and merges them into "
+                                          "timing.json. Changes no result")
+      ->type_name("FILE");
   app.add_option("--pki", dds.pki_dir, "DDS Security: the run's PKI folder (dobcsim-run --secure writes <out>/pki; "
                                        "docs/security.md). The component authenticates as its role and name");
   if (checkable) {
@@ -74,7 +84,7 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
   }
   const std::string prog = argv[0];
   try {
-    const auto scenario = config::load_scenario(scenario_file);
+    const auto scenario = config::load_scenario(scenario_file, config::IncludePath::standard(include_dirs));
     const auto planned = services::find_component(scenario, role, name);
     if (check) {
       if (role == runtime::Role::Controller) sdk::make_control_law(catalog.controllers, scenario, scenario.controller(name));
@@ -95,7 +105,9 @@ int component_main(int argc, char** argv, runtime::Role role, const std::string&
     dds.identity = dds::identity_of(role, planned.name);
     dds.defer_data = true;  // no data topic is matched until the runner admits this process (docs/protocol.md)
     auto endpoint = dds::make_dds_endpoint(planned.endpoint(), dds);
-    auto service = services::make_service(scenario, planned, *endpoint, services::component_options(scenario), catalog);
+    auto options = services::component_options(scenario);
+    options.timing_file = timing_file;
+    auto service = services::make_service(scenario, planned, *endpoint, std::move(options), catalog);
     const auto armed = signals.on_signal([&service](int) { service->request_stop(); });
     const int code = service->run();
     if (code == kExitFailed) std::fprintf(stderr, "%s: '%s' failed (see its status)\n", prog.c_str(), name.c_str());

@@ -111,7 +111,10 @@ void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x,
   last_.stamp = stamp;
   last_.controller = name();
   last_.strength = strength_;
-  law_->update_into(sdk::ControlInput{stamp.step, stamp.t, x, d_hat}, last_.u);  // u_k = g(k, t_k, x_k, d̂_k; ξ_k)
+  {
+    const auto timed = time_step();  // --timing: the law alone (a Python law's call included)
+    law_->update_into(sdk::ControlInput{stamp.step, stamp.t, x, d_hat}, last_.u);  // u_k = g(k, t_k, x_k, d̂_k; ξ_k)
+  }
   if (last_.u.size() != m_) {
     throw std::invalid_argument("the law of '" + name() + "' returned " + std::to_string(last_.u.size()) + " inputs at step " +
                                 std::to_string(stamp.step) + ", the plant has " + std::to_string(m_));

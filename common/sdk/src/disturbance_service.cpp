@@ -33,7 +33,10 @@ DisturbanceService::DisturbanceService(const config::Scenario& scenario, std::un
 }
 
 sdk::DisturbanceSegment DisturbanceService::checked_segment(std::uint64_t k) {
-  auto s = source_->segment(k, time_.time_of(k));
+  auto s = [&] {
+    const auto timed = time_step();  // --timing: the source's segment alone
+    return source_->segment(k, time_.time_of(k));
+  }();
   require_shape(s.W, q_, q_, "W", k);
   require_shape(s.V, m_, q_, "V", k);
   require_shape(s.w, q_, 1, "w", k);

@@ -71,7 +71,8 @@ const PlantOutput* ObserverService::next_pending() const {
 }
 
 void ObserverService::receive(const PlantOutput& out) {
-  if (!link_) {
+  // --timing: one sample's estimate (update, prediction or the initial value, with the checks of its result)
+  if (auto timed = time_step(); !link_) {
     update(out);
   } else {
     const std::uint64_t k = out.stamp.step;

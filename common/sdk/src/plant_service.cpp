@@ -33,8 +33,6 @@ PlantService::PlantService(const config::Scenario& scenario, std::unique_ptr<sim
       u_in_effect_(Eigen::VectorXd::Zero(scenario.plant.model.inputs())),
       disturbance_link_(net::link_model(scenario.network, net::LinkKind::DisturbanceToPlant, "disturbance", "plant")),
       step_(scenario.time.step) {
-  // One latency per step, at most 10⁷ reserved (80 MB): push_back never reallocates on the step path below that.
-  latencies_ms_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(scenario.time.steps + 1, 10'000'000)));
   if (auto link = net::link_model(scenario.network, net::LinkKind::ControllerToPlant, "controller", "plant")) {
     actuator_.emplace(std::move(*link), scenario.time.step, net::LinkQueue::Receiver::EventDriven);
   }
@@ -61,7 +59,7 @@ void PlantService::handle(const Delivery& delivery) {
     writer_owner_[delivery.writer] = c->controller;
     if (realtime_ && missed_ && c->stamp.step + 1 == k_ && c->controller == applied_owner_) {
       // The command of a step that went out with the input held: measure how late it was, then drop it.
-      latencies_ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - missed_published_at_).count());
+      latencies_.add(std::chrono::duration<double>(Clock::now() - missed_published_at_).count());
       missed_ = false;
     }
     if (c->stamp.step < k_ || c->stamp.step >= time_.steps) return;  // stale, or beyond the last interval
@@ -163,17 +161,12 @@ std::string PlantService::waiting_for() const {
 
 LoopStats PlantService::loop_stats() const {
   LoopStats s = stats_;
-  if (!latencies_ms_.empty()) {
-    auto v = latencies_ms_;
-    auto at = [&](double q) {
-      const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
-      return v[i];
-    };
-    s.samples = v.size();
-    s.latency_p50_ms = at(0.50);
-    s.latency_p99_ms = at(0.99);
-    s.latency_max_ms = *std::max_element(v.begin(), v.end());
+  if (latencies_.count() > 0) {  // from the histogram: O(1) in the steps, however often a status asks
+    const auto ms = [](double seconds) { return std::round(seconds * 1e9) / 1e6; };  // to the clock's nanosecond
+    s.samples = latencies_.count();
+    s.latency_p50_ms = ms(latencies_.quantile(0.50));
+    s.latency_p99_ms = ms(latencies_.quantile(0.99));
+    s.latency_max_ms = ms(latencies_.max());
   }
   return s;
 }
@@ -241,7 +234,7 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
     }
     u_prev_source_.assign(applied_owner_).append(" (held)");  // in place: no allocation once long enough
   } else {
-    latencies_ms_.push_back(std::chrono::duration<double, std::milli>(now - published_at_).count());
+    latencies_.add(std::chrono::duration<double>(now - published_at_).count());
     if (!applied_owner_.empty() && who != applied_owner_) {
       // Bumpless transfer: start from the input that was applied and blend towards the new owner's.
       blend_offset_ = (u_prev_.size() ? u_prev_ : cmd->u) - cmd->u;
@@ -311,6 +304,7 @@ void PlantService::integrate_interval(const Eigen::VectorXd& u) {
   const double t0 = time_.time_of(k_), t1 = time_.time_of(k_ + 1);
   if (!actuator_) {
     static const std::vector<sim::InputSwitch> none;
+    const auto timed = time_step();  // --timing: the integrator's step alone
     plant_->advance(t0, t1, x_, u, none, seen_);
     u_prev_ = u;
     return;
@@ -329,7 +323,10 @@ void PlantService::integrate_interval(const Eigen::VectorXd& u) {
     u_in_effect_ = it->second;
     in_flight_.erase(in_flight_.begin(), it);  // older commands can only arrive late now
   }
-  plant_->advance(t0, t1, x_, u0, switches, seen_);
+  {
+    const auto timed = time_step();
+    plant_->advance(t0, t1, x_, u0, switches, seen_);
+  }
   u_prev_ = u_in_effect_;
 }
 

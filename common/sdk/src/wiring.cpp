@@ -67,4 +67,54 @@ std::vector<std::string> missing_matches(const std::vector<EndpointMatch>& want,
   return out;
 }
 
+namespace {
+std::int32_t matched_on(const std::vector<EndpointMatch>& have, Topic topic, bool writer) {
+  for (const auto& h : have) {
+    if (h.topic == topic && h.writer == writer) return h.matched;
+  }
+  return 0;
+}
+
+std::string list(const std::vector<std::string>& names, const char* last) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i == 0 ? "" : i + 1 == names.size() ? last : ", ") + names[i];
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> unmatched_peers(const EndpointSpec& self, const std::vector<EndpointSpec>& all,
+                                         const std::function<const std::vector<EndpointMatch>*(const std::string&)>& have,
+                                         const std::function<std::string(const std::string&)>& label) {
+  std::vector<std::string> out;
+  const auto* mine = have(self.name);
+  if (mine == nullptr) return out;
+  auto has = [](const std::vector<Topic>& v, Topic t) { return std::find(v.begin(), v.end(), t) != v.end(); };
+  for (const auto& want : expected_matches(self, all)) {
+    const std::int32_t got = matched_on(*mine, want.topic, want.writer);
+    if (got >= want.matched) continue;
+    std::vector<std::string> peers, short_ones;  // every peer of the topic; those not (yet) matched with anyone expected
+    for (const auto& other : all) {
+      if (other.name == self.name || !has(want.writer ? other.reads : other.writes, want.topic)) continue;
+      peers.push_back(label(other.name));
+      const auto* theirs = have(other.name);
+      bool short_of_peers = theirs == nullptr;
+      for (const auto& w : expected_matches(other, all)) {
+        if (theirs != nullptr && w.topic == want.topic && w.writer != want.writer) {
+          short_of_peers = matched_on(*theirs, w.topic, w.writer) < w.matched;
+        }
+      }
+      if (short_of_peers) short_ones.push_back(label(other.name));
+    }
+    std::string text = std::string(want.writer ? "writer " : "reader ") + std::string(topic_name(want.topic)) + ": " +
+                       std::to_string(got) + " of " + std::to_string(want.matched) + " matched";
+    if (got == 0 || static_cast<std::int32_t>(short_ones.size()) == want.matched - got) {
+      text += ", not with " + list(got == 0 ? peers : short_ones, " and ");
+    } else {
+      text += ", expected " + list(peers, " and ");
+    }
+    out.push_back(text);
+  }
+  return out;
+}
+
 }  // namespace dobcsim::runtime

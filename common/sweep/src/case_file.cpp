@@ -109,7 +109,10 @@ std::string set_number_at(const std::string& text, const std::string& path, doub
 
 std::string case_scenario(const SweepSpec& spec, const Case& c) {
   YAML::Node root = YAML::Load(spec.scenarios.at(c.scenario).resolved);
-  for (const auto& s : c.settings) set_number(root, s.path, s.value);
+  for (const auto& s : c.settings) {
+    if (!is_variable(s.path)) set_number(root, s.path, s.value);
+  }
+  for (const auto& s : c.derived) set_number(root, s.path, s.value);
   root.remove("derived");
   return "# Case " + c.id + " of sweep " + spec.name + " (" + spec.source.string() + ")\n" + emit(root);
 }

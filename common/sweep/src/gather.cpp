@@ -40,11 +40,27 @@ GatherOutcome gather(const SweepSpec& spec, const std::vector<Case>& cases, cons
     }
   }
   const auto summary = summarize(spec, cases, results);
-  for (const auto& [name, text] : {std::pair<const char*, std::string>{"results.csv", results_csv(spec, cases, results)},
-                                   {"summary.csv", summary_csv(summary)},
-                                   {"summary.md", summary_md(spec, cases, results, summary)}}) {
+  std::vector<std::pair<const char*, std::string>> files = {{"results.csv", results_csv(spec, cases, results)},
+                                                            {"summary.csv", summary_csv(summary)},
+                                                            {"summary.md", summary_md(spec, cases, results, summary)},
+                                                            {"sweep.json", sweep_json(spec)}};
+  if (!spec.grid.empty()) {
+    files.emplace_back("by_point.csv", by_point_csv(spec, summarize_points(spec, cases, results)));
+    if (spec.scenarios.size() > 1) files.emplace_back("by_point_paired.csv", by_point_paired_csv(spec, pair_points(spec, cases, results)));
+  }
+  for (const auto& [name, text] : files) {
     record::write_file_atomic(o.out / name, text);
     outcome.files.push_back(o.out / name);
+  }
+  // A worst metric that no run has (a typo: x9.peak) is a problem to report, not a silent "nothing to rerun".
+  if (outcome.ok > 0) {
+    bool known = false;
+    std::string names;
+    for (const auto& m : summary) {
+      known = known || m.metric == o.worst_metric;
+      if (m.scenario == summary.front().scenario) names += (names.empty() ? "" : ", ") + m.metric;
+    }
+    if (!known) outcome.problems.push_back("--worst-metric '" + o.worst_metric + "' is no metric of these runs (they have: " + names + ")");
   }
   if (!o.plots) return outcome;
   // The worst case of each scenario again, with its recording and plots (the lockstep makes it the same run).

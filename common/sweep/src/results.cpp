@@ -40,6 +40,46 @@ std::optional<double> setting(const Case& c, const std::string& path) {
   return std::nullopt;
 }
 
+// The key that pairs case c with the case of another scenario (the same draw and the same values of the keys both
+// have): with like == nullptr every setting of c, else only those `like` (a case of the other scenario) also has.
+std::string pair_key(const Case& c, const Case* like) {
+  std::string k = std::to_string(c.sample);
+  for (const auto& st : c.settings) {
+    if (like != nullptr && !setting(*like, st.path)) continue;
+    k += "|" + st.path + "=" + format_double(st.value);
+  }
+  return k;
+}
+
+// For each case of scenario 0, the index of its partner among the cases of scenario `other`, or npos.
+std::vector<std::size_t> partners(const std::vector<Case>& cases, std::size_t other) {
+  std::map<std::string, std::size_t> by_key;
+  const Case* sample_case = nullptr;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (cases[i].scenario != other) continue;
+    by_key[pair_key(cases[i], nullptr)] = i;
+    sample_case = &cases[i];
+  }
+  std::vector<std::size_t> out(cases.size(), std::string::npos);
+  for (std::size_t i = 0; i < cases.size() && sample_case != nullptr; ++i) {
+    if (cases[i].scenario != 0) continue;
+    if (const auto j = by_key.find(pair_key(cases[i], sample_case)); j != by_key.end()) out[i] = j->second;
+  }
+  return out;
+}
+
+std::vector<std::optional<double>> grid_values(const SweepSpec& spec, const Case& c) {
+  std::vector<std::optional<double>> v;
+  for (const auto& g : spec.grid) v.push_back(setting(c, g.path));
+  return v;
+}
+
+std::string g4(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
 // Metric columns: every metric name of every ok case, in order of first appearance.
 std::vector<std::string> metric_columns(const std::vector<CaseResult>& results) {
   std::vector<std::string> cols;
@@ -67,6 +107,15 @@ std::string_view status_name(CaseResult::Status s) {
     case CaseResult::Status::Missing: return "missing";
   }
   return "?";
+}
+
+bool is_metric_form(std::string_view name) {
+  const auto dot = name.rfind('.');
+  if (dot == std::string_view::npos || dot == 0) return false;
+  for (const auto suffix : kMetricSuffixes) {
+    if (name.substr(dot + 1) == suffix) return true;
+  }
+  return false;
 }
 
 std::vector<std::pair<std::string, double>> flatten_metrics(const std::string& text) {
@@ -177,6 +226,7 @@ std::string results_csv(const SweepSpec& spec, const std::vector<Case>& cases, c
   out << "case,scenario,point,sample,status";
   for (const auto& k : spec.grid) out << ',' << csv_field(k.path);
   for (const auto& k : spec.sampled) out << ',' << csv_field(k.path);
+  for (const auto& k : spec.set) out << ',' << csv_field(k.path);
   for (const auto& c : cols) out << ',' << csv_field(c);
   out << '\n';
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -187,6 +237,12 @@ std::string results_csv(const SweepSpec& spec, const std::vector<Case>& cases, c
       for (const auto& k : *keys) {
         out << ',';
         if (const auto v = setting(c, k.path)) out << format_double(*v);
+      }
+    }
+    for (const auto& k : spec.set) {
+      out << ',';
+      for (const auto& d : c.derived) {
+        if (d.path == k.path) out << format_double(d.value);
       }
     }
     for (const auto& name : cols) {
@@ -238,14 +294,6 @@ std::string summary_md(const SweepSpec& spec, const std::vector<Case>& cases, co
   }
   // Paired: the same draw and the same values of the keys both scenarios have, under the first scenario and another.
   if (spec.scenarios.size() > 1) {
-    auto pair_key = [](const Case& c, const Case* like) {
-      std::string k = std::to_string(c.sample);
-      for (const auto& st : c.settings) {
-        if (like != nullptr && !setting(*like, st.path)) continue;
-        k += "|" + st.path + "=" + format_double(st.value);
-      }
-      return k;
-    };
     out << "\nPaired comparison (the same draw and grid values): in how many pairs `" << spec.scenarios[0].name
         << "` has the smaller value, and the median of its value / the other's.\n\n"
         << "| other scenario | metric | pairs | " << spec.scenarios[0].name << " smaller | median ratio |\n|---|---|---:|---:|---:|\n";
@@ -254,21 +302,14 @@ std::string summary_md(const SweepSpec& spec, const std::vector<Case>& cases, co
       if (m.scenario == spec.scenarios[0].name && m.metric[0] == 'x' && m.metric.ends_with(".peak")) metrics.push_back(m.metric);
     }
     for (std::size_t other = 1; other < spec.scenarios.size(); ++other) {
-      std::map<std::string, std::size_t> by_key;
-      const Case* sample_case = nullptr;
-      for (std::size_t i = 0; i < cases.size(); ++i) {
-        if (cases[i].scenario != other) continue;
-        by_key[pair_key(cases[i], nullptr)] = i;
-        sample_case = &cases[i];
-      }
+      const auto partner = partners(cases, other);
       for (const auto& metric : metrics) {
         std::size_t pairs = 0, smaller = 0;
         std::vector<double> ratios;
-        for (std::size_t i = 0; i < cases.size() && sample_case != nullptr; ++i) {
-          if (cases[i].scenario != 0 || results[i].status != CaseResult::Status::Ok) continue;
-          const auto j = by_key.find(pair_key(cases[i], sample_case));
-          if (j == by_key.end() || results[j->second].status != CaseResult::Status::Ok) continue;
-          const auto a = results[i].metric(metric), b = results[j->second].metric(metric);
+        for (std::size_t i = 0; i < cases.size(); ++i) {
+          if (partner[i] == std::string::npos || results[i].status != CaseResult::Status::Ok) continue;
+          if (results[partner[i]].status != CaseResult::Status::Ok) continue;
+          const auto a = results[i].metric(metric), b = results[partner[i]].metric(metric);
           if (!a || !b) continue;
           ++pairs;
           smaller += *a < *b ? 1 : 0;
@@ -279,6 +320,11 @@ std::string summary_md(const SweepSpec& spec, const std::vector<Case>& cases, co
         out << "| " << spec.scenarios[other].name << " | " << metric << " | " << pairs << " | " << smaller << " | "
             << (ratios.empty() ? std::string("–") : g(quantile(ratios, 0.5))) << " |\n";
       }
+    }
+    const auto lines = crossovers(spec, pair_points(spec, cases, results));
+    if (!lines.empty()) {
+      out << "\nAlong the grid (the median ratio " << spec.scenarios[0].name << " / other at each point, of each state's peak):\n\n";
+      for (const auto& l : lines) out << "- " << l << "\n";
     }
   }
   std::size_t listed = 0;
@@ -292,6 +338,221 @@ std::string summary_md(const SweepSpec& spec, const std::vector<Case>& cases, co
     out << "- " << cases[i].id << ": " << status_name(results[i].status) << " — " << results[i].verdict << "\n";
   }
   return out.str();
+}
+
+std::vector<PointSummary> summarize_points(const SweepSpec& spec, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
+  std::vector<PointSummary> out;
+  if (spec.grid.empty()) return out;
+  const auto cols = metric_columns(results);
+  // Cases are in scenario, point, draw order (expand), so a point's cases are consecutive.
+  for (std::size_t begin = 0; begin < cases.size();) {
+    std::size_t end = begin;
+    while (end < cases.size() && cases[end].scenario == cases[begin].scenario && cases[end].point == cases[begin].point) ++end;
+    for (const auto& metric : cols) {
+      PointSummary p;
+      p.scenario = spec.scenarios[cases[begin].scenario].name;
+      p.metric = metric;
+      p.point = cases[begin].point;
+      p.grid = grid_values(spec, cases[begin]);
+      p.runs = end - begin;
+      std::vector<double> v;
+      for (std::size_t i = begin; i < end; ++i) {
+        if (results[i].status != CaseResult::Status::Ok) continue;
+        if (const auto x = results[i].metric(metric)) v.push_back(*x);
+      }
+      p.n = v.size();
+      p.mean = p.q05 = p.q50 = p.q95 = NAN;
+      if (!v.empty()) {
+        double sum = 0;
+        for (double x : v) sum += x;
+        p.mean = sum / static_cast<double>(v.size());
+        std::sort(v.begin(), v.end());
+        p.q05 = quantile(v, 0.05);
+        p.q50 = quantile(v, 0.5);
+        p.q95 = quantile(v, 0.95);
+      }
+      out.push_back(std::move(p));
+    }
+    begin = end;
+  }
+  return out;
+}
+
+std::vector<PairedPoint> pair_points(const SweepSpec& spec, const std::vector<Case>& cases, const std::vector<CaseResult>& results) {
+  std::vector<PairedPoint> out;
+  if (spec.scenarios.size() < 2) return out;
+  const auto cols = metric_columns(results);
+  for (std::size_t other = 1; other < spec.scenarios.size(); ++other) {
+    const auto partner = partners(cases, other);
+    for (std::size_t begin = 0; begin < cases.size() && cases[begin].scenario == 0;) {
+      std::size_t end = begin;
+      while (end < cases.size() && cases[end].scenario == 0 && cases[end].point == cases[begin].point) ++end;
+      for (const auto& metric : cols) {
+        PairedPoint p;
+        p.scenario = spec.scenarios[0].name;
+        p.other = spec.scenarios[other].name;
+        p.metric = metric;
+        p.point = cases[begin].point;
+        p.grid = grid_values(spec, cases[begin]);
+        std::vector<double> ratios;
+        for (std::size_t i = begin; i < end; ++i) {
+          if (partner[i] == std::string::npos || results[i].status != CaseResult::Status::Ok) continue;
+          if (results[partner[i]].status != CaseResult::Status::Ok) continue;
+          const auto a = results[i].metric(metric), b = results[partner[i]].metric(metric);
+          if (!a || !b) continue;
+          ++p.pairs;
+          p.smaller += *a < *b ? 1 : 0;
+          if (*b != 0.0) ratios.push_back(*a / *b);
+        }
+        p.ratio_q05 = p.ratio_q50 = p.ratio_q95 = NAN;
+        if (!ratios.empty()) {
+          std::sort(ratios.begin(), ratios.end());
+          p.ratio_q05 = quantile(ratios, 0.05);
+          p.ratio_q50 = quantile(ratios, 0.5);
+          p.ratio_q95 = quantile(ratios, 0.95);
+        }
+        if (p.pairs > 0) out.push_back(std::move(p));
+      }
+      begin = end;
+    }
+  }
+  return out;
+}
+
+namespace {
+std::string number_or_empty(double v) { return std::isnan(v) ? std::string() : format_double(v); }
+
+void grid_fields(std::ostringstream& out, const std::vector<std::optional<double>>& grid) {
+  for (const auto& v : grid) {
+    out << ',';
+    if (v) out << format_double(*v);
+  }
+}
+}  // namespace
+
+std::string by_point_csv(const SweepSpec& spec, const std::vector<PointSummary>& points) {
+  std::ostringstream out;
+  out << "scenario,point";
+  for (const auto& g : spec.grid) out << ',' << csv_field(g.path);
+  out << ",metric,runs,n,mean,q05,q50,q95\n";
+  for (const auto& p : points) {
+    out << csv_field(p.scenario) << ',' << p.point;
+    grid_fields(out, p.grid);
+    out << ',' << csv_field(p.metric) << ',' << p.runs << ',' << p.n;
+    for (double v : {p.mean, p.q05, p.q50, p.q95}) out << ',' << number_or_empty(v);
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string by_point_paired_csv(const SweepSpec& spec, const std::vector<PairedPoint>& paired) {
+  std::ostringstream out;
+  out << "scenario,other,point";
+  for (const auto& g : spec.grid) out << ',' << csv_field(g.path);
+  out << ",metric,pairs,smaller,ratio_q05,ratio_q50,ratio_q95\n";
+  for (const auto& p : paired) {
+    out << csv_field(p.scenario) << ',' << csv_field(p.other) << ',' << p.point;
+    grid_fields(out, p.grid);
+    out << ',' << csv_field(p.metric) << ',' << p.pairs << ',' << p.smaller;
+    for (double v : {p.ratio_q05, p.ratio_q50, p.ratio_q95}) out << ',' << number_or_empty(v);
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string sweep_json(const SweepSpec& spec) {
+  using Json = nlohmann::ordered_json;
+  auto key = [&](const std::string& path) {
+    Json k = Json::object();
+    k["key"] = path;
+    k["unit"] = spec.unit_of(path);
+    return k;
+  };
+  Json j = Json::object();
+  j["name"] = spec.name;
+  j["seed"] = spec.seed;
+  j["samples"] = spec.samples;
+  j["scenarios"] = Json::array();
+  for (const auto& s : spec.scenarios) j["scenarios"].push_back(s.name);
+  j["grid"] = Json::array();
+  for (const auto& g : spec.grid) {
+    Json k = key(g.path);
+    k["values"] = g.grid;
+    j["grid"].push_back(std::move(k));
+  }
+  j["sampled"] = Json::array();
+  for (const auto& s : spec.sampled) j["sampled"].push_back(key(s.path));
+  j["set"] = Json::array();
+  for (const auto& s : spec.set) {
+    Json k = key(s.path);
+    k["expression"] = s.expression.text();
+    j["set"].push_back(std::move(k));
+  }
+  return j.dump(2) + "\n";
+}
+
+std::vector<std::string> crossovers(const SweepSpec& spec, const std::vector<PairedPoint>& paired) {
+  std::vector<std::string> lines;
+  if (paired.empty()) return lines;
+  std::vector<std::string> others, metrics;
+  for (const auto& p : paired) {
+    if (std::find(others.begin(), others.end(), p.other) == others.end()) others.push_back(p.other);
+    const bool state_peak = p.metric.size() > 1 && p.metric[0] == 'x' && p.metric.ends_with(".peak");
+    if (state_peak && std::find(metrics.begin(), metrics.end(), p.metric) == metrics.end()) metrics.push_back(p.metric);
+  }
+  const std::string& first = paired.front().scenario;
+  auto label = [&](std::size_t key) {
+    const auto unit = spec.unit_of(spec.grid[key].path);
+    return "`" + spec.grid[key].path + "`" + (unit.empty() ? "" : " [" + unit + "]");
+  };
+  std::size_t several = 0;
+  for (const auto& g : spec.grid) several += g.grid.size() > 1 ? 1 : 0;
+  std::size_t unchanged = 0;
+  for (std::size_t key = 0; key < spec.grid.size(); ++key) {
+    if (spec.grid[key].grid.size() < 2) continue;
+    for (const auto& other : others) {
+      for (const auto& metric : metrics) {
+        // The lines along `key`: points with the same values of the other grid keys, ordered by the key's value.
+        std::map<std::string, std::vector<std::pair<double, double>>> line;  // other keys' values → (value, ratio)
+        for (const auto& p : paired) {
+          if (p.other != other || p.metric != metric || !p.grid[key] || std::isnan(p.ratio_q50)) continue;
+          std::string rest;
+          for (std::size_t k = 0; k < p.grid.size(); ++k) {
+            if (k != key && p.grid[k]) rest += (rest.empty() ? "" : ", ") + spec.grid[k].path + " = " + format_double(*p.grid[k]);
+          }
+          line[rest].emplace_back(*p.grid[key], p.ratio_q50);
+        }
+        for (auto& [rest, pts] : line) {
+          std::sort(pts.begin(), pts.end());
+          // Runs of consecutive points with the same winner (ratio < 1: first smaller; = 1 counts as not smaller).
+          std::vector<std::pair<bool, std::pair<double, double>>> runs;  // first smaller?, (from, to)
+          for (const auto& [v, r] : pts) {
+            const bool smaller = r < 1.0;
+            if (runs.empty() || runs.back().first != smaller) runs.push_back({smaller, {v, v}});
+            else runs.back().second.second = v;
+          }
+          if (runs.size() == 1 && several > 1) {
+            ++unchanged;
+            continue;
+          }
+          std::string text = metric + " vs `" + other + "` along " + label(key) + (rest.empty() ? "" : " (" + rest + ")") + ": ";
+          for (std::size_t i = 0; i < runs.size(); ++i) {
+            const auto& [smaller, range] = runs[i];
+            const std::string who = "`" + (smaller ? first : other) + "` smaller";
+            const std::string where = runs.size() == 1 ? " at every value (" + g4(range.first) + " … " + g4(range.second) + ")"
+                                      : range.first == range.second ? " at " + g4(range.first)
+                                                                    : " from " + g4(range.first) + " to " + g4(range.second);
+            text += (i == 0 ? "" : "; ") + who + where;
+          }
+          lines.push_back(text);
+        }
+      }
+    }
+  }
+  if (unchanged > 0 && several > 1) {
+    lines.push_back(std::to_string(unchanged) + " other lines of the grid have the same scenario smaller at every point (by_point_paired.csv)");
+  }
+  return lines;
 }
 
 }  // namespace dobcsim::sweep

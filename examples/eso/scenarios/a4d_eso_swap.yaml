@@ -3,7 +3,7 @@
 # it converges from there); at 10 s a DOBC that reads the ESO is started and, stronger, takes over; at 15 s the
 # paper's observer and its DOBC leave (stopped). Its recording has the ESO's columns empty before 5 s and the
 # paper observer's empty from 15 s.
-include: ../../../scenarios/a4d/dobc.yaml
+include: [a4d/dobc.yaml]
 name: a4d-swap-to-eso
 description: DOBC with the paper's observer 0–10 s, then DOBC with the user's ESO (joined at 5 s)
 observers:

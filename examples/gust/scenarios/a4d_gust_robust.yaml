@@ -1,6 +1,6 @@
 # The Petersen–Hollot robust law on A4D (Fig. 1's loop) under the same gust as a4d_gust_dobc.yaml (same seed: the
 # same disturbance sample path, since the source depends on no input).
-include: ../../../scenarios/a4d/robust.yaml
+include: [a4d/robust.yaml]
 name: a4d-gust-robust
 description: robust state feedback under a Gauss-Markov gust (user disturbance source)
 disturbance:

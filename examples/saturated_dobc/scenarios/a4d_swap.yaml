@@ -1,6 +1,6 @@
 # Live swap to a user's controller: the paper's DOBC drives A4D from 0 to 10 s; at 10 s the saturated DOBC (a
 # separate executable built against the installed SDK) is started and, being stronger, takes over at that step.
-include: ../../../scenarios/a4d/dobc.yaml
+include: [a4d/dobc.yaml]
 name: a4d-swap-to-saturated
 description: DOBC 0–10 s, then the user's saturated DOBC (|u| <= 20 deg)
 controllers:

@@ -2,8 +2,9 @@
 // A YAML document tree that remembers where every value came from (file, line, column) and its key path,
 // so that every error about a scenario names the file, the key, the value and what was expected.
 //
-// Includes: a map may carry `include: other.yaml` (or a list of files), resolved relative to the including
-// file. Included documents are merged first, in order; the including file's keys override them (maps are
+// Includes: a map may carry `include: other.yaml` (or a list of files). A relative name is looked for relative to
+// the including file first, then in each folder of the IncludePath passed to the loader (include_path.h); an
+// absolute one is read as it is. Included documents are merged first, in order; the including file's keys override them (maps are
 // merged key by key, recursively; sequences and scalars are replaced; `key: null` removes an included key).
 // Include cycles are an error.
 //
@@ -11,6 +12,8 @@
 // (not folders, FIFOs or devices); a file has at most kMaxFileBytes, a scenario with its includes at most
 // kMaxTotalBytes and kMaxNodes values (counted after expanding YAML aliases, so an alias bomb stops there), and
 // nothing nests deeper than kMaxDepth.
+#include "dobcsim/config/include_path.h"
+
 #include <cstddef>
 #include <memory>
 #include <stdexcept>
@@ -48,11 +51,13 @@ class ConfigNode {
  public:
   enum class Kind { Null, Scalar, Sequence, Map };
 
-  /// Loads and merges a file and its includes. Throws ConfigError (malformed YAML, a missing, unreadable or
-  /// non-regular file or include, a cycle, a duplicate key, a limit exceeded).
-  static ConfigNode load_file(const std::string& path);
-  /// Parses text as if it were the file `name` (for tests and for resolved scenarios held in memory).
-  static ConfigNode parse(const std::string& text, const std::string& name);
+  /// Loads and merges a file and its includes, relative includes looked for as include_path.h says. Throws
+  /// ConfigError (malformed YAML, a missing, unreadable or non-regular file or include, a cycle, a duplicate key, a
+  /// limit exceeded).
+  static ConfigNode load_file(const std::string& path, const IncludePath& include_path = {});
+  /// Parses text as if it were the file `name` (for tests and for resolved scenarios held in memory); its relative
+  /// includes are looked for in the current folder, then in `include_path`.
+  static ConfigNode parse(const std::string& text, const std::string& name, const IncludePath& include_path = {});
 
   Kind kind() const { return kind_; }
   bool is_null() const { return kind_ == Kind::Null; }

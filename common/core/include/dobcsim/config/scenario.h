@@ -31,6 +31,8 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace dobcsim::config {
@@ -184,6 +186,13 @@ struct QualitySettings {
   bool accept = false;  ///< a degraded run exits 0 (kExitOk), still reported degraded
 };
 
+/// Recording formats (run.record, dobcsim-run --record): recording.csv is always written; the others are converted
+/// from it when a run ends (orchestrator/record_formats.h).
+enum class RecordFormat { Csv, Mcap, Mat };
+/// The formats' names, as run.record and --record write them.
+inline constexpr std::pair<RecordFormat, std::string_view> kRecordFormatNames[] = {
+    {RecordFormat::Csv, "csv"}, {RecordFormat::Mcap, "mcap"}, {RecordFormat::Mat, "mat"}};
+
 struct RunSettings {
   RunMode mode = RunMode::Lockstep;  ///< lockstep: deterministic; realtime: the plant is paced by the wall clock at 1/h
   double bumpless_time = 0.2;   ///< [s] after the plant changes controller, the jump in u is blended out over this time
@@ -201,6 +210,11 @@ struct RunSettings {
   /// Distributed runs: a component handles a sample in the DDS callback that received it (true: no thread wake-up
   /// per hop), or hands it to its own thread (false). Results are the same either way.
   bool dispatch_in_callback = true;
+  /// timing.json: each component's compute time per step, apart from the deterministic outputs (as dobcsim-run
+  /// --timing; record/step_timing.h). Never changes results.
+  bool timing = false;
+  /// run.record: the recording's formats, csv first and always (as dobcsim-run --record, which overrides it).
+  std::vector<RecordFormat> record{RecordFormat::Csv};
   QualitySettings quality;  ///< run.quality: what a real-time run must meet to be judged ok (never changes results)
 };
 
@@ -260,8 +274,9 @@ struct Scenario {
 /// default, range, description. docs/scenarios.md holds it (checked by a test); `dobcsim-run --scenario-keys` prints it.
 std::string scenario_key_reference();
 
-/// Loads, merges includes, validates and resolves (computes the robust gains). Throws ConfigError.
-Scenario load_scenario(const std::string& path);
+/// Loads, merges includes (relative ones looked for as include_path.h says), validates and resolves (computes the
+/// robust gains). Throws ConfigError.
+Scenario load_scenario(const std::string& path, const IncludePath& include_path = {});
 Scenario parse_scenario(const ConfigNode& root, const std::string& source);
 
 /// An upper estimate of the size of the run's recording.csv: N + 1 lines (header and N rows) of one number per column

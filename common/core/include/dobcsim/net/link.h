@@ -117,8 +117,9 @@ struct LinkCounts {
   std::uint64_t sent = 0;
   std::uint64_t delivered = 0;  ///< used by the receiver
   std::uint64_t lost = 0;
-  std::uint64_t late = 0;       ///< arrived with or after a newer sample, or after the end: never used
-  std::vector<double> delays;   ///< τ of every sample not lost [s]
+  std::uint64_t late = 0;       ///< arrived with or after a newer sample: never used
+  std::uint64_t unarrived = 0;  ///< still in flight when the run ended (their arrival falls after T): never used
+  std::vector<double> delays;   ///< τ of every sample not lost [s] (a LinkQueue keeps them only if asked: replay)
 };
 
 /// One arrival inside step interval k: sample `sample` arrives at t_k + offset.
@@ -132,7 +133,9 @@ struct Arrival {
 class LinkQueue {
  public:
   enum class Receiver { SampleInstants, EventDriven };
-  LinkQueue(std::optional<LinkModel> model, double step, Receiver receiver);
+  /// `keep_delays`: counts().delays keeps the delay of every sample sent (8 bytes a sample, for the report of a run
+  /// replayed at its end); a component's queue does not (its memory must not grow with the run).
+  LinkQueue(std::optional<LinkModel> model, double step, Receiver receiver, bool keep_delays = false);
 
   /// Sample k enters the link; false if it is lost.
   bool send(std::uint64_t k);
@@ -155,6 +158,7 @@ class LinkQueue {
   std::optional<LinkModel> model_;
   double h_;
   Receiver receiver_;
+  bool keep_delays_;
   std::deque<InFlight> in_flight_;  // ordered by (step, offset, sample)
   std::optional<std::uint64_t> newest_;  // the newest sample delivered
   LinkCounts counts_;

@@ -12,6 +12,7 @@
 // "cannot write out/recording.csv.partial: No space left on device".
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -56,6 +57,10 @@ class CheckedFile {
 
 /// Writes `bytes` to `path` atomically (see the top of this header). Throws FileWriteError.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+/// The same for bytes made a piece at a time: `write(append)` calls append(piece) for each piece, in order (a file
+/// that is never whole in memory, e.g. a long run's network.csv).
+void write_file_atomic_streamed(const std::filesystem::path& path,
+                                const std::function<void(const std::function<void(std::string_view)>&)>& write);
 
 /// An output written incrementally as <path>.partial and renamed to <path> by commit(). A stale <path> from an
 /// earlier run is removed at construction, so <path> exists only once this run's file is whole.

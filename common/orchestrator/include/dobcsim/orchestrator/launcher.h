@@ -43,6 +43,10 @@ class Launcher {
   virtual bool pump() { return false; }
   /// When such a component next has something to do without an event (else: never).
   virtual std::chrono::steady_clock::time_point next_deadline() const { return std::chrono::steady_clock::time_point::max(); }
+  /// Timing (the runner's --timing): components started from now on measure their compute time per step and write
+  /// it to record::timing_file(folder, name) when they end (a process: --timing FILE). An ExternalLauncher's
+  /// components are started by someone else: they are not told.
+  virtual void time_components(const std::filesystem::path& folder) { (void)folder; }
 };
 
 struct ProcessOptions {
@@ -63,6 +67,12 @@ struct ProcessOptions {
   /// $DOBCSIM_COMPONENT_PATH, the folder of the dobcsim executables, then $PATH here).
   std::vector<std::filesystem::path> component_path;
 };
+
+/// How a component's process ended, for the verdict (LocalEvent text): runtime::describe_wait_status, and unless it
+/// ended as the runner may ask (code 0, kExitStopped, SIGKILL, SIGTERM) the line of its log that says why
+/// (runtime::error_line; `program`: the component's executable, whose own report is preferred):
+/// `exited with code 1; its log says: "…/dobcsim-plant: …" (<out>/logs/plant.log)`.
+std::string exit_text(int wait_status, const std::filesystem::path& log, const std::string& program = {});
 
 /// The executable that runs a role: "dobcsim-plant", "dobcsim-disturbance", "dobcsim-observer", "dobcsim-controller".
 std::string executable_name(runtime::Role role);
@@ -90,6 +100,7 @@ class ProcessLauncher final : public Launcher {
   void signal(const std::string& name, int sig) override;
   std::string describe(const std::string& name) const override;
   int pid_of(const std::string& name) const override;
+  void time_components(const std::filesystem::path& folder) override { timing_folder_ = folder; }
 
  private:
   struct Child {
@@ -100,6 +111,8 @@ class ProcessLauncher final : public Launcher {
   ProcessOptions options_;
   runtime::Inbox& events_;
   std::map<std::string, std::filesystem::path> executables_;  // resolved once, before anything starts
+  std::filesystem::path timing_folder_;                       // time_components(); empty: no timing
+  std::uint64_t starts_ = 0;  // components started: each has its TMPDIR <log_dir>/tmp/<name>-<n>, removed when it ends
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Child>> children_;
 };
@@ -120,6 +133,7 @@ class InlineLauncher final : public Launcher {
   int pid_of(const std::string& name) const override;
   bool pump() override;
   std::chrono::steady_clock::time_point next_deadline() const override;
+  void time_components(const std::filesystem::path& folder) override { timing_folder_ = folder; }
 
  private:
   struct Entry {
@@ -132,6 +146,7 @@ class InlineLauncher final : public Launcher {
   runtime::InMemoryBus& bus_;
   runtime::Inbox& events_;
   std::vector<Entry> entries_;  // in start order
+  std::filesystem::path timing_folder_;  // time_components(); empty: no timing
 };
 
 /// Components started by someone else (docker compose, another terminal): start() only waits for them to show up,

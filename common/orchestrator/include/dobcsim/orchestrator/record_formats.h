@@ -13,7 +13,7 @@
 
 namespace dobcsim::orchestrator {
 
-enum class RecordFormat { Csv, Mcap, Mat };
+using RecordFormat = config::RecordFormat;  // declared with run.record, its names in config::kRecordFormatNames
 
 /// "csv,mcap,mat" (any order, each once, csv implied). Throws std::invalid_argument naming the value and what is
 /// expected.

@@ -8,6 +8,9 @@
 // owner's command before bumpless blending (ucmd), the controller it came from, d_k and w_k (as the plant saw them), and each observer's d̂_k, ŵ_k. Numbers are written
 // as the shortest text that reads back to the same double, so equal runs give equal bytes.
 // A step reported twice must be reported identically; a conflicting duplicate is an error.
+//
+// Memory does not grow with the run: a row is kept only until it is written; the metrics are accumulated as the rows
+// are written (record::MetricsAccumulator) and so is the tally of held inputs run.json's quality reads.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/record/metrics.h"
@@ -39,7 +42,22 @@ class Recorder {
   bool complete() const { return next_row_ >= steps_; }
   /// What the next row still waits for, e.g. "the plant's sample 124, observer 'dob' at step 123".
   std::string waiting_for() const;
-  const record::Recording& recording() const { return recording_; }
+  /// The metrics over the rows written to the CSV (all of them, once complete()).
+  const record::MetricsAccumulator& metrics() const { return metrics_; }
+
+  /// Real time: rows whose controller column ends in " (held)" (the owner's command missed its deadline), over the
+  /// rows joined (a row whose write failed included).
+  struct HeldInputs {
+    std::uint64_t rows = 0;        ///< rows joined
+    std::uint64_t held = 0;        ///< of those, held
+    std::uint64_t startup = 0;     ///< held rows before the first row that was not
+    bool started_up = false;       ///< a row that was not held has come
+    std::uint64_t longest = 0;     ///< the longest run of consecutive held rows after start-up
+    std::uint64_t longest_at = 0;  ///< its first row
+    std::uint64_t run = 0;         ///< the current run of held rows
+    void add(const std::string& source);
+  };
+  const HeldInputs& held_inputs() const { return held_; }
 
  private:
   /// Row k as it is joined: its numbers in CSV order [x_k, y_k, u_k, ucmd_k, d_k, w_k, then d̂_k, ŵ_k of each
@@ -66,10 +84,16 @@ class Recorder {
   record::PartialFile* csv_;
   std::uint64_t next_row_ = 0;
   std::uint64_t written_ = 0;
+  bool lost_ = false;  ///< a write to the CSV failed: the rows from then on are never counted as written
   std::deque<Row> rows_;     ///< rows_[i] is row next_row_ + i
   std::vector<Row> spare_;   ///< written rows, kept for their storage
   std::string block_;        ///< the CSV text of the rows written at once
-  record::Recording recording_;
+  std::vector<Row> done_;    ///< the rows in block_, for the metrics once it is written
+  record::MetricsAccumulator metrics_;
+  HeldInputs held_;
+  Eigen::VectorXd x_, u_, u_cmd_, d_;  ///< a written row's parts, as the metrics take them
+  std::vector<Eigen::VectorXd> d_hat_;
+  std::vector<const Eigen::VectorXd*> d_hat_of_;
 };
 
 /// The CSV header the recorder writes for a scenario.

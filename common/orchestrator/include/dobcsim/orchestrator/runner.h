@@ -36,6 +36,13 @@
 //
 // Signals (run.json "signals"): every column of recording.csv → {name, unit} from the scenario's `signals` (the
 // column's own name and "" where none is declared), for plots and for recordings' metadata (MCAP, MAT).
+//
+// Timing (RunnerOptions::timing or run.timing: on; record/step_timing.h): the launcher has every component it starts
+// write its compute time per step to <out>/timing/<name>.json when it ends; once all have ended the runner merges
+// them into <out>/timing.json (components in the scenario's order; "missing": those launched that left no file, a
+// killed one) and removes <out>/timing. Nothing of it goes into recording.csv, metrics.json or run.json, which are
+// the same bytes with and without it (run.json's wall-clock fields aside, as always); a timing.json that cannot be
+// written is said on stderr and fails nothing. Components started elsewhere (ExternalLauncher) are not timed.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/util/exit_codes.h"
 #include "dobcsim/runtime/endpoint.h"
@@ -64,6 +71,11 @@ struct RunnerOptions {
   std::chrono::milliseconds heartbeat_timeout{3000};
   std::vector<InjectedFault> faults;
   bool accept_degraded = false;  ///< --accept-degraded: a degraded real-time run exits kExitOk (still reported degraded)
+  /// --timing (or the scenario's run.timing: on): <out>/timing.json, the components' compute time per step.
+  bool timing = false;
+  /// The discovery server the run's participants use (--discovery-server IP:PORT); empty: none. A start or join
+  /// timeout names it.
+  std::string discovery_server;
 };
 
 struct RunResult {

@@ -27,6 +27,12 @@
 // that is this component itself stops at once with kExitStopped and says why. A component's data endpoints are
 // opened (Endpoint::open_data) when a command first lists it as a member: a participant that is never admitted
 // never matches a data topic, so it cannot disturb the run's readers and writers at the DDS level either.
+//
+// Timing (opt-in: ComponentOptions::timing_file, dobcsim-run --timing): each service times its compute of a step
+// with time_step() (the plant's integrator step, the observer's estimate, the control law, the disturbance
+// source's segment), into a fixed-size record::StepTiming; end() writes the figures to that file. Without a timing
+// file no clock is read; with one, nothing measured reaches a message, the record or the status.
+#include "dobcsim/record/step_timing.h"
 #include "dobcsim/runtime/endpoint.h"
 #include "dobcsim/util/exit_codes.h"
 
@@ -34,7 +40,9 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -49,6 +57,10 @@ struct ComponentOptions {
   std::chrono::milliseconds drain_timeout{3000};       ///< a stop request waits at most this long for caught_up()
   /// Handle samples in the transport thread that delivered them (see above); false: always on run()'s thread.
   bool direct_dispatch = true;
+  /// Opt-in timing (dobcsim-run --timing; record/step_timing.h): when set, the component measures its compute of
+  /// each step (steady clock; never the wait for a message) and end() writes the figures to this file. Empty: no
+  /// clock is read.
+  std::filesystem::path timing_file;
 };
 
 
@@ -84,8 +96,29 @@ class Component {
   const std::string& state_message() const { return state_message_; }
   ComponentState state() const { return state_; }
   std::uint64_t step() const { return step_; }
+  /// The compute time of its steps so far; nullptr unless ComponentOptions::timing_file is set.
+  const record::StepTiming* timing() const { return timing_.get(); }
 
  protected:
+  /// Times one step's compute while it lives, into timing() (a scope around the law's update, the integrator's step):
+  /// `const auto timed = time_step();`. Without timing it reads no clock.
+  class TimedStep {
+   public:
+    explicit TimedStep(record::StepTiming* timing) : timing_(timing) {
+      if (timing_ != nullptr) start_ = Clock::now();
+    }
+    ~TimedStep() {
+      if (timing_ != nullptr) timing_->add(std::chrono::duration<double>(Clock::now() - start_).count());
+    }
+    TimedStep(const TimedStep&) = delete;
+    TimedStep& operator=(const TimedStep&) = delete;
+
+   private:
+    record::StepTiming* timing_;
+    Clock::time_point start_{};
+  };
+  TimedStep time_step() { return TimedStep(timing_.get()); }
+
   /// A data sample (any topic but RunCommand, which the base handles).
   virtual void handle(const Delivery& delivery) = 0;
   virtual void on_run_until(std::uint64_t until_step, const RunCommand& command) = 0;
@@ -130,6 +163,8 @@ class Component {
   void fail(const std::string& why);
   void stop_now(std::string why);
   void flush_record();
+  /// ComponentOptions::timing_file: the figures of timing_, written at the end (never fails the component).
+  void write_timing() const;
   void on_command(const RunCommand& command);
   /// The member bound to `participant` may write `topic`.
   bool admitted(const std::string& participant, Topic topic) const;
@@ -175,6 +210,7 @@ class Component {
   std::mutex loop_mutex_;                            // held by whichever thread runs step()
   std::atomic<bool> direct_ready_{false};            // the data endpoints exist: deliver() may handle events
   Clock::time_point waiting_until_ = Clock::time_point::max();  // the deadline run()'s thread waits for
+  std::unique_ptr<record::StepTiming> timing_;       // options_.timing_file set: the steps' compute times
 };
 
 }  // namespace dobcsim::runtime

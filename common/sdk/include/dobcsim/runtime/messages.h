@@ -143,8 +143,8 @@ struct EndpointMatch {
 /// The plant's wall-clock figures of the loop (measurement only, never an input to a result).
 struct LoopStats {
   std::uint64_t samples = 0;        ///< steps measured
-  double latency_p50_ms = 0.0;      ///< from publishing x_k to receiving the owner's u_k
-  double latency_p99_ms = 0.0;
+  double latency_p50_ms = 0.0;      ///< from publishing x_k to receiving the owner's u_k (p50, p99: nearest rank,
+  double latency_p99_ms = 0.0;      ///< within 0.78 %, from a fixed-size histogram, record/step_timing.h; max exact)
   double latency_max_ms = 0.0;
   std::uint64_t deadline_misses = 0;  ///< real-time mode: steps that went out with the previous command held
   std::uint64_t owner_switches = 0;

@@ -5,7 +5,8 @@
 //   int main(int argc, char** argv) { return dobcsim::sdk::controller_main(argc, argv, {my_controller()}, "what it is"); }
 //   int main(int argc, char** argv) { return dobcsim::sdk::observer_main(argc, argv, {my_observer()}, "what it is"); }
 //
-// Options (every component): --scenario FILE --name NAME --domain N --run-id ID [--qos FILE] [--dds-profile P];
+// Options (every component): --scenario FILE --name NAME --domain N --run-id ID [--qos FILE] [--dds-profile P]
+// [--timing FILE] (its compute time per step, written as JSON when it ends: record/step_timing.h);
 // every one also: --check (load the scenario, build the named controller's law, check its params, exit) and
 // --params (print each provided component's declared parameters as a Markdown table). `--help` lists them.
 //

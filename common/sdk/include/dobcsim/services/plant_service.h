@@ -32,6 +32,7 @@
 // computes e^{−Wτ}). tests/runtime/allocation_test.cpp counts it.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/net/link.h"
+#include "dobcsim/record/step_timing.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/runtime/recycled.h"
 #include "dobcsim/sim/plant_stepper.h"
@@ -125,7 +126,9 @@ class PlantService final : public runtime::Component {
   Clock::time_point last_command_at_;
   bool missed_ = false;                   // the last step went out with the input held
   Clock::time_point missed_published_at_;  // when its sample was published
-  std::vector<double> latencies_ms_;
+  // Each step's latency from publishing x_k to the owner's u_k [s], in a fixed-size histogram (record/step_timing.h:
+  // quantiles within 0.78 %, count and max exact): its memory does not grow with the run.
+  record::StepTiming latencies_;
   runtime::LoopStats stats_;
 };
 

@@ -14,6 +14,10 @@
 //       plant.x0[1]:       {uniform: [-0.3, 0.3]}
 //       disturbance.w0[2]: {normal: [0, 0.5]}          # mean, standard deviation
 //       controllers.robust.epsilon: {choice: [0.05, 0.1, 0.2]}
+//   set:                                      # derived keys: an expression of the sweep's variables (expression.h)
+//     disturbance.W[1][2]: omega              #   a variable is a grid or sample key without '.' or '[' (omega),
+//     disturbance.W[2][1]: -omega             #   not a scenario key: one value written into several entries
+//   units: {omega: rad/s}                     # optional: units of varied keys, for the plots' axes
 //
 // Keys are paths into the resolved scenario (docs/scenarios.md): map keys joined by '.', list and matrix entries
 // by [i] (1-based), e.g. plant.A0[3][2]. The value at a key must be a number there. A key that one scenario does
@@ -26,11 +30,14 @@
 // counter-based generator): any slice of the cases (a Slurm array task) draws the same values as the whole sweep,
 // and adding a key leaves the draws of the others as they were.
 #include "dobcsim/config/config_node.h"
+#include "dobcsim/config/include_path.h"
+#include "dobcsim/sweep/expression.h"
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dobcsim::sweep {
@@ -50,6 +57,17 @@ struct VariedKey {
   std::optional<Distribution> distribution;  ///< sampled keys
 };
 
+/// A derived key: the scenario number at `path` is `expression` of the case's variables.
+struct SetKey {
+  std::string path;
+  config::SourceLocation where;
+  Expression expression;
+};
+
+/// Whether a varied key is one of the sweep's own variables (a name: letters, digits, '_', not starting with a
+/// digit) rather than a path into the scenario (which always has a '.' or a '[').
+bool is_variable(const std::string& key);
+
 enum class RunMode { InProcess, Distributed };
 
 /// A base scenario, loaded and checked when the sweep is loaded.
@@ -68,6 +86,10 @@ struct SweepSpec {
   std::vector<VariedKey> grid;    ///< in file order
   std::uint64_t samples = 1;      ///< draws (1 when there is no sample section: the base values)
   std::vector<VariedKey> sampled;  ///< in file order
+  std::vector<SetKey> set;         ///< in file order
+  std::vector<std::pair<std::string, std::string>> units;  ///< varied key → unit, as declared
+  /// The unit declared for a varied key, or "".
+  std::string unit_of(const std::string& key) const;
   /// Grid points × draws: the most cases of one scenario (one that has every grid key).
   std::uint64_t cases_per_scenario() const;
 };
@@ -75,8 +97,9 @@ struct SweepSpec {
 /// Most cases in one sweep (a run folder each).
 inline constexpr std::uint64_t kMaxCases = 1'000'000;
 
-/// Loads a sweep file. Throws config::ConfigError naming file:line:column, the key and what was expected.
-SweepSpec load_sweep(const std::filesystem::path& path);
+/// Loads a sweep file; its scenarios (relative to it) look for their includes as `include_path` says. Throws
+/// config::ConfigError naming file:line:column, the key and what was expected.
+SweepSpec load_sweep(const std::filesystem::path& path, const config::IncludePath& include_path = {});
 
 /// One varied value of a case.
 struct Setting {
@@ -91,13 +114,15 @@ struct Case {
   std::uint64_t point = 0;     ///< point of the scenario's grid
   std::uint64_t sample = 0;    ///< draw
   std::vector<Setting> settings;  ///< grid keys then sampled keys, in file order (only those the scenario has)
+  std::vector<Setting> derived;   ///< the `set:` keys the scenario has, evaluated from the case's variables
   std::string id;  ///< "<scenario name>/<point>-<sample>", the run's folder under runs/
 };
 
 /// Every case, in the order described at the top of this header.
 std::vector<Case> expand(const SweepSpec& spec);
 
-/// The scenario file of a case: the base's resolved text with each setting written at its key. Throws
+/// The scenario file of a case: the base's resolved text with each setting (not the variables) and each derived
+/// value written at its key. Throws
 /// std::invalid_argument naming the key if a path does not lead to a number.
 std::string case_scenario(const SweepSpec& spec, const Case& c);
 

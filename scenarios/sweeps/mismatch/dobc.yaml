@@ -1,0 +1,2 @@
+# DOBC under a true disturbance apart from its observer's model (true_disturbance.yaml).
+include: [../../a4d/dobc.yaml, true_disturbance.yaml]
