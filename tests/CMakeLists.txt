@@ -65,7 +65,7 @@ if(DOBCSIM_SANITIZE)
 endif()
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
-          system/nothing_lost_test.cpp system/timing_test.cpp ${dobcsim_valgrind_tests}
+          system/nothing_lost_test.cpp system/timing_test.cpp system/realtime_network_test.cpp ${dobcsim_valgrind_tests}
   LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 # DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that

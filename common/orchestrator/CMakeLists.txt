@@ -9,6 +9,7 @@ add_library(dobcsim_orchestrator STATIC
   src/supervision.cpp
   src/make_pki.cpp
   src/record_formats.cpp
+  src/link_report.cpp
 )
 add_library(dobcsim::orchestrator ALIAS dobcsim_orchestrator)
 target_include_directories(dobcsim_orchestrator PUBLIC

@@ -16,6 +16,7 @@ add_library(dobcsim_sdk STATIC
   src/wiring.cpp
   src/component.cpp
   src/plant_service.cpp
+  src/timed_link.cpp
   src/disturbance_service.cpp
   src/observer_service.cpp
   src/controller_service.cpp

@@ -115,8 +115,11 @@ TEST_F(ScenarioFiles, ANetworkSectionRoundTripsAndItsErrorsSayWhatWasExpected) {
   EXPECT_NE(msg.find("at least std/10 wide"), std::string::npos) << msg;
   msg = err("    controller->plant: {delay: {gamma: [1, 2]}}\n");
   EXPECT_NE(msg.find("unknown delay distribution 'gamma'"), std::string::npos) << msg;
-  msg = error_of(std::string("include: a4d.yaml\n") + kDobcTail + "run: {mode: realtime}\nnetwork: {links: {controller->plant: {delay: 0.01}}}\n");
-  EXPECT_NE(msg.find("run.mode: lockstep"), std::string::npos) << msg;
+  // Real time takes modelled links too (held on the monotonic clock: services/timed_link.h).
+  const auto rt = load_scenario(write("rt.yaml", std::string("include: a4d.yaml\n") + kDobcTail +
+                                                    "run: {mode: realtime}\nnetwork: {links: {controller->plant: {delay: 0.01}}}\n"));
+  ASSERT_EQ(rt.network.links.size(), 1u);
+  EXPECT_EQ(rt.network.links[0].second.delay.a, 0.01);
 }
 
 TEST_F(ScenarioFiles, MalformedYamlNamesFileAndLine) {

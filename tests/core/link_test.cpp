@@ -193,5 +193,98 @@ TEST(Link, APerfectLinkDeliversEverySampleAtItsOwnInstant) {
   EXPECT_EQ(q.counts().delivered, 100u);
 }
 
+// Real time (TimedLinkQueue): the same rule on a clock. Received exactly on the grid (r_k = k h + c), a sample-instant
+// receiver that takes at each reception uses what the lockstep queue uses: r_j + τ_j ≤ r_k ⇔ j + τ_j/h ≤ k.
+TEST(Link, ARealTimeLinkOnTheStepGridUsesWhatTheLockstepLinkUses) {
+  LinkSpec s = delay_spec(delay(DelayModel::Kind::Uniform, 0.0, 0.0045));
+  s.loss = {LossModel::Kind::GilbertElliott, 0.05, 0.3, 0.0, 1.0};
+  const std::uint64_t n = 5000;
+  LinkQueue grid(LinkModel(s, 9, "plant->dob"), kH, LinkQueue::Receiver::SampleInstants);
+  TimedLinkQueue timed(LinkModel(s, 9, "plant->dob"));
+  const double c = 12.345;  // the receiver's clock has its own origin
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const double r = c + static_cast<double>(k) * kH;
+    EXPECT_EQ(grid.send(k), timed.send(k, r, 0.0002));
+    ASSERT_EQ(timed.take(r), grid.take(k)) << "step " << k;
+  }
+  grid.finish();
+  EXPECT_EQ(timed.counts().sent, grid.counts().sent);
+  EXPECT_EQ(timed.counts().lost, grid.counts().lost);
+  EXPECT_EQ(timed.counts().delivered, grid.counts().delivered);
+  EXPECT_EQ(timed.counts().late, grid.counts().late);
+  EXPECT_EQ(timed.counts().sent, timed.counts().delivered + timed.counts().lost + timed.counts().late + timed.held());
+  EXPECT_GT(timed.counts().late, 0u);
+  EXPECT_GT(timed.counts().lost, 0u);
+  // Each sample used is measured from its send (r − transport) to its use (an instant ≥ its arrival): the delay
+  // rounded up to the grid, plus the transport.
+  EXPECT_GE(timed.delays().min(), 0.0002 - 1e-12);
+  EXPECT_LE(timed.delays().max(), 0.0045 + kH + 0.0002 + 1e-9);
+  EXPECT_NEAR(timed.transport().mean(), 0.0002, 1e-12);
+}
+
+TEST(Link, ARealTimeActuatorAppliesEachCommandAtItsReceptionPlusItsDelay) {
+  TimedLinkQueue q(LinkModel(delay_spec(delay(DelayModel::Kind::Constant, 2.5 * kH)), 1, "controller->plant"));
+  const double transport = 0.0003;
+  std::vector<TimedArrival> got;
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    const double r = 100.0 + static_cast<double>(k) * kH + 0.0004;  // received 0.4 ms into its interval
+    ASSERT_TRUE(q.send(k, r, transport));
+    EXPECT_FALSE(q.send(k, r + 1e-5, transport)) << "a re-send goes through the model once";
+    for (const auto& a : q.due(100.0 + static_cast<double>(k + 1) * kH)) got.push_back(a);
+  }
+  // u_j arrives at r_j + 2.5 h = 100 + (j + 2.9) h: inside interval j + 2; samples 8 and 9 arrive after T_10.
+  ASSERT_EQ(got.size(), 8u);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].sample, i);
+    EXPECT_NEAR(got[i].at, 100.0 + (static_cast<double>(i) + 2.9) * kH, 1e-9);
+  }
+  EXPECT_EQ(q.counts().sent, 10u);
+  EXPECT_EQ(q.counts().delivered, 8u);
+  EXPECT_EQ(q.held(), 2u);
+  q.finish();
+  EXPECT_EQ(q.counts().unarrived, 2u);
+  // Measured: exactly τ + transport for each (the use is the arrival itself).
+  EXPECT_NEAR(q.delays().mean(), 2.5 * kH + transport, 1e-9);
+  EXPECT_NEAR(q.delays().max(), 2.5 * kH + transport, 1e-9);
+}
+
+TEST(Link, ARealTimeSampleOvertakenOnTheClockIsLateAndNeverUsed) {
+  DelayModel e;  // each sample waits 5 ms or 1 ms
+  e.kind = DelayModel::Kind::Empirical;
+  e.values = {0.005, 0.001};
+  std::uint64_t seed = 1;  // one where sample 0 waits 5 ms and sample 1 waits 1 ms: 1 arrives first
+  for (;; ++seed) {
+    LinkModel m(delay_spec(e), seed, "a->b");
+    if (m.fate(0).delay == 0.005 && m.fate(1).delay == 0.001) break;
+    ASSERT_LT(seed, 1000u);
+  }
+  TimedLinkQueue q(LinkModel(delay_spec(e), seed, "a->b"));
+  ASSERT_TRUE(q.send(0, 0.000, 0.0));  // due at 5 ms
+  ASSERT_TRUE(q.send(1, 0.001, 0.0));  // due at 2 ms
+  EXPECT_EQ(q.take(0.0015), std::nullopt);
+  EXPECT_EQ(q.take(0.0025), std::optional<std::uint64_t>(1));
+  EXPECT_EQ(q.take(0.0060), std::nullopt);  // sample 0 arrives after 1: late, never used
+  EXPECT_EQ(q.counts().late, 1u);
+  EXPECT_EQ(q.counts().delivered, 1u);
+  // Both due by one instant: the newer is used, the older is late.
+  TimedLinkQueue both(LinkModel(delay_spec(delay(DelayModel::Kind::Constant, 0.001)), 3, "a->b"));
+  ASSERT_TRUE(both.send(0, 0.0, 0.0));
+  ASSERT_TRUE(both.send(1, 0.0002, 0.0));
+  EXPECT_EQ(both.take(0.01), std::optional<std::uint64_t>(1));
+  EXPECT_EQ(both.counts().late, 1u);
+  EXPECT_EQ(both.counts().delivered, 1u);
+  EXPECT_NEAR(both.delays().mean(), 0.01 - 0.0002, 1e-12);  // from its send to its use
+}
+
+TEST(Link, TheMeanOfADelayModelIsTheMeanOfItsDraws) {
+  for (const DelayModel& d : {delay(DelayModel::Kind::Constant, 0.004), delay(DelayModel::Kind::Uniform, 0.001, 0.009),
+                              delay(DelayModel::Kind::Normal, 0.002, 0.002, 0.0, 0.01)}) {  // truncated at 0: mean > μ
+    const auto v = delays(delay_spec(d), 200000);
+    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+    EXPECT_NEAR(d.mean(), mean, 2e-5) << static_cast<int>(d.kind);
+  }
+  EXPECT_GT(delay(DelayModel::Kind::Normal, 0.002, 0.002, 0.0, 0.01).mean(), 0.0022);
+}
+
 }  // namespace
 }  // namespace dobcsim::net

@@ -263,8 +263,8 @@ TEST(SweepExpression, PrecedenceAssociativityAndFunctionsAreAsDeclared) {
   auto error_of = [](const std::string& text) {
     try {
       Expression::parse(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
+    } catch (const std::invalid_argument& err) {
+      return std::string(err.what());
     }
     return std::string("no error");
   };

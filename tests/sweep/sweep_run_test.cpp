@@ -123,7 +123,10 @@ TEST_F(Sweep, ACaseThatCannotRunIsListedWithItsErrorAndTheOthersComplete) {
   EXPECT_NE(r.output.find("INCOMPLETE: 2 ok, 2 failed, 0 missing"), std::string::npos) << r.output;
   const auto md = testing::read_file(out / "summary.md");
   EXPECT_NE(md.find("a4d-robust/1-0: failed"), std::string::npos) << md;
+  // The refused case's line quotes dobcsim-run's own error line from its log, naming the key.
+  EXPECT_NE(md.find("no verdict; its log says: \"dobcsim-run: "), std::string::npos) << md;
   EXPECT_NE(md.find("time"), std::string::npos) << md;
+  EXPECT_NE(r.output.find("its log says: \"dobcsim-run: "), std::string::npos) << r.output;
   const auto csv = testing::read_file(out / "results.csv");
   EXPECT_NE(csv.find("a4d-dobc/1-0,a4d-dobc,1,0,failed,0.3,"), std::string::npos) << csv;
   // The plots of what did complete are drawn, and the worst case of each scenario is run again with its plots.

@@ -54,6 +54,27 @@ double DelayModel::bound() const {
   return 0.0;
 }
 
+double DelayModel::mean() const {
+  switch (kind) {
+    case Kind::Constant: return a;
+    case Kind::Uniform: return 0.5 * (a + b);
+    case Kind::Normal: {
+      // The normal(μ = a, σ = b) truncated to [min, max]: μ + σ (φ(α) − φ(β)) / (Φ(β) − Φ(α)), α, β the bounds in σ.
+      if (!(b > 0.0)) return a;
+      const auto phi = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI); };
+      const auto Phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+      const double lo = (min - a) / b, hi = (max - a) / b, mass = Phi(hi) - Phi(lo);
+      return mass > 0.0 ? a + b * (phi(lo) - phi(hi)) / mass : 0.5 * (min + max);
+    }
+    case Kind::Empirical: {
+      double sum = 0.0;
+      for (const double v : values) sum += v;
+      return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+    }
+  }
+  return 0.0;
+}
+
 double LossModel::stationary_rate() const {
   switch (kind) {
     case Kind::None: return 0.0;
@@ -188,6 +209,67 @@ std::optional<std::uint64_t> LinkQueue::take(std::uint64_t k) {
 void LinkQueue::finish() {
   counts_.unarrived += in_flight_.size();
   in_flight_.clear();
+}
+
+TimedLinkQueue::TimedLinkQueue(LinkModel model) : model_(std::move(model)) {}
+
+bool TimedLinkQueue::send(std::uint64_t k, double received, double transport) {
+  if (last_sent_ && k <= *last_sent_) return false;  // a re-send of a sample already through the model
+  last_sent_ = k;
+  ++counts_.sent;
+  const Fate f = model_.fate(k);
+  if (f.lost) {
+    ++counts_.lost;
+    return false;
+  }
+  const Held item{received + f.delay, received, std::max(0.0, transport), k};
+  const auto before = [](const Held& x, const Held& y) { return std::tie(x.at, x.sample) < std::tie(y.at, y.sample); };
+  held_.insert(std::upper_bound(held_.begin(), held_.end(), item, before), item);
+  return true;
+}
+
+void TimedLinkQueue::use(const Held& h, double when) {
+  ++counts_.delivered;
+  newest_ = h.sample;
+  delays_.add(std::max(0.0, when - h.received) + h.transport);
+  transport_.add(h.transport);
+}
+
+std::optional<std::uint64_t> TimedLinkQueue::take(double now) {
+  std::optional<Held> best;
+  while (!held_.empty() && held_.front().at <= now) {
+    const Held h = held_.front();
+    held_.pop_front();
+    if ((newest_ && h.sample <= *newest_) || (best && h.sample <= best->sample)) {
+      ++counts_.late;  // a newer sample was used, or is used now
+      continue;
+    }
+    if (best) ++counts_.late;  // overtaken by h, due by the same instant
+    best = h;
+  }
+  if (!best) return std::nullopt;
+  use(*best, now);
+  return best->sample;
+}
+
+std::vector<TimedArrival> TimedLinkQueue::due(double until) {
+  std::vector<TimedArrival> out;
+  while (!held_.empty() && held_.front().at < until) {
+    const Held h = held_.front();
+    held_.pop_front();
+    if (newest_ && h.sample <= *newest_) {
+      ++counts_.late;
+      continue;
+    }
+    use(h, h.at);
+    out.push_back({h.sample, h.at});
+  }
+  return out;
+}
+
+void TimedLinkQueue::finish() {
+  counts_.unarrived += held_.size();
+  held_.clear();
 }
 
 LinkCounts replay(LinkKind kind, LinkModel model, double step, std::uint64_t first, std::uint64_t last) {

@@ -107,7 +107,7 @@ void emit_loss(YAML::Emitter& e, const LossModel& l) {
 
 Section<net::NetworkSettings, sections::NetworkContext> declare_network() {
   using sections::NetworkContext;
-  Section<net::NetworkSettings, NetworkContext> s("network", "modelled delay and loss per link (docs/networked.md); lockstep only");
+  Section<net::NetworkSettings, NetworkContext> s("network", "modelled delay and loss per link (docs/networked.md); in real time held on the monotonic clock");
   s.key("seed", {"integer", "", "1", "0 ≤ v ≤ 2^62"}, "the links' realisations (counter-based: same seed, same recording)",
         [](const ConfigNode& v, net::NetworkSettings& n, const NetworkContext&) {
           n.seed = static_cast<std::uint64_t>(as_int(v, 0, std::int64_t{1} << 62));
@@ -118,9 +118,6 @@ Section<net::NetworkSettings, sections::NetworkContext> declare_network() {
         "link not listed delivers each sample at its own instant",
         [](const ConfigNode& links, net::NetworkSettings& n, const NetworkContext& ctx) {
           if (!links.is_map()) links.fail("expected a map of link → {delay, loss, on_missing}, found " + links.brief());
-          if (ctx.realtime && !links.entries().empty()) {
-            links.fail("modelled links need run.mode: lockstep; in real time the network is the real one");
-          }
           for (const auto& kind : net::kLinkKinds) {  // stored in the order of kLinkKinds, whatever the file's order
             const auto* link = links.find(std::string(net::to_string(kind)));
             if (link == nullptr) continue;

@@ -244,7 +244,7 @@ Section<Scenario> declare_top() {
         });
   s.key("network", {"section", "", "every link perfect", "`network`"}, "modelled delay and loss (docs/networked.md)",
         [](const ConfigNode& n, Scenario& sc, const double&) {
-          network().parse(n, sc.network, NetworkContext{sc.time.duration, sc.run.mode == RunMode::Realtime});
+          network().parse(n, sc.network, NetworkContext{sc.time.duration});
         },
         [](YAML::Emitter& e, const Scenario& sc) {
           if (sc.network.empty()) return;

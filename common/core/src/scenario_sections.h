@@ -46,7 +46,6 @@ void check_observer_lifetimes(const Scenario& s, const ConfigNode& controllers, 
 // network_config.cpp
 struct NetworkContext {
   double max_delay = 0.0;  ///< the run's duration T [s]
-  bool realtime = false;   ///< modelled links need lockstep
 };
 const Section<net::NetworkSettings, NetworkContext>& network();
 struct LinkContext {

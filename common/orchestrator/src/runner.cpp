@@ -3,6 +3,7 @@
 #include "dobcsim/config/readers.h"
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/record/metrics.h"
+#include "dobcsim/orchestrator/link_report.h"
 #include "dobcsim/record/network_report.h"
 #include "dobcsim/record/step_timing.h"
 #include "dobcsim/orchestrator/recorder.h"
@@ -709,10 +710,15 @@ struct Runner::Impl {
         output_fault(std::string("could not keep the recording: ") + e.what());
       }
     }
+    const bool realtime = s.run.mode == config::RunMode::Realtime;
+    if (realtime && !s.network.empty()) {
+      for (const auto& l : realtime_links()) std::fprintf(stderr, "[%s] link %s\n", s.name.c_str(), describe(l).c_str());
+    }
     if (!failed) {
       auto m = recorder.metrics().metrics();  // accumulated as the rows were written (recorder.h)
       try {
-        if (!s.network.empty()) {
+        // In real time the links' figures are what their receivers measured (run.json "network"), not a replay.
+        if (!s.network.empty() && !realtime) {
           m.links = record::link_figures(s);
           record::write_file_atomic_streamed(options.out_dir / "network.csv", [&](const auto& append) { record::network_csv(s, append); });
           result.files.push_back(options.out_dir / "network.csv");
@@ -950,6 +956,45 @@ struct Runner::Impl {
     return j;
   }
 
+  // Real time: the modelled links, configured beside measured (the receivers' last reports).
+  std::vector<MeasuredLink> realtime_links() const {
+    std::vector<LinkReport> reports;
+    for (const auto& [name, st] : seen) reports.insert(reports.end(), st.status.links.begin(), st.status.links.end());
+    return measured_links(s, reports);
+  }
+
+  nlohmann::ordered_json realtime_network_json() const {
+    nlohmann::ordered_json links = nlohmann::ordered_json::array();
+    for (const auto& l : realtime_links()) {
+      nlohmann::ordered_json j;
+      j["link"] = l.link;
+      j["kind"] = std::string(net::to_string(l.kind));
+      j["configured"] = {{"delay_mean_ms", 1e3 * l.configured_delay_mean},
+                         {"delay_max_ms", 1e3 * l.configured_delay_max},
+                         {"loss_rate", l.configured_loss_rate}};
+      if (l.measured) {
+        const auto& r = *l.measured;
+        j["measured"] = {{"sent", r.sent},
+                         {"delivered", r.delivered},
+                         {"lost", r.lost},
+                         {"late", r.late},
+                         {"unarrived", r.unarrived},
+                         {"loss_rate", l.measured_loss_rate()},
+                         {"delay_ms", {{"mean", r.delay_mean_ms}, {"p50", r.delay_p50_ms}, {"p99", r.delay_p99_ms}, {"max", r.delay_max_ms}}},
+                         {"transport_mean_ms", r.transport_mean_ms}};
+      } else {
+        j["measured"] = nullptr;
+        j["why"] = l.kind == net::LinkKind::DisturbanceToPlant
+                       ? "applied by the plant's model to segments that come ahead of time, exactly as in lockstep"
+                       : "its receiver sent no report";
+      }
+      links.push_back(std::move(j));
+    }
+    return {{"seed", s.network.seed},
+            {"clock", "steady (monotonic): each sample held from its reception r_k to r_k + tau_k; delays from the sender's write"},
+            {"links", links}};
+  }
+
   void write_run_json(const RunResult& result, const Quality& quality, bool accepted) const {
     nlohmann::ordered_json j;
     j["scenario"] = s.name;
@@ -1003,6 +1048,7 @@ struct Runner::Impl {
                        {"deadline_misses", st.deadline_misses},
                        {"owner_switches", st.owner_switches},
                        {"last_takeover_ms", st.last_takeover_ms}};
+    if (s.run.mode == config::RunMode::Realtime && !s.network.empty()) j["network"] = realtime_network_json();
     j["signals"] = signals_json();
     record::write_file_atomic(options.out_dir / "run.json", j.dump(2) + "\n");
   }

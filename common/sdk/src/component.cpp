@@ -97,6 +97,7 @@ void Component::publish_status() {
   if (s.message.empty() && state_ != ComponentState::Done) s.message = waiting_for();
   s.stats = loop_stats();
   s.drops = drops_;
+  s.links = link_reports();
   endpoint_.publish_owned(std::move(s));
 }
 

@@ -32,7 +32,11 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
   set_strength(strength_);
   const auto kind = needs_estimate_ ? net::LinkKind::ObserverToController : net::LinkKind::PlantToController;
   if (auto model = net::link_model(scenario.network, kind, needs_estimate_ ? observers_.front() : "plant", name)) {
-    link_.emplace(std::move(*model), scenario.time.step, net::LinkQueue::Receiver::SampleInstants);
+    if (scenario.run.mode == config::RunMode::Realtime) {
+      timed_link_.emplace(std::move(*model));
+    } else {
+      link_.emplace(std::move(*model), scenario.time.step, net::LinkQueue::Receiver::SampleInstants);
+    }
   }
 }
 
@@ -44,6 +48,7 @@ void ControllerService::handle(const Delivery& delivery) {
     s.has = true;
     s.x = out->x;  // into the entry's storage
     s.d_hat.resize(0);
+    s.transport = delivery.transport;
   } else if (const auto* est = std::get_if<Estimate>(&delivery.message); est && needs_estimate_) {
     const auto o = std::find(observers_.begin(), observers_.end(), est->observer);
     if (o == observers_.end()) return;
@@ -53,6 +58,7 @@ void ControllerService::handle(const Delivery& delivery) {
     s.has = true;
     s.x = est->x_hat;
     s.d_hat = est->d_hat;
+    s.transport = delivery.transport;
   } else {
     return;
   }
@@ -100,7 +106,7 @@ void ControllerService::drain() {
   for (auto* p = next(); p != nullptr && *next_ < time_.steps; p = next()) {
     const auto& sample = p->sources[source];
     if (!sample.has) break;  // wait for it
-    receive(p->stamp, sample.x, sample.d_hat);
+    receive(p->stamp, sample.x, sample.d_hat, sample.transport);
     pending_.release(*p);
     ++*next_;
   }
@@ -126,13 +132,21 @@ void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x,
   set_state(ComponentState::Running);
 }
 
-void ControllerService::receive(const StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat) {
-  if (!link_) {
+void ControllerService::receive(const StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat,
+                                double transport) {
+  if (!link_ && !timed_link_) {
     answer(stamp, x, d_hat);
     return;
   }
-  if (link_->send(stamp.step)) in_flight_.emplace(stamp.step, Sample{x, d_hat});
-  if (const auto j = link_->take(stamp.step)) {
+  std::optional<std::uint64_t> j;
+  if (link_) {  // lockstep: on the step grid
+    if (link_->send(stamp.step)) in_flight_.emplace(stamp.step, Sample{x, d_hat});
+    j = link_->take(stamp.step);
+  } else {  // real time: this instant is now; sample k is held until its arrival on the monotonic clock
+    if (timed_link_->send(stamp.step, transport)) in_flight_.emplace(stamp.step, Sample{x, d_hat});
+    j = timed_link_->take();
+  }
+  if (j) {
     const auto it = in_flight_.find(*j);
     held_ = std::move(it->second);
     in_flight_.erase(in_flight_.begin(), std::next(it));
@@ -153,5 +167,10 @@ void ControllerService::receive(const StepStamp& stamp, const Eigen::VectorXd& x
 }
 
 void ControllerService::on_resend() { publish(last_message_); }
+
+std::vector<LinkReport> ControllerService::link_reports() const {
+  if (!timed_link_) return {};
+  return {timed_link_->report()};
+}
 
 }  // namespace dobcsim::services

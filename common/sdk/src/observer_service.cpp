@@ -39,7 +39,11 @@ ObserverService::ObserverService(const config::Scenario& scenario, const std::st
   if (!observer_) throw std::invalid_argument("observer '" + name + "' has no observer object");
   if (auto model = net::link_model(scenario.network, net::LinkKind::PlantToObserver, "plant", name)) {
     on_missing_ = model->spec().on_missing;
-    link_.emplace(std::move(*model), scenario.time.step, net::LinkQueue::Receiver::SampleInstants);
+    if (scenario.run.mode == config::RunMode::Realtime) {
+      timed_link_.emplace(std::move(*model));
+    } else {
+      link_.emplace(std::move(*model), scenario.time.step, net::LinkQueue::Receiver::SampleInstants);
+    }
   }
 }
 
@@ -59,9 +63,9 @@ void ObserverService::handle(const Delivery& delivery) {
     }
     return;
   }
-  receive(*out);  // finish_step moves next_ on
+  receive(*out, delivery.transport);  // finish_step moves next_ on
   for (auto* p = next_pending(); p != nullptr; p = next_pending()) {
-    receive(*p);
+    receive(*p, 0.0);  // kept, out of order: its transport is not known
     pending_.release(*p);
   }
 }
@@ -70,14 +74,21 @@ const PlantOutput* ObserverService::next_pending() const {
   return pending_.find_if([&](const PlantOutput& p) { return p.stamp.step == *next_; });
 }
 
-void ObserverService::receive(const PlantOutput& out) {
+void ObserverService::receive(const PlantOutput& out, double transport) {
   // --timing: one sample's estimate (update, prediction or the initial value, with the checks of its result)
-  if (auto timed = time_step(); !link_) {
+  if (auto timed = time_step(); !link_ && !timed_link_) {
     update(out);
   } else {
     const std::uint64_t k = out.stamp.step;
-    if (link_->send(k)) in_flight_.emplace(k, out);
-    if (const auto j = link_->take(k)) {
+    std::optional<std::uint64_t> j;
+    if (link_) {  // lockstep: on the step grid
+      if (link_->send(k)) in_flight_.emplace(k, out);
+      j = link_->take(k);
+    } else {  // real time: this instant is now; sample k is held until its arrival on the monotonic clock
+      if (timed_link_->send(k, transport)) in_flight_.emplace(k, out);
+      j = timed_link_->take();
+    }
+    if (j) {
       const auto it = in_flight_.find(*j);
       PlantOutput seen = std::move(it->second);
       in_flight_.erase(in_flight_.begin(), std::next(it));
@@ -92,6 +103,11 @@ void ObserverService::receive(const PlantOutput& out) {
     }
   }
   finish_step(out.stamp);
+}
+
+std::vector<LinkReport> ObserverService::link_reports() const {
+  if (!timed_link_) return {};
+  return {timed_link_->report()};
 }
 
 PlantOutput ObserverService::held(const StepStamp& stamp) const {

@@ -34,7 +34,11 @@ PlantService::PlantService(const config::Scenario& scenario, std::unique_ptr<sim
       disturbance_link_(net::link_model(scenario.network, net::LinkKind::DisturbanceToPlant, "disturbance", "plant")),
       step_(scenario.time.step) {
   if (auto link = net::link_model(scenario.network, net::LinkKind::ControllerToPlant, "controller", "plant")) {
-    actuator_.emplace(std::move(*link), scenario.time.step, net::LinkQueue::Receiver::EventDriven);
+    if (realtime_) {
+      timed_actuator_.emplace(std::move(*link));
+    } else {
+      actuator_.emplace(std::move(*link), scenario.time.step, net::LinkQueue::Receiver::EventDriven);
+    }
   }
 }
 
@@ -62,13 +66,28 @@ void PlantService::handle(const Delivery& delivery) {
       latencies_.add(std::chrono::duration<double>(Clock::now() - missed_published_at_).count());
       missed_ = false;
     }
-    if (c->stamp.step < k_ || c->stamp.step >= time_.steps) return;  // stale, or beyond the last interval
+    const bool stale = c->stamp.step < k_;
+    if ((stale && !timed_actuator_) || c->stamp.step >= time_.steps) return;  // stale, or beyond the last interval
     if (c->u.size() != m) {
       throw std::invalid_argument("control command from '" + c->controller + "' at step " + std::to_string(c->stamp.step) +
                                   " has " + std::to_string(c->u.size()) + " entries, expected " + std::to_string(m));
     }
+    if (timed_actuator_) {
+      // Real time, modelled actuator link: the owner's u_j is held from now to now + τ_j (integrate_interval applies
+      // it there), also when the real network brought it after T_{j+1}; the latency is the real one, to its reception.
+      const auto* who = owner_name();
+      if (who != nullptr && *who == c->controller) {
+        if (c->stamp.step == k_ && published_) latencies_.add(std::chrono::duration<double>(Clock::now() - published_at_).count());
+        if (timed_actuator_->send(c->stamp.step, delivery.transport)) in_flight_[c->stamp.step] = c->u;
+      }
+    }
+    if (stale) return;
     auto* slot = commands_.find_if([&](const ControlCommand& e) { return e.stamp.step == c->stamp.step && e.controller == c->controller; });
     *(slot != nullptr ? slot : &commands_.acquire()) = *c;  // assigned over a released entry: no allocation
+    if (timed_actuator_) {
+      pause_if_held();
+      return;
+    }
   } else if (const auto* d = std::get_if<Disturbance>(&delivery.message)) {
     if (d->stamp.step + d->count() <= k_) return;  // all in the past
     if (d->d.rows() != m || d->V.rows() != m) {
@@ -81,7 +100,7 @@ void PlantService::handle(const Delivery& delivery) {
   }
   if (realtime_) {
     // A command that arrives in time is applied now; output k+1 still waits for its slot T_{k+1}.
-    if (published_ && k_ < time_.steps) {
+    if (published_ && k_ < time_.steps && !timed_actuator_) {  // (with a modelled link: at T_{k+1}, on_wakeup)
       if (const auto* cmd = owner_command()) integrate(cmd, cmd->controller);
     }
     pause_if_held();
@@ -126,6 +145,11 @@ void PlantService::on_writer_liveliness(const WriterLiveliness& change) {
                  static_cast<unsigned long long>(k_));
   }
   if (!realtime_) advance();
+}
+
+std::vector<LinkReport> PlantService::link_reports() const {
+  if (!timed_actuator_) return {};
+  return {timed_actuator_->report()};
 }
 
 void PlantService::on_resend() {
@@ -234,7 +258,7 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
     }
     u_prev_source_.assign(applied_owner_).append(" (held)");  // in place: no allocation once long enough
   } else {
-    latencies_.add(std::chrono::duration<double>(now - published_at_).count());
+    if (!timed_actuator_) latencies_.add(std::chrono::duration<double>(now - published_at_).count());
     if (!applied_owner_.empty() && who != applied_owner_) {
       // Bumpless transfer: start from the input that was applied and blend towards the new owner's.
       blend_offset_ = (u_prev_.size() ? u_prev_ : cmd->u) - cmd->u;
@@ -302,6 +326,29 @@ void PlantService::see_segment(const Disturbance& batch, std::uint64_t k) {
 
 void PlantService::integrate_interval(const Eigen::VectorXd& u) {
   const double t0 = time_.time_of(k_), t1 = time_.time_of(k_ + 1);
+  if (timed_actuator_) {
+    // Real time: what arrived over [T_k, T_{k+1}) on the monotonic clock takes effect at t_k + (a_j − T_k).
+    Eigen::VectorXd u0 = u_in_effect_;
+    std::vector<sim::InputSwitch> switches;
+    const double T_k = TimedLink::seconds(deadline(k_));
+    for (const auto& a : timed_actuator_->due(deadline(k_ + 1))) {
+      const auto it = in_flight_.find(a.sample);
+      u_in_effect_ = it->second;
+      in_flight_.erase(in_flight_.begin(), std::next(it));  // older commands can only arrive late now
+      const double at = t0 + std::clamp(a.at - T_k, 0.0, 0.999999 * (t1 - t0));  // a command held from before: at t_k
+      if (at <= t0) {
+        u0 = u_in_effect_;
+      } else if (!switches.empty() && at <= switches.back().t) {
+        switches.back().u = u_in_effect_;
+      } else {
+        switches.push_back({at, u_in_effect_});
+      }
+    }
+    const auto timed = time_step();
+    plant_->advance(t0, t1, x_, u0, switches, seen_);
+    u_prev_ = u_in_effect_;
+    return;
+  }
   if (!actuator_) {
     static const std::vector<sim::InputSwitch> none;
     const auto timed = time_step();  // --timing: the integrator's step alone
@@ -361,7 +408,8 @@ PlantService::Clock::time_point PlantService::wakeup_time() const {
 
 void PlantService::on_wakeup() {
   if (published_ && k_ < time_.steps) {
-    integrate(nullptr, {});  // the owner's command did not come in time
+    const auto* cmd = timed_actuator_ ? owner_command() : nullptr;  // with a modelled link: integrated at T_{k+1}
+    integrate(cmd, cmd != nullptr ? cmd->controller : std::string());  // else: the owner's command did not come in time
   }
   if (!published_ && k_ <= time_.steps) {
     if (pause_if_held()) return;

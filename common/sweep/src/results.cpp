@@ -1,6 +1,7 @@
 #include "dobcsim/sweep/results.h"
 
 #include "dobcsim/config/readers.h"
+#include "dobcsim/orchestrator/spawn.h"
 
 #include <nlohmann/json.hpp>
 
@@ -142,15 +143,11 @@ std::vector<std::pair<std::string, double>> flatten_metrics(const std::string& t
 CaseResult read_case_result(const fs::path& dir) {
   CaseResult r;
   if (!fs::exists(dir / "run.json")) {
-    // Started but no verdict: dobcsim-run refused the case or died; its last words are in run.log.
-    std::string last;
-    if (std::ifstream log(dir / "run.log"); log) {
-      for (std::string line; std::getline(log, line);) {
-        if (!line.empty()) last = line;
-      }
-    }
-    r.status = last.empty() ? CaseResult::Status::Missing : CaseResult::Status::Failed;
-    r.verdict = last.empty() ? "not run" : last;
+    // Started but no verdict: dobcsim-run refused the case or died; its error line (runtime::error_line: its own
+    // "dobcsim-run: …" report, else the first line with "error", else the last line) is quoted from run.log.
+    const std::string line = runtime::log_error_line(dir / "run.log", "dobcsim-run");
+    r.status = line.empty() ? CaseResult::Status::Missing : CaseResult::Status::Failed;
+    r.verdict = line.empty() ? "not run" : "no verdict; its log says: \"" + line + "\" (" + (dir / "run.log").string() + ")";
     return r;
   }
   try {

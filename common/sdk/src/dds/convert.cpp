@@ -195,6 +195,10 @@ void to_core(const msg::ComponentStatus& m, Status& out) {
     if (!topic) throw std::invalid_argument("unknown topic '" + d.topic() + "' in the drop counts");
     s.drops.push_back({*topic, d.unbound(), d.malformed()});
   }
+  for (const auto& l : m.links()) {
+    s.links.push_back({l.link(), l.sent(), l.delivered(), l.lost(), l.late(), l.unarrived(), l.delay_mean_ms(),
+                       l.delay_p50_ms(), l.delay_p99_ms(), l.delay_max_ms(), l.transport_mean_ms()});
+  }
   out = std::move(s);
 }
 void to_dds(const Status& m, msg::ComponentStatus& out) {
@@ -228,6 +232,22 @@ void to_dds(const Status& m, msg::ComponentStatus& out) {
     td.unbound(d.unbound);
     td.malformed(d.malformed);
     out.drops().push_back(td);
+  }
+  out.links().clear();
+  for (const auto& l : m.links) {
+    msg::LinkReport lr;
+    lr.link(l.link);
+    lr.sent(l.sent);
+    lr.delivered(l.delivered);
+    lr.lost(l.lost);
+    lr.late(l.late);
+    lr.unarrived(l.unarrived);
+    lr.delay_mean_ms(l.delay_mean_ms);
+    lr.delay_p50_ms(l.delay_p50_ms);
+    lr.delay_p99_ms(l.delay_p99_ms);
+    lr.delay_max_ms(l.delay_max_ms);
+    lr.transport_mean_ms(l.transport_mean_ms);
+    out.links().push_back(lr);
   }
 }
 

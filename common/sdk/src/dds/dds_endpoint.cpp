@@ -213,6 +213,8 @@ struct TypedReaderListener final : ReaderListener {
         if (!std::holds_alternative<Core>(d.message)) d.message = Core{};
         handle_id(info.publication_handle, d.writer);
         d.participant.assign(d.writer, 0, 24);  // the writer GUID's prefix: its participant
+        // Both stamps are the wall clock of this host's Fast DDS (measurement only: a real-time link's report).
+        d.transport = std::max(0.0, 1e-9 * static_cast<double>(info.reception_timestamp.to_ns() - info.source_timestamp.to_ns()));
         try {
           to_core(sample, std::get<Core>(d.message));
         } catch (const std::exception& e) {

@@ -22,6 +22,13 @@
 //   event-driven (the plant's actuator): u_j takes effect at a_j itself, inside the step interval; the plant
 //     integrates up to a_j and switches (exact for delays that are not multiples of h).
 //   Either way a sample that arrives after a newer one (or with it) is late: it is never used.
+//
+// In real time (run.mode: realtime; TimedLinkQueue) the same draws are applied on the monotonic clock instead of the
+// step grid: sample k, received at r_k (after the real transport), is held until a_k = r_k + τ_k, so the model's
+// delay comes on top of the real one, as netem's would. A receiver at sample instants (its instant is the real
+// arrival of its input's newest sample) uses the newest sample held past its a_j; the actuator applies u_j at a_j.
+#include "dobcsim/record/step_timing.h"
+
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -49,6 +56,8 @@ struct DelayModel {
   std::vector<double> values;   ///< empirical [s]
   /// The largest delay it can draw [s].
   double bound() const;
+  /// The mean of its draws [s] (the truncated normal's own mean, not `a`).
+  double mean() const;
 };
 
 struct LossModel {
@@ -162,6 +171,53 @@ class LinkQueue {
   std::deque<InFlight> in_flight_;  // ordered by (step, offset, sample)
   std::optional<std::uint64_t> newest_;  // the newest sample delivered
   LinkCounts counts_;
+};
+
+/// One arrival of a real-time link: sample `sample` takes effect at `at` [s, the caller's monotonic timeline].
+struct TimedArrival {
+  std::uint64_t sample = 0;
+  double at = 0.0;
+};
+
+/// A link in real time, seen from its receiver (see the top of this file). Times are seconds on one monotonic
+/// timeline that the caller reads (steady_clock); nothing here reads a clock, so it is tested with given times.
+/// What it measures, per sample used: the delay from the sender's write to its use, (use − r_j) + transport_j, where
+/// transport_j (from the DDS source timestamp to the reception) is given by the caller, and the use is the instant
+/// that took it (sample instants) or its arrival a_j (event-driven). Fixed memory, whatever the run's length.
+class TimedLinkQueue {
+ public:
+  explicit TimedLinkQueue(LinkModel model);
+  /// Sample k, received at `received` [s], `transport` [s] after its sender wrote it (0 when unknown); false if the
+  /// model loses it. A sample already sent (a re-send) is ignored: false, nothing counted.
+  bool send(std::uint64_t k, double received, double transport);
+  /// Sample instants: the newest sample held past its arrival by `now`, if newer than the last one taken (the older
+  /// ones it passes are late); else nothing new (hold).
+  std::optional<std::uint64_t> take(double now);
+  /// Event-driven: the samples whose arrival is before `until`, in order of arrival, each newer than the one before
+  /// (a sample that arrives after a newer one is late, dropped).
+  std::vector<TimedArrival> due(double until);
+  /// Samples still held at the end of the run are unarrived.
+  void finish();
+  const LinkCounts& counts() const { return counts_; }
+  const record::StepTiming& delays() const { return delays_; }        ///< measured, of the samples used [s]
+  const record::StepTiming& transport() const { return transport_; }  ///< the real part alone [s]
+  const LinkModel& model() const { return model_; }
+  std::size_t held() const { return held_.size(); }  ///< samples in flight now
+
+ private:
+  struct Held {
+    double at;        // a_j = r_j + τ_j
+    double received;  // r_j
+    double transport;
+    std::uint64_t sample;
+  };
+  void use(const Held& h, double when);
+  LinkModel model_;
+  std::deque<Held> held_;  // ordered by (at, sample)
+  std::optional<std::uint64_t> newest_;  // the newest sample used
+  std::optional<std::uint64_t> last_sent_;
+  LinkCounts counts_;
+  record::StepTiming delays_, transport_;
 };
 
 /// The name of a link instance: "<from>-><to>".

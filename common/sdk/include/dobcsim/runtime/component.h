@@ -130,6 +130,8 @@ class Component {
   virtual std::string waiting_for() const { return {}; }
   /// Loop statistics for the status (the plant reports them).
   virtual LoopStats loop_stats() const { return {}; }
+  /// Real time: the modelled links it receives on, as measured so far (for the status; net::TimedLinkQueue).
+  virtual std::vector<LinkReport> link_reports() const { return {}; }
   /// A wall-clock wake-up the component wants (real-time pacing): on_wakeup() runs at or after this time.
   virtual std::chrono::steady_clock::time_point wakeup_time() const { return std::chrono::steady_clock::time_point::max(); }
   virtual void on_wakeup() {}

@@ -28,6 +28,9 @@ struct Delivery {
   Message message;
   std::string writer;
   std::string participant;
+  /// [s] from the sender's write to the reception here, from the transport's timestamps (DDS: the source and
+  /// reception timestamps); 0 where unknown (the in-memory bus). Measurement only (real-time link reports).
+  double transport = 0.0;
 };
 /// A sample that arrived but was refused (non-finite value, wrong shape); never reaches the component logic.
 struct Rejected {

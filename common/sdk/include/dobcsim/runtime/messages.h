@@ -158,6 +158,15 @@ struct TopicDrops {
   std::uint64_t malformed = 0;  ///< refused on receipt (shape, non-finite, enum) from a non-member
 };
 
+/// One link as its receiver measured it in real time (net::TimedLinkQueue; measurement only, never an input to a
+/// result): the counts, and the delay from the sender's write to the use of the samples used (ms).
+struct LinkReport {
+  std::string link;  ///< the instance, "plant->dob"
+  std::uint64_t sent = 0, delivered = 0, lost = 0, late = 0, unarrived = 0;
+  double delay_mean_ms = 0.0, delay_p50_ms = 0.0, delay_p99_ms = 0.0, delay_max_ms = 0.0;
+  double transport_mean_ms = 0.0;  ///< the real transport's part of the mean (DDS source timestamp to reception)
+};
+
 /// dobcsim/run/status — each component's state, published on change and as a heartbeat.
 struct Status {
   std::string name;
@@ -170,6 +179,7 @@ struct Status {
   std::string message;  ///< why it failed, or what it waits for
   LoopStats stats;      ///< the plant's; zero for the others
   std::vector<TopicDrops> drops;  ///< what it dropped so far, per topic (only topics with drops)
+  std::vector<LinkReport> links;  ///< real time: the modelled links it receives on, as measured so far
 };
 
 /// dobcsim/record — what a component did, for the recorder, `count` consecutive steps at a time (one message

@@ -18,12 +18,14 @@
 //
 // Network (scenario `network:` links plant->controller or observer->controller, net/link.h): at t_k the law gets the
 // newest sample that has arrived, as if current, and again the same one when nothing new has arrived (hold); before
-// the first arrives the command is 0.
+// the first arrives the command is 0. In real time (TimedLink) the same rule runs on the monotonic clock: its
+// instant is the real arrival of its input's sample k, and sample j is held until r_j + τ_j.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/net/link.h"
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/runtime/recycled.h"
+#include "dobcsim/services/timed_link.h"
 
 #include <algorithm>
 #include <map>
@@ -54,7 +56,8 @@ class ControllerService final : public runtime::Component {
   /// u_k from x and d̂ (d̂ ignored by state feedback).
   void answer(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
   /// Step k's sample, in order: through the link (if any) to answer().
-  void receive(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat);
+  void receive(const runtime::StepStamp& stamp, const Eigen::VectorXd& x, const Eigen::VectorXd& d_hat, double transport);
+  std::vector<runtime::LinkReport> link_reports() const override;
 
   config::TimeSettings time_;
   std::unique_ptr<sdk::ControlLaw> law_;
@@ -72,6 +75,7 @@ class ControllerService final : public runtime::Component {
   struct Source {
     bool has = false;
     Eigen::VectorXd x, d_hat;
+    double transport = 0.0;  // [s] measured (Delivery::transport)
   };
   struct Pending {
     runtime::StepStamp stamp;
@@ -80,7 +84,8 @@ class ControllerService final : public runtime::Component {
   runtime::Recycled<Pending> pending_;
   /// Step `stamp`'s entry, made (every source empty) if it is not there.
   Pending& slot(const runtime::StepStamp& stamp);
-  std::optional<net::LinkQueue> link_;     // the link of its input, when modelled
+  std::optional<net::LinkQueue> link_;     // the link of its input, when modelled (lockstep)
+  std::optional<TimedLink> timed_link_;    // … in real time
   std::map<std::uint64_t, Sample> in_flight_;
   std::optional<Sample> held_;             // the newest sample that arrived
   runtime::Message last_message_{runtime::ControlCommand{}};  // the latest command, re-sent as is

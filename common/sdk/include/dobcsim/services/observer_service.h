@@ -12,10 +12,12 @@
 // Network (scenario `network:` link plant->observer, net/link.h): at t_k the observer uses the newest sample that
 // has arrived as if it were sample k. When none has arrived since t_{k−1} it holds that one (on_missing: hold) or
 // runs its model one step open loop (predict: Observer::predict, e.g. ŵ_k = e^{Wh} ŵ_{k−1}; an observer that cannot
-// predict holds). Before the first sample arrives it reports Observer::initial().
+// predict holds). Before the first sample arrives it reports Observer::initial(). In real time (TimedLink) the same
+// rule runs on the monotonic clock: its instant is the real arrival of sample k, and sample j is held until r_j + τ_j.
 #include "dobcsim/config/scenario.h"
 #include "dobcsim/net/link.h"
 #include "dobcsim/runtime/component.h"
+#include "dobcsim/services/timed_link.h"
 #include "dobcsim/sdk/observer.h"
 
 #include "dobcsim/runtime/recycled.h"
@@ -41,8 +43,10 @@ class ObserverService final : public runtime::Component {
     const auto last = std::min(until_step, end_step_);
     return next_ ? *next_ >= last : first_step_ >= last;
   }
-  /// Sample k, in order: through the link (if any) to update() or predict(), then publish and record.
-  void receive(const runtime::PlantOutput& out);
+  std::vector<runtime::LinkReport> link_reports() const override;
+  /// Sample k, in order: through the link (if any) to update() or predict(), then publish and record. `transport`:
+  /// the delivery's measured transport [s] (a real-time link's report).
+  void receive(const runtime::PlantOutput& out, double transport);
   /// The estimate at `seen`'s stamp from the sample `seen` (sample k itself, or the newest that arrived).
   void update(const runtime::PlantOutput& seen);
   void predict(const runtime::StepStamp& stamp);
@@ -68,7 +72,8 @@ class ObserverService final : public runtime::Component {
   // Samples that came ahead of the next one (out of order), kept until their turn. Sample k itself, the usual
   // case, is handled straight from the delivery: no copy, and with update_into no allocation per step.
   runtime::Recycled<runtime::PlantOutput> pending_;
-  std::optional<net::LinkQueue> link_;                       // plant->observer, when modelled
+  std::optional<net::LinkQueue> link_;                       // plant->observer, when modelled (lockstep)
+  std::optional<TimedLink> timed_link_;                      // … in real time
   net::OnMissing on_missing_ = net::OnMissing::Hold;
   std::map<std::uint64_t, runtime::PlantOutput> in_flight_;  // samples on the link, by step
 };

@@ -14,10 +14,13 @@
 // Real time: sample k goes out at wall time T_k = T_0 + k h; the owner's command must arrive before T_{k+1}, or the
 // step is a deadline miss and the previous input is held. The plant never waits longer than the step.
 //
-// Network (scenario `network:`, lockstep only, net/link.h): the owner's u_k goes through the link controller->plant
+// Network (scenario `network:`, net/link.h): the owner's u_k goes through the link controller->plant
 // and takes effect when it arrives, at t_k + τ_k, inside the interval if τ_k is not a whole number of steps (the
 // integration stops there and switches); until the first command arrives the input is 0. A lost command leaves
 // the input as it was. Output k then reports as u_{k−1} the input in effect at the end of [t_{k−1}, t_k).
+// In real time (TimedLink) the owner's u_j is held from its reception r_j to r_j + τ_j on the monotonic clock, and
+// interval k is integrated at T_{k+1} with u_j switched in at t_k + (r_j + τ_j − T_k). A deadline miss is still a
+// command not received by T_{k+1} (the real network's part); the latency is to the reception.
 // The link disturbance->plant makes the plant see the disturbance late, d(t − τ_k) on [t_k, t_{k+1}), or held at
 // its last value over an interval whose segment was lost; y_k and the recording use the disturbance seen.
 //
@@ -35,6 +38,7 @@
 #include "dobcsim/record/step_timing.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/runtime/recycled.h"
+#include "dobcsim/services/timed_link.h"
 #include "dobcsim/sim/plant_stepper.h"
 
 #include <chrono>
@@ -68,6 +72,7 @@ class PlantService final : public runtime::Component {
   void on_resend() override;
   std::string waiting_for() const override;
   runtime::LoopStats loop_stats() const override;
+  std::vector<runtime::LinkReport> link_reports() const override;
   Clock::time_point wakeup_time() const override;
   void on_wakeup() override;
 
@@ -108,6 +113,7 @@ class PlantService final : public runtime::Component {
   bool seen_shifted_ = false;                               // seen_ is not the generator's (delayed or held)
   // Network (lockstep): the actuator link and the commands in flight on it; the disturbance link.
   std::optional<net::LinkQueue> actuator_;
+  std::optional<TimedLink> timed_actuator_;  // … in real time
   std::map<std::uint64_t, Eigen::VectorXd> in_flight_;
   Eigen::VectorXd u_in_effect_;
   std::optional<net::LinkModel> disturbance_link_;
