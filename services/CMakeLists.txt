@@ -37,6 +37,9 @@ target_link_libraries(dobcsim-design PRIVATE dobcsim::core CLI11::CLI11)
 dobcsim_set_warnings(dobcsim-design)
 install(TARGETS dobcsim-design RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# dobcsim-fmu-export and the DOBC FMU's binary it embeds (docs/fmi.md, "The paper's DOBC as an FMU").
+add_subdirectory(fmu_export)
+
 # Python control laws (pybind11, embedded interpreter): `component: python:LAW.py`. Built when pybind11 and the
 # Python headers are there (scripts/install-deps.sh installs them). Debian's interpreter, so its numpy is found.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)

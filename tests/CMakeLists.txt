@@ -70,11 +70,15 @@ dobcsim_add_gtest(system_tests
   LABELS system TIMEOUT 600)
 # DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that
 # neither the reliable protocol nor the components' re-sends brought to the observer for 10 s; Fast DDS 2.9's secure
-# path, cause not found: docs/security.md). Alone, it has not stalled.
+# path, cause not found: docs/security.md). Alone, it has not stalled. Under stress-ng it stalled once in 87 secure runs
+# (2026-12-21, with the rogue participants of Security.ASecureRun…): not gone, so RUN_SERIAL stays.
 add_executable(security_tests system/security_test.cpp)
 target_link_libraries(security_tests PRIVATE dobcsim::orchestrator nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(security_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 dobcsim_set_warnings(security_tests)
+# Security.ThreeSecureRunsAtOnceBesideStressNg… (three secure runs at once beside stress-ng on both cores, twice:
+# 47-72 s) needs RUN_SERIAL in any case, as the load tests do. Once the others may run in parallel, discover it
+# apart (TEST_FILTER) to keep it alone.
 gtest_discover_tests(security_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS system RUN_SERIAL TRUE)
 add_dependencies(security_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller
                  dobcsim-rogue dobcsim-pki)
@@ -114,7 +118,7 @@ set(DOBCSIM_STAGE ${PROJECT_BINARY_DIR}/sdk-stage)
 set(DOBCSIM_EXAMPLES_BIN ${PROJECT_BINARY_DIR}/examples)
 add_test(NAME sdk.install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${DOBCSIM_STAGE})
 set_tests_properties(sdk.install PROPERTIES FIXTURES_SETUP sdk_stage LABELS system-sdk)
-foreach(example saturated_dobc eso dc_motor gust)
+foreach(example saturated_dobc eso dc_motor gust fmu_plant)
   add_test(NAME sdk.example.${example}.build
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}/examples/${example} -DBINARY=${DOBCSIM_EXAMPLES_BIN}/${example}
                    -DPREFIX=${DOBCSIM_STAGE} -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
@@ -123,7 +127,7 @@ foreach(example saturated_dobc eso dc_motor gust)
                        LABELS system-sdk TIMEOUT 600)
 endforeach()
 add_executable(sdk_tests sdk/saturated_dobc_test.cpp sdk/eso_test.cpp sdk/dc_motor_test.cpp sdk/gust_test.cpp sdk/python_law_test.cpp sdk/python_observer_test.cpp
-                         sdk/installed_test.cpp)
+                         sdk/installed_test.cpp sdk/fmu_plant_example_test.cpp)
 target_link_libraries(sdk_tests PRIVATE dobcsim::orchestrator nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(sdk_tests PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DOBCSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                              DOBCSIM_EXAMPLES_BIN="${DOBCSIM_EXAMPLES_BIN}" DOBCSIM_STAGE="${DOBCSIM_STAGE}")
@@ -158,3 +162,19 @@ if(NOT DOBCSIM_SANITIZE)
            COMMAND bash ${PROJECT_SOURCE_DIR}/bench/long_run.sh 100000 --domain 228 --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
   set_tests_properties(long_run.in_process long_run.distributed PROPERTIES LABELS slow TIMEOUT 300)
 endif()
+
+# Chaos, seeded (issue 27 item 5; docs/chaos.md): scripts/chaos kills (SIGKILL), stops (SIGSTOP) and continues
+# (SIGCONT) components and starts impostors (a second component under a member's name, dobcsim-rogue) at seeded
+# simulation steps of standby runs with a timeline, and checks that every verdict is the one its model predicts
+# (a named failure or a standby's takeover, never "ok" when it is not, never a hang), that no acknowledged row is
+# lost, that nothing is left running or in /dev/shm, and that the same seed gives the same verdicts twice. Bounded:
+# seed 222 gives 8 faults of 5 kinds over three 20 s runs, run twice (about 1 min on 2 cores). chaos.checks_can_fail
+# sabotages one short run's cleanup and passes only if the orphan, lost-row and shm checks catch it. DDS domains
+# 201 and 202 (200-204 are the chaos script's; 200 is its default for runs by hand).
+add_test(NAME chaos.seeded
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/chaos --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 --seed 222 --rate 0.3 --duration 20 --runs 3 --repeat 2 --domain 201)
+add_test(NAME chaos.checks_can_fail
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/chaos --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --self-test
+                 --domain 202)
+set_tests_properties(chaos.seeded chaos.checks_can_fail PROPERTIES LABELS "system;chaos" TIMEOUT 300)

@@ -24,6 +24,7 @@ add_library(dobcsim_sdk STATIC
   src/observers.cpp
   src/plants.cpp
   src/fmu_plant.cpp
+  src/fmu_law.cpp
   src/disturbances.cpp
   src/service_factory.cpp
   src/realtime.cpp

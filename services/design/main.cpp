@@ -109,6 +109,10 @@ int main(int argc, char** argv) {
       print("observer '" + o.name + "'", *o.designed, o.L);
     }
     for (auto& c : s.controllers) {
+      if (c.law == config::ControllerLaw::Fmu) {
+        std::printf("controller '%s' — an FMU (law: fmu): its gains are the FMU's, nothing to verify here\n", c.name.c_str());
+        continue;
+      }
       if (c.law == config::ControllerLaw::Component) {
         std::printf("controller '%s' — component '%s': its own parameters, nothing to verify here\n", c.name.c_str(),
                     c.component.c_str());

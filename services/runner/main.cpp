@@ -10,18 +10,21 @@
 #include "dobcsim/record/atomic_file.h"
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/runtime/run_id.h"
+#include "dobcsim/sdk/fmu_plant.h"
 #include "dobcsim/sdk/stop_signals.h"
 #include "dobcsim/orchestrator/launcher.h"
 #include "dobcsim/orchestrator/runner.h"
 #include "dobcsim/services/service_factory.h"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <system_error>
@@ -279,6 +282,89 @@ class DiscoveryServer {
   pid_t pid_ = -1;
 };
 
+// In one process an FMU's crash (a SIGSEGV in its code: an FMU plant's, or an FMU law's) would take the runner with
+// it, and no verdict would be written. So an in-process run with an FMU runs in a child dobcsim-run of its own (the same program, on the
+// resolved scenario, with $DOBCSIM_IN_PROCESS_CHILD set so that it runs the loop itself), which writes everything a
+// run writes; this process only waits, forwards a stop signal, and, if the child dies of a signal, writes the verdict
+// and run.json. The recording the child kept (recording.csv.partial) stays. The bytes are those of the run in one
+// process: the child is one.
+constexpr const char* kInProcessChild = "DOBCSIM_IN_PROCESS_CHILD";
+
+services::RunResult run_isolated(const config::Scenario& s, const fs::path& dir, const Options& o, const std::string& run_id,
+                                 sdk::StopSignals& signals) {
+  fs::create_directories(dir / "logs");
+  const fs::path copy = dir / "logs" / "in-process-scenario.yaml";  // not in --out itself: a run refuses its input's folder
+  fs::copy_file(dir / "scenario.yaml", copy, fs::copy_options::overwrite_existing);
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<std::string> args = {ec ? (o.bin_dir / "dobcsim-run").string() : self.string(), copy.string(), "--in-process",
+                                   "--out", dir.string(), "--no-plots", "--record", "csv", "--run-id", run_id};
+  if (o.quiet) args.push_back("-q");
+  if (o.accept_degraded) args.push_back("--accept-degraded");
+  if (o.timing) args.push_back("--timing");
+  for (const auto& f : o.faults) args.insert(args.end(), {"--fault", f});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::system_error(errno, std::generic_category(), "cannot fork the in-process run of " + s.name);
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);
+    ::setenv(kInProcessChild, "1", 1);
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  // A stop signal for this process goes to the child, which ends the run with its own verdict.
+  const auto armed = signals.on_signal([pid](int sig) { ::kill(pid, sig == SIGINT ? SIGINT : SIGTERM); });
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  services::RunResult r;
+  r.headline.clear();  // the child printed its verdict line
+  if (WIFEXITED(status)) {
+    r.exit_code = WEXITSTATUS(status) == 127 ? kExitSetup : WEXITSTATUS(status);
+    for (const char* f : {"recording.csv", "metrics.json", "run.json"}) {
+      if (fs::exists(dir / f)) r.files.push_back(dir / f);
+    }
+    if (WEXITSTATUS(status) == 127) {
+      r.headline = "FAILED";
+      r.verdict = "could not start the in-process run (" + args.front() + ")";
+    }
+    return r;
+  }
+  const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  r.exit_code = kExitFailed;
+  r.headline = "FAILED";
+  std::string fmus;  // the FMUs that ran in it
+  if (s.plant.fmu) fmus = "the FMU plant " + fs::path(s.plant.fmu->path).filename().string();
+  for (const auto& c : s.controllers) {
+    if (c.law == config::ControllerLaw::Fmu && c.fmu) {
+      fmus += (fmus.empty() ? "" : " and ") + ("controller '" + c.name + "''s FMU " + fs::path(c.fmu->path).filename().string());
+    }
+  }
+  r.verdict = "the in-process run (pid " + std::to_string(pid) + ") " + runtime::describe_wait_status(status) + ", with " +
+              fmus + " in it; its recording so far is recording.csv.partial (run it without --in-process to keep each "
+              "component in a process of its own)";
+  nlohmann::ordered_json j;
+  j["scenario"] = s.name;
+  j["description"] = s.description;
+  j["run_id"] = run_id;
+  j["status"] = "failed";
+  j["verdict"] = r.verdict;
+  j["signal"] = sig;
+  j["mode"] = s.run.mode == config::RunMode::Lockstep ? "lockstep" : "realtime";
+  j["in_process"] = true;
+  j["metrics"] = nullptr;
+  record::write_file_atomic(dir / "run.json", j.dump(2) + "\n");
+  r.files.push_back(dir / "run.json");
+  return r;
+}
+
 services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Options o, const std::string& run_id,
                             sdk::StopSignals& signals) {
   o.dds.run_id = run_id;
@@ -326,6 +412,10 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
     services::ExternalLauncher launcher;
     return services::Runner(s, *ep, launcher, ropt).run();
   }
+  const bool has_fmu = s.plant.fmu || std::any_of(s.controllers.begin(), s.controllers.end(), [](const config::ControllerSettings& c) {
+                        return c.law == config::ControllerLaw::Fmu;
+                      });
+  if (o.in_process && has_fmu && std::getenv(kInProcessChild) == nullptr) return run_isolated(s, dir, o, run_id, signals);
   if (o.in_process) {
     runtime::InMemoryBus bus;
     auto ep = bus.connect(runtime::endpoint_spec(runtime::Role::Runner, "runner"));
@@ -486,7 +576,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dobcsim-run: %s\n", e.what());
     return kExitBadInput;
   }
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+  const bool child = std::getenv(kInProcessChild) != nullptr;  // run_isolated's child: its parent checked them
+  for (std::size_t i = 0; i < scenarios.size() && !child; ++i) {
     if (const int code = check_components(scenarios[i], o.scenarios[i], o); code != 0) return code;
   }
   const bool several = scenarios.size() > 1;
@@ -548,6 +639,15 @@ int main(int argc, char** argv) {
     const fs::path dir = run_dir(s);
     services::RunResult r;
     try {
+      // An FMU plant's units reach the plots and tables when the scenario's signals: do not declare them.
+      try {
+        if (const auto note = sdk::complete_signals_from_fmu(s); !note.empty()) {
+          std::fprintf(stderr, "[%s] note: %s\n", s.name.c_str(), note.c_str());
+        }
+      } catch (const std::exception& e) {  // never fatal: the names stay x1, x2, …; the plant's check judges the FMU
+        std::fprintf(stderr, "[%s] note: the FMU's units could not be read (%s); the plots name x1, x2, … without units\n",
+                     s.name.c_str(), e.what());
+      }
       fs::create_directories(dir);
       std::ostringstream resolved;
       config::write_scenario(s, resolved);
@@ -561,7 +661,7 @@ int main(int argc, char** argv) {
         record::write_file_atomic(dir / "gains.yaml", gains.str());
       }
       const std::string run_id = run_id_for(s, o, several);
-      if (!o.quiet) {
+      if (!o.quiet && !child) {
         std::fprintf(stderr, "[%s] run %s, %s%s, domain %d, output %s\n", s.name.c_str(), run_id.c_str(),
                      o.in_process ? "in one process"
                      : o.external ? "waiting for externally started components over Fast DDS"
@@ -573,7 +673,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "dobcsim-run: [%s] %s\n", s.name.c_str(), e.what());
       return kExitSetup;
     }
-    std::fprintf(stderr, "[%s] %s: %s\n", s.name.c_str(), r.headline.c_str(), r.verdict.c_str());
+    if (!r.headline.empty()) std::fprintf(stderr, "[%s] %s: %s\n", s.name.c_str(), r.headline.c_str(), r.verdict.c_str());
     // A failed or degraded run keeps its code (failed before degraded before a plot failure) and is still plotted
     // and compared: its traces up to the failure, its verdict and its partial metrics (metrics.partial.json).
     const auto rank = [](int code) {  // the worst decides: interrupted, failed, degraded, a plot failed, ok

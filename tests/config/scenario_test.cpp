@@ -632,6 +632,8 @@ void expect_declared(const ConfigNode& map, const std::string& section, const st
       expect_declared(value, "plant.integrator", ref, visited);
     } else if (path == "plant.fmu") {
       expect_declared(value, "plant.fmu", ref, visited);
+    } else if (path == "controllers.NAME.fmu") {
+      expect_declared(value, "controllers.NAME.fmu", ref, visited);
     } else if (path == "plant.f01" || path == "plant.f02") {
       each(value, "plant.f01[], plant.f02[]");
     } else if (path == "timeline[].disturbance") {
@@ -673,6 +675,10 @@ network:
   files.push_back(write("fmu.yaml", std::string("include: a4d.yaml\n") + kDobcTail +
                                         "plant:\n  fmu: {path: plant.fmu, interface: co-simulation, parameters: {k: 1}, "
                                         "inputs: {u: u+d}, state: x, output: y, substeps: 2, logging: true}\n"));
+  // An FMU as the law (law: fmu; dobcsim-fmu-export writes one): likewise opened by the controller, not at load.
+  std::ofstream(dir_ / "law.fmu") << "opened by the controller, not at load";
+  files.push_back(write("fmu_law.yaml", std::string("include: a4d.yaml\nname: t\ncontrollers:\n  dobc: {law: fmu, fmu: {path: law.fmu, ") +
+                                            "parameters: {use_u_applied: 1}, state: x, output: [u], logging: true}}\n"));
   std::set<std::string> visited;
   int loaded = 0;
   // The examples include scenarios/a4d/*.yaml by the include path, as dobcsim-run of this tree finds them.

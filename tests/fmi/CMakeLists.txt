@@ -16,7 +16,7 @@ endif()
 # FMUs as the plant of whole runs (in one process and over Fast DDS): label system.
 dobcsim_add_gtest(fmu_plant_tests
   SOURCES fmu_plant_test.cpp
-  LIBS dobcsim::orchestrator
+  LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
 target_compile_definitions(fmu_plant_tests PRIVATE DOBCSIM_TEST_FMU_DIR="${CMAKE_BINARY_DIR}/fmus")
 add_dependencies(fmu_plant_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller)
@@ -35,3 +35,12 @@ add_dependencies(fmu_system_tests dobcsim-run dobcsim-sweep dobcsim-plant dobcsi
 if(TARGET dobcsim-test-fmus)
   add_dependencies(fmu_system_tests dobcsim-test-fmus)
 endif()
+
+# The other direction: the paper's DOBC exported as an FMU (dobcsim-fmu-export) and loaded back as the law
+# (law: fmu): byte-identical to the built-in DOBC, in one process and over Fast DDS (docs/fmi.md). DDS domain 230.
+dobcsim_add_gtest(fmu_export_tests
+  SOURCES fmu_export_test.cpp
+  LIBS dobcsim::fmi dobcsim::orchestrator
+  LABELS system TIMEOUT 600)
+add_dependencies(fmu_export_tests dobcsim-fmu-export dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer
+                 dobcsim-controller)

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <optional>
 
@@ -176,6 +178,13 @@ TEST_F(FmuPlant, TheBouncingBallsImpactsAreStateEventsAtTheirClosedFormTimes) {
                             "\n    interface: model-exchange\n    inputs: {}\n    state: [h, v]\n";
     const auto r = run(write(std::string(name) + ".yaml", free_motion(name, fmu, "[1, 0]", 2.0)), name, {"--in-process"});
     ASSERT_EQ(r.exit_code, 0) << r.output;
+    // The scenario declares no signals: the FMU's names and units reach run.json (and so the plots and tables):
+    // h [m] and v [m/s], FMI 3's own unit attribute and FMI 2's <Real unit=…>.
+    const auto signals = nlohmann::json::parse(dobcsim::testing::read_file(dir_ / name / "run.json"))["signals"];
+    EXPECT_EQ(signals["x1"], (nlohmann::json{{"name", "h"}, {"unit", "m"}})) << name << ": " << signals.dump();
+    EXPECT_EQ(signals["x2"], (nlohmann::json{{"name", "v"}, {"unit", "m/s"}})) << name << ": " << signals.dump();
+    EXPECT_NE(r.output.find("the names and units of x are the FMU's (" + std::string(file) + ": h [m], v [m/s])"), std::string::npos)
+        << r.output;
     const auto c = dobcsim::testing::columns(csv(name));
     const auto t = numbers(c.at("t")), h = numbers(c.at("x1"));
     double err = 0.0;
@@ -263,6 +272,20 @@ TEST_F(FmuPlant, EachBadFmuIsANamedErrorAndTheRunnerSurvivesAnFmuThatFailsOrCras
   EXPECT_FALSE(fs::exists(dir_ / "fmu-crash" / "logs" / "tmp")) << "the components' TMPDIR folder is left";
   EXPECT_TRUE(fs::is_empty(tmpdir)) << "an unpacked FMU is left in TMPDIR: " << fs::directory_iterator(tmpdir)->path();
   EXPECT_TRUE(fs::exists(dir_ / "fmu-crash" / "logs" / "plant.log"));
+  // In one process the crash takes the process that runs the loop, not the runner: an in-process run with an FMU
+  // plant runs in a child dobcsim-run of its own, and the runner writes the verdict naming the signal and the FMU.
+  ::setenv("TMPDIR", tmpdir.c_str(), 1);
+  const auto one = run(one_state("fmu-crash-one", fmu("Faulty.fmu", "    parameters: {mode: 4, at: 0.5}\n    state: x\n")),
+                       "fmu-crash-one", {"--in-process"});
+  saved ? ::setenv("TMPDIR", saved->c_str(), 1) : ::unsetenv("TMPDIR");
+  EXPECT_EQ(one.exit_code, dobcsim::kExitFailed) << one.output;
+  EXPECT_NE(one.output.find("FAILED: the in-process run (pid "), std::string::npos) << one.output;
+  EXPECT_NE(one.output.find("SIGSEGV"), std::string::npos) << one.output;
+  EXPECT_NE(one.output.find("Faulty.fmu"), std::string::npos) << one.output;
+  const auto verdict = dobcsim::testing::read_file(dir_ / "fmu-crash-one" / "run.json");
+  EXPECT_NE(verdict.find("\"status\": \"failed\""), std::string::npos) << verdict;
+  EXPECT_NE(verdict.find("SIGSEGV"), std::string::npos) << verdict;
+  EXPECT_TRUE(fs::exists(dir_ / "fmu-crash-one" / "recording.csv.partial")) << "the rows before the crash are kept";
 }
 
 }  // namespace

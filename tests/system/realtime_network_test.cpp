@@ -66,7 +66,9 @@ TEST_F(RealtimeNetwork, EachLinkIsHeldOnTheClockLosesTheLockstepSamplesAndReport
     EXPECT_GE(sent, all * 9 / 10);
     EXPECT_LE(lost, all_lost);
     EXPECT_GE(lost + (all - sent), all_lost);
-    if (configured.at(name).second > 0) EXPECT_GT(lost, 0u);
+    if (configured.at(name).second > 0) {
+      EXPECT_GT(lost, 0u);
+    }
     EXPECT_EQ(sent, delivered + lost + late + unarrived);
     EXPECT_GT(delivered, sent / 3);
     // Measured from the sender's write to the use: at least the configured delay. The median is at most it plus the

@@ -1,5 +1,5 @@
 // DDS Security (docs/security.md): the PKI a secure run makes, and a secure run with outsiders and insiders trying
-// to read and write. Each test has its own domain ids (156, 157, 172 and 173).
+// to read and write. Each test has its own domain ids (156, 157, 172, 173, and 205-208 for the runs beside stress-ng).
 #include "../runtime/test_support.h"
 #include "dobcsim/dds/pki.h"
 #include "process_test.h"
@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+
+#include <unistd.h>
 
 #include <map>
 #include <memory>
@@ -214,6 +216,49 @@ TEST_F(Security, ASecureRunGivesThePlainBytesAndOnlyItsMembersReadOrWrite) {
                                  dir_ / "bare.log");
   EXPECT_EQ(bare.exit_code, dobcsim::kExitBadInput) << bare.output;
   EXPECT_TRUE(has(bare.output, "pass --pki")) << bare.output;
+}
+
+std::string stress_ng() {
+  for (const char* p : {"/usr/bin/stress-ng", "/bin/stress-ng"}) {
+    if (::access(p, X_OK) == 0) return p;
+  }
+  return {};
+}
+
+// The secure loop under load like that it was once seen to stall under (docs/security.md, Limits): both cores busy
+// with stress-ng's CPU hogs at the components' own priority, and three secure runs at once (each its own domain, run
+// id and PKI), twice. Every run completes and records the plain run's bytes. Alone in the suite (RUN_SERIAL): it
+// loads both cores.
+TEST_F(Security, ThreeSecureRunsAtOnceBesideStressNgOnBothCoresCompleteWithThePlainBytes) {
+  const std::string stress = stress_ng();
+  if (stress.empty()) GTEST_SKIP() << "stress-ng is not installed (scripts/install-deps.sh installs it)";
+  const auto s = scenario("dobc.yaml", 8.0);
+  const auto plain = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / "plain").string(), "--domain", "205", "--no-plots", "-q"},
+                                  dir_ / "plain.log");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  const auto reference = testing::read_file(dir_ / "plain/recording.csv");
+  testing::Child load({stress, "--cpu", "2", "--timeout", "300", "--temp-path", dir_.string()}, dir_ / "stress.log");
+  std::this_thread::sleep_for(500ms);
+  for (int round = 0; round < 2; ++round) {
+    std::vector<std::unique_ptr<testing::Child>> runs;
+    std::vector<std::string> names;
+    for (int i = 0; i < 3; ++i) {
+      names.push_back("secure" + std::to_string(round) + "-" + std::to_string(i));
+      runs.push_back(std::make_unique<testing::Child>(
+          std::vector<std::string>{kBin + "/dobcsim-run", s, "--out", (dir_ / names.back()).string(), "--domain",
+                                   std::to_string(206 + i), "--run-id", names.back(), "--secure", "--no-plots", "-q"},
+          dir_ / (names.back() + ".log")));
+    }
+    for (int i = 0; i < 3; ++i) {
+      const int code = runs[static_cast<std::size_t>(i)]->wait(240s);
+      const auto& name = names[static_cast<std::size_t>(i)];
+      EXPECT_EQ(code, 0) << name << ": " << testing::read_file(dir_ / (name + ".log"));
+      if (code != 0) continue;
+      EXPECT_EQ(testing::read_file(dir_ / name / "recording.csv"), reference) << name << " differs from the plain run";
+      const auto j = nlohmann::json::parse(testing::read_file(dir_ / name / "run.json"));
+      EXPECT_EQ(j["security"]["enabled"], true) << name;
+    }
+  }
 }
 
 }  // namespace

@@ -162,6 +162,25 @@ TEST_F(Swap, WithoutAStandbyTheRunnerStopsWithAVerdict) {
   EXPECT_NE(r.output.find("no other controller is alive"), std::string::npos) << r.output;
 }
 
+// The observer dies while only the robust law drives (nobody reads it: the run goes on, with a note); the timeline
+// then starts DOBC, which reads it: the run fails at once, naming the controller and the observer it lacks, not
+// after a stall waiting for DOBC's first command (found by scripts/chaos, seed 11).
+TEST_F(Swap, ATimelineStartOfAControllerWhoseObserverHasEndedFailsAtOnceNamingBoth) {
+  const auto s = scenario("late.yaml", "include: " + testing::a4d("timeline.yaml") +
+                                           "\ntime: {duration: 4}\nmetrics: {window_start: 1, estimate_window: 1}\n"
+                                           "timeline:\n  - {at: 2.0, start: dobc}\n");
+  const auto r = run({s, "--out", (dir_ / "late").string(), "--domain", "218", "-q", "--no-plots", "--fault", "kill:dob@500"},
+                     "late.log");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the timeline starts controller 'dobc' at step 2000 (t = 2 s), but no observer it reads runs any "
+                          "more ('dob' has ended)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("no progress"), std::string::npos) << r.output;
+  const auto j = json(dir_ / "late/run.json");
+  EXPECT_EQ(j["status"], "failed");
+}
+
 TEST_F(Swap, AControllerStartedByHandJoinsAtAStepBoundary) {
   const auto s = scenario("manual.yaml", "include: " + testing::a4d("timeline.yaml") +
                                              "\ntime: {duration: 25}\nmetrics: {window_start: 1, estimate_window: 1}\n"

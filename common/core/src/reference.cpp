@@ -16,6 +16,9 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
   const auto n = m.states();
   const auto q = W.rows();
   const auto nobs = static_cast<Eigen::Index>(s.observers.size());
+  if (c.law == config::ControllerLaw::Fmu) {
+    throw std::invalid_argument("reference: controller '" + c.name + "' is an FMU (law: fmu); the reference simulates the paper's laws only");
+  }
   const bool dobc = c.law == config::ControllerLaw::Dobc;
   Eigen::Index used = -1;  // index of the observer the DOBC law uses
   for (Eigen::Index i = 0; i < nobs; ++i) {

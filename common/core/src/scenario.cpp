@@ -43,6 +43,7 @@ static void emit_derived(YAML::Emitter& e, const Scenario& s) {
   kv(e, "steps", s.time.steps);
   kv(e, "eig_A0", format_eigenvalues(eigenvalues(m.A0)));
   for (const auto& c : s.controllers) {
+    if (c.law == ControllerLaw::Fmu) continue;  // its gains are in the FMU
     e << YAML::Key << ("controller_" + c.name) << YAML::Value << YAML::BeginMap;
     kvm(e, "K", c.K);
     kv(e, "eig_A0_plus_B0K", format_eigenvalues(eigenvalues(m.A0 + m.B0 * c.K)));
@@ -111,6 +112,7 @@ std::string to_string(ControllerLaw law) {
     case ControllerLaw::Robust: return "robust";
     case ControllerLaw::StateFeedback: return "state_feedback";
     case ControllerLaw::Component: return "component";
+    case ControllerLaw::Fmu: return "fmu";
   }
   return "?";
 }
@@ -298,6 +300,7 @@ std::string scenario_key_reference() {
   using namespace sections;
   const std::string parts[] = {top().markdown(),       time().markdown(),     plant().markdown(),   term().markdown(),
                                integrator().markdown(), fmu().markdown(), disturbance().markdown(), observer().markdown(), controller().markdown(),
+                               controller_fmu().markdown(),
                                design().markdown(),     event().markdown(),    event_disturbance().markdown(),
                                metrics().markdown(),    run().markdown(),      quality().markdown(),  network().markdown(), link().markdown(),
                                signals().markdown(), signal().markdown()};
@@ -390,7 +393,7 @@ void write_gains(const Scenario& s, std::ostream& out) {
   e << YAML::BeginMap;
   e << YAML::Key << "controllers" << YAML::Value << YAML::BeginMap;
   for (const auto& c : s.controllers) {
-    if (c.law == ControllerLaw::Robust || c.law == ControllerLaw::Component) continue;
+    if (c.law == ControllerLaw::Robust || c.law == ControllerLaw::Component || c.law == ControllerLaw::Fmu) continue;
     e << YAML::Key << c.name << YAML::Value << YAML::BeginMap;
     kvm(e, "K", c.K);
     e << YAML::EndMap;

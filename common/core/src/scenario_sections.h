@@ -31,6 +31,7 @@ const Section<DisturbanceSettings, Scenario>& disturbance();
 const Section<design::DesignOptions>& design();  ///< observers.NAME.design, controllers.NAME.design
 const Section<ObserverSettings, Scenario>& observer();
 const Section<ControllerSettings, Scenario>& controller();
+const Section<ControllerFmuSettings>& controller_fmu();  ///< controllers.NAME.fmu
 
 // sections_run.cpp
 const Section<TimelineEvent, Scenario>& event();              ///< an entry of timeline

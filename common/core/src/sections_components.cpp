@@ -260,6 +260,9 @@ void law_key(const ConfigNode& n, const K& c, const std::string& key, Laws laws)
   if (c.law == ControllerLaw::Component) {
     n.fail("'" + key + "' belongs to the built-in laws; a component takes its parameters in params: {...}");
   }
+  if (c.law == ControllerLaw::Fmu) {
+    n.fail("'" + key + "' belongs to the built-in laws; law: fmu takes its gains from the FMU (fmu.parameters: {...})");
+  }
   if (laws == Laws::Robust && c.law != ControllerLaw::Robust) n.fail("'" + key + "' applies only to law: robust");
   if (laws == Laws::NotRobust && c.law == ControllerLaw::Robust) {
     n.fail("a robust controller computes its gain; '" + key + "' does not apply");
@@ -284,13 +287,16 @@ Section<K, Scenario> declare_controller() {
         [](YAML::Emitter& e, const K& c) {
           if (c.law == ControllerLaw::Component) kv(e, "component", c.component);
         });
-  s.key("law", {"choice", "", "required without component", "dobc \\| robust \\| state_feedback"},
+  s.key("law", {"choice", "", "required without component", "dobc \\| robust \\| state_feedback \\| fmu"},
         "dobc: u = −d̂ + K x; robust: Petersen–Hollot, A0ᵀP + PA0 − P(B0B0ᵀ/ε − DDᵀ)P + EᵀE + εQ = 0, K = −B0ᵀP/(2ε); "
-        "state_feedback: u = K x",
+        "state_feedback: u = K x; fmu: a co-simulation FMU (`controllers.NAME.fmu`), e.g. the DOBC dobcsim-fmu-export writes",
         [](const ConfigNode& n, K& c, const Scenario&) {
           if (c.law == ControllerLaw::Component) n.fail("give either law (built in) or component (your own), not both");
-          const std::string law = as_choice(n, {"dobc", "robust", "state_feedback"});
-          c.law = law == "dobc" ? ControllerLaw::Dobc : law == "robust" ? ControllerLaw::Robust : ControllerLaw::StateFeedback;
+          const std::string law = as_choice(n, {"dobc", "robust", "state_feedback", "fmu"});
+          c.law = law == "dobc"     ? ControllerLaw::Dobc
+                  : law == "robust" ? ControllerLaw::Robust
+                  : law == "fmu"    ? ControllerLaw::Fmu
+                                    : ControllerLaw::StateFeedback;
         },
         [](YAML::Emitter& e, const K& c) {
           if (c.law != ControllerLaw::Component) kv(e, "law", to_string(c.law));
@@ -299,6 +305,23 @@ Section<K, Scenario> declare_controller() {
         if (c.law != ControllerLaw::Component) r.required("law");
       });
   params_key(s, "params apply to component: controllers; a built-in law takes its keys directly");
+  s.key("fmu", {"section", "", "required (law: fmu)", "`controllers.NAME.fmu`"},
+        "the FMU that is the law: x in, u out, stepped once a sample (docs/fmi.md); law: fmu only",
+        [](const ConfigNode& n, K& c, const Scenario&) {
+          if (c.law != ControllerLaw::Fmu) n.fail("'fmu' applies only to law: fmu");
+          ControllerFmuSettings f;
+          f.where = n.where();
+          controller_fmu().parse(n, f, 0.0);
+          c.fmu = std::move(f);
+        },
+        [](YAML::Emitter& e, const K& c) {
+          if (!c.fmu) return;
+          e << YAML::Key << "fmu" << YAML::Value;
+          controller_fmu().emit(e, *c.fmu);
+        })
+      .otherwise([](const MapReader& r, K& c, const Scenario&) {
+        if (c.law == ControllerLaw::Fmu) r.required("fmu");
+      });
   s.key("strength", {"integer", "", std::to_string(K{}.strength), "0 ≤ v ≤ 2^31 − 1"},
         "ownership strength: the live controller with the highest drives the plant",
         [](const ConfigNode& n, K& c, const Scenario&) { c.strength = static_cast<int>(as_int(n, 0, std::numeric_limits<int>::max())); },
@@ -373,6 +396,7 @@ Section<K, Scenario> declare_controller() {
         [](const ConfigNode& n, K& c, const Scenario& sc) {
           if (c.law == ControllerLaw::Robust) n.fail("a robust controller computes its gain; 'observer' does not apply");
           if (c.law == ControllerLaw::StateFeedback) n.fail("only a dobc controller uses an observer");
+          if (c.law == ControllerLaw::Fmu) n.fail("law: fmu reads x from the plant; an FMU holds its own observer ('observer' does not apply)");
           parse_observer_refs(n, sc, c);
         },
         emit_observer_refs)
@@ -387,7 +411,7 @@ Section<K, Scenario> declare_controller() {
       });
   s.check([](const MapReader& r, K& c, const Scenario& sc) {
     const auto& plant = sc.plant.model;
-    if (c.law == ControllerLaw::Component) return;
+    if (c.law == ControllerLaw::Component || c.law == ControllerLaw::Fmu) return;
     if (c.law == ControllerLaw::Robust) {
       const auto& eps_node = r.required("epsilon");
       try {

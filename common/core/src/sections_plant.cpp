@@ -368,6 +368,53 @@ std::vector<std::string> fmu_names(const ConfigNode& n) {
   for (const auto& item : n.items()) out.push_back(fmu_name(item));
   return out;
 }
+// `parameters:` of plant.fmu and controllers.NAME.fmu: FMU variable → number, vector or matrix, in the order written.
+void parse_fmu_parameters(const ConfigNode& n, std::vector<FmuSettings::Parameter>& out) {
+  using P = FmuSettings::Parameter;
+  if (n.is_null()) return;
+  if (!n.is_map()) n.fail("expected a map of FMU variable names to values, found " + n.brief());
+  for (const auto& [name, v] : n.entries()) {
+    P p;
+    p.name = name;
+    p.where = v.where();
+    if (v.is_scalar()) {
+      p.value = Eigen::MatrixXd::Constant(1, 1, as_entry(v));
+    } else if (v.is_sequence() && !v.items().empty() && v.items().front().is_scalar()) {
+      p.value = as_vector(v);
+      p.shape = P::Shape::Vector;
+    } else {
+      p.value = as_matrix(v);
+      p.shape = P::Shape::Matrix;
+    }
+    out.push_back(std::move(p));
+  }
+}
+void emit_fmu_parameters(YAML::Emitter& e, const std::vector<FmuSettings::Parameter>& parameters) {
+  using P = FmuSettings::Parameter;
+  if (parameters.empty()) return;
+  e << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+  for (const auto& p : parameters) {
+    if (p.shape == P::Shape::Scalar) {
+      kvd(e, p.name, p.value(0, 0));
+    } else if (p.shape == P::Shape::Vector) {
+      kvv(e, p.name, p.value.col(0));
+    } else {
+      kvm(e, p.name, p.value);
+    }
+  }
+  e << YAML::EndMap;
+}
+// `path:` of an FMU section: made absolute, relative to the file that says it; the file must exist.
+std::string parse_fmu_path(const ConfigNode& n) {
+  const std::string v = as_string(n);
+  if (v.empty()) n.fail("expected the path of a .fmu file");
+  const std::filesystem::path base = n.where().file ? std::filesystem::path(*n.where().file).parent_path() : std::filesystem::path();
+  const auto file = std::filesystem::path(v).is_absolute() ? std::filesystem::path(v)
+                                                           : std::filesystem::absolute(base / v).lexically_normal();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) n.fail("no FMU file " + file.string());
+  return file.string();
+}
 void emit_names(YAML::Emitter& e, const std::string& key, const std::vector<std::string>& names) {
   if (names.empty()) return;
   e << YAML::Key << key << YAML::Value;
@@ -386,17 +433,7 @@ const Section<FmuSettings>& fmu() {
     using F = FmuSettings;
     Section<F> s("plant.fmu", "an FMU as the plant that runs: the truth the nominal model (A0, B0, …) is tried on");
     s.key("path", {"path", "", "", "a .fmu file"}, "the FMU, relative to this file (unpacked into a temporary folder per run)",
-          [](const ConfigNode& n, F& f, const double&) {
-            const std::string v = as_string(n);
-            if (v.empty()) n.fail("expected the path of a .fmu file");
-            const std::filesystem::path base =
-                n.where().file ? std::filesystem::path(*n.where().file).parent_path() : std::filesystem::path();
-            const auto file = std::filesystem::path(v).is_absolute() ? std::filesystem::path(v)
-                                                                     : std::filesystem::absolute(base / v).lexically_normal();
-            std::error_code ec;
-            if (!std::filesystem::is_regular_file(file, ec)) n.fail("no FMU file " + file.string());
-            f.path = file.string();
-          },
+          [](const ConfigNode& n, F& f, const double&) { f.path = parse_fmu_path(n); },
           [](YAML::Emitter& e, const F& f) { kv(e, "path", f.path); })
         .required();
     s.key("interface", {"choice", "", "model-exchange where offered", "model-exchange \\| co-simulation"},
@@ -414,39 +451,8 @@ const Section<FmuSettings>& fmu() {
     s.key("parameters", {"map", "", "{}", "FMU variable → number, vector or matrix"},
           "values set by name before the FMU's initialization (FMI 3 structural parameters first, in configuration "
           "mode): parameters, start values of states and inputs; vectors and matrices row-major",
-          [](const ConfigNode& n, F& f, const double&) {
-            if (n.is_null()) return;
-            if (!n.is_map()) n.fail("expected a map of FMU variable names to values, found " + n.brief());
-            for (const auto& [name, v] : n.entries()) {
-              F::Parameter p;
-              p.name = name;
-              p.where = v.where();
-              if (v.is_scalar()) {
-                p.value = Eigen::MatrixXd::Constant(1, 1, as_entry(v));
-              } else if (v.is_sequence() && !v.items().empty() && v.items().front().is_scalar()) {
-                p.value = as_vector(v);
-                p.shape = F::Parameter::Shape::Vector;
-              } else {
-                p.value = as_matrix(v);
-                p.shape = F::Parameter::Shape::Matrix;
-              }
-              f.parameters.push_back(std::move(p));
-            }
-          },
-          [](YAML::Emitter& e, const F& f) {
-            if (f.parameters.empty()) return;
-            e << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
-            for (const auto& p : f.parameters) {
-              if (p.shape == F::Parameter::Shape::Scalar) {
-                kvd(e, p.name, p.value(0, 0));
-              } else if (p.shape == F::Parameter::Shape::Vector) {
-                kvv(e, p.name, p.value.col(0));
-              } else {
-                kvm(e, p.name, p.value);
-              }
-            }
-            e << YAML::EndMap;
-          });
+          [](const ConfigNode& n, F& f, const double&) { parse_fmu_parameters(n, f.parameters); },
+          [](YAML::Emitter& e, const F& f) { emit_fmu_parameters(e, f.parameters); });
     s.key("inputs", {"map", "", "{u: u+d}", "FMU input → u \\| d \\| u+d"},
           "what drives each FMU input (m entries each): the control u, the disturbance d, or u + d as model (1) has it",
           [](const ConfigNode& n, F& f, const double&) {
@@ -483,6 +489,46 @@ const Section<FmuSettings>& fmu() {
           [](YAML::Emitter& e, const F& f) { emit_names(e, "output", f.output); });
     s.integer("substeps", &F::substeps, "co-simulation: doStep calls per sample interval", 1, 1000000);
     s.key("logging", {"bool", "", "false", "true \\| false"}, "the FMU's debug logging (its messages go to the plant's log)",
+          [](const ConfigNode& n, F& f, const double&) { f.logging = as_bool(n); },
+          [](YAML::Emitter& e, const F& f) {
+            if (f.logging) kv(e, "logging", true);
+          });
+    return s;
+  }();
+  return section;
+}
+
+const Section<ControllerFmuSettings>& controller_fmu() {
+  static const Section<ControllerFmuSettings> section = [] {
+    using F = ControllerFmuSettings;
+    Section<F> s("controllers.NAME.fmu",
+                 "a co-simulation FMU (FMI 2.0 or 3.0) as the control law: at sample k, doStep(t_{k−1}, h) if it has "
+                 "stepped before, then x_k into its `state` inputs and u_k from its `output` variables (docs/fmi.md)");
+    s.key("path", {"path", "", "", "a .fmu file"}, "the FMU, relative to this file (unpacked into a temporary folder per run)",
+          [](const ConfigNode& n, F& f, const double&) { f.path = parse_fmu_path(n); },
+          [](YAML::Emitter& e, const F& f) { kv(e, "path", f.path); })
+        .required();
+    s.key("parameters", {"map", "", "{}", "FMU variable → number, vector or matrix"},
+          "values set by name before the FMU's initialization (FMI 3 structural parameters first, in configuration "
+          "mode); vectors and matrices row-major",
+          [](const ConfigNode& n, F& f, const double&) { parse_fmu_parameters(n, f.parameters); },
+          [](YAML::Emitter& e, const F& f) { emit_fmu_parameters(e, f.parameters); });
+    s.key("state", {"name or list", "", "x", "FMU inputs, n entries in all"},
+          "the FMU inputs that take the measured state x_k, in order",
+          [](const ConfigNode& n, F& f, const double&) {
+            f.state = fmu_names(n);
+            f.where_state = n.where();
+          },
+          [](YAML::Emitter& e, const F& f) { emit_names(e, "state", f.state); })
+        .otherwise([](const MapReader& r, F& f, const double&) { f.where_state = r.node().where(); });
+    s.key("output", {"name or list", "", "u", "FMU outputs, m entries in all"}, "the FMU variables whose values, in order, are u_k",
+          [](const ConfigNode& n, F& f, const double&) {
+            f.output = fmu_names(n);
+            f.where_output = n.where();
+          },
+          [](YAML::Emitter& e, const F& f) { emit_names(e, "output", f.output); })
+        .otherwise([](const MapReader& r, F& f, const double&) { f.where_output = r.node().where(); });
+    s.key("logging", {"bool", "", "false", "true \\| false"}, "the FMU's debug logging (its messages go to the controller's log)",
           [](const ConfigNode& n, F& f, const double&) { f.logging = as_bool(n); },
           [](YAML::Emitter& e, const F& f) {
             if (f.logging) kv(e, "logging", true);

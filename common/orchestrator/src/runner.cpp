@@ -488,6 +488,7 @@ struct Runner::Impl {
 
   // The plant holds before sample hold_step: act on the timeline events at that step (or on joins).
   void act_at_hold(std::uint64_t hold_step) {
+    std::vector<std::string> started_now;  // controllers the timeline starts here
     while (next_event < s.timeline.size() && s.timeline[next_event].step == hold_step) {
       const auto& e = s.timeline[next_event++];
       using K = config::TimelineEvent::Kind;
@@ -501,6 +502,7 @@ struct Runner::Impl {
         killed.erase(c.name);  // a new process: how it ends is judged by its own stop or kill
         launched.insert(c.name);
         launcher.start(c);
+        if (is_controller(c.name)) started_now.push_back(c.name);
       } else {
         expected_exit.insert(e.target);
         if (e.kind == K::Kill) killed.insert(e.target);
@@ -509,6 +511,18 @@ struct Runner::Impl {
         running.erase(e.target);
         joining.erase(e.target);  // started at this same instant: it never joins
       }
+    }
+    // A controller that reads an observer cannot run once every observer it lists has ended (killed, or stopped,
+    // before this step): said now, not after a stall waiting for its first command.
+    for (const auto& name : started_now) {
+      const auto list = s.controller(name).observers();
+      if (list.empty() || std::any_of(list.begin(), list.end(), [&](const auto& o) { return running.count(o) != 0; })) continue;
+      std::string names;
+      for (const auto& o : list) names += (names.empty() ? "'" : ", '") + o + "'";
+      fault("the timeline starts controller '" + name + "' at step " + std::to_string(hold_step) + " (t = " +
+            config::format_double(s.time.time_of(hold_step)) + " s), but no observer it reads runs any more (" + names +
+            (list.size() > 1 ? " have" : " has") + " ended)");
+      return;
     }
   }
 

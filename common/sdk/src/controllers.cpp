@@ -1,5 +1,6 @@
 #include "dobcsim/control/control_law.h"
 #include "dobcsim/sdk/controller.h"
+#include "dobcsim/sdk/fmu_law.h"
 
 #include "registry.h"
 
@@ -41,7 +42,9 @@ std::vector<ControllerComponent> builtin_controllers() {
   return {builtin("dobc", "DOBC (7): u = −d̂ + K x, K from the scenario or LMI (16)", control::LawKind::Dobc),
           builtin("robust", "Petersen–Hollot robust state feedback u = K_r x (Riccati gain computed at load)",
                   control::LawKind::StateFeedback),
-          builtin("state_feedback", "state feedback u = K x", control::LawKind::StateFeedback)};
+          builtin("state_feedback", "state feedback u = K x", control::LawKind::StateFeedback),
+          {"fmu", "a co-simulation FMU as the law (controllers.NAME.fmu: x in, u out; docs/fmi.md)", ParamSchema{},
+           [](const ControllerContext& c) { return make_fmu_law(c); }}};
 }
 
 }  // namespace dobcsim::sdk

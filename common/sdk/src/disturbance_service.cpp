@@ -98,7 +98,13 @@ void DisturbanceService::on_resend() {
 void DisturbanceService::publish_ahead() {
   if (!started_) return;
   const auto last = time_.steps + 1;  // samples 0..N
+  int turn = 0;
+  more_ = false;
   while (next_ < last && next_ < plant_step_ + lookahead_) {
+    if (turn++ == kBatchesPerTurn) {
+      more_ = true;  // the rest on the next turn of the loop, after the timers
+      return;
+    }
     auto d = next_batch();
     publish(d);
     set_step(next_ - 1);

@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -401,6 +403,65 @@ class FmuPlant final : public sim::PlantSimulator {
 std::unique_ptr<sim::PlantSimulator> make_fmu_plant(const config::Scenario& scenario) {
   if (!scenario.plant.fmu) throw std::invalid_argument("the scenario's plant has no fmu section");
   return std::make_unique<FmuPlant>(scenario);
+}
+
+namespace {
+
+// The entries of `names` (FMU variables) as n signals, or nothing when their sizes cannot be told from the
+// description alone: scalars are one entry each; a single variable is all n entries (an array: name[1] … name[n]).
+std::vector<config::SignalName> signals_of(const fmi::ModelDescription& md, const std::vector<std::string>& names, Eigen::Index n) {
+  std::vector<const fmi::Variable*> vars;
+  for (const auto& name : names) {
+    const auto it = std::find_if(md.variables.begin(), md.variables.end(), [&](const fmi::Variable& v) { return v.name == name; });
+    if (it == md.variables.end()) return {};  // the plant's own binding says what is wrong
+    vars.push_back(&*it);
+  }
+  std::vector<config::SignalName> out;
+  const auto clip = [](std::string t) { return t.size() > 40 ? t.substr(0, 40) : t; };  // signals' limit: 40 bytes
+  if (vars.size() == 1 && !vars[0]->dimensions.empty()) {
+    for (Eigen::Index i = 0; i < n; ++i) out.push_back({clip(vars[0]->name + "[" + std::to_string(i + 1) + "]"), clip(vars[0]->unit)});
+    return out;
+  }
+  for (const auto* v : vars) {
+    if (!v->dimensions.empty()) return {};
+    out.push_back({clip(v->name), clip(v->unit)});
+  }
+  if (static_cast<Eigen::Index>(out.size()) != n) return {};
+  for (auto& e : out) {
+    if (e.name.find('|') != std::string::npos || e.unit.find('|') != std::string::npos) return {};
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string complete_signals_from_fmu(config::Scenario& scenario) {
+  if (!scenario.plant.fmu) return {};
+  const auto& f = *scenario.plant.fmu;
+  auto& sig = scenario.signals;
+  const bool want_x = sig.x.empty(), want_y = sig.y.empty() && !f.output.empty();
+  if (!want_x && !want_y) return {};
+  const std::filesystem::path path(f.path);
+  fmi::TempDir dir("dobcsim-fmu-units-");
+  fmi::extract_zip(path, dir.path(), fmi::Limits{}, path.filename().string());
+  std::ifstream in(dir.path() / "modelDescription.xml", std::ios::binary);
+  if (!in) return {};  // the plant's check reports a package without one
+  std::ostringstream text;
+  text << in.rdbuf();
+  const auto md = fmi::parse_model_description(text.str(), path.filename().string() + ": modelDescription.xml");
+  std::string taken;
+  if (want_x) {
+    sig.x = signals_of(md, f.state, scenario.plant.model.states());
+    if (!sig.x.empty()) taken = "x";
+  }
+  if (want_y) {
+    sig.y = signals_of(md, f.output, scenario.plant.model.outputs());
+    if (!sig.y.empty()) taken += taken.empty() ? "y" : " and y";
+  }
+  if (taken.empty()) return {};
+  std::string units;
+  for (const auto& e : sig.x) units += (units.empty() ? "" : ", ") + e.name + (e.unit.empty() ? "" : " [" + e.unit + "]");
+  return "the names and units of " + taken + " are the FMU's (" + path.filename().string() + ": " + units + ")";
 }
 
 }  // namespace dobcsim::sdk

@@ -139,8 +139,21 @@ struct ObserverSettings {
   std::string kind_name() const;
 };
 
-/// A built-in law, or Component: a controller of the user's own (`component: NAME`, docs/sdk.md).
-enum class ControllerLaw { Dobc, Robust, StateFeedback, Component };
+/// A built-in law, or Component: a controller of the user's own (`component: NAME`, docs/sdk.md), or Fmu: a
+/// co-simulation FMU as the law (`law: fmu`, docs/fmi.md), e.g. the DOBC dobcsim-fmu-export writes.
+enum class ControllerLaw { Dobc, Robust, StateFeedback, Component, Fmu };
+
+/// `controllers.NAME.fmu`: a co-simulation FMU as the control law (docs/fmi.md). At sample k, after doStep(t_{k−1},
+/// h) if it has stepped before, its `state` inputs are set to x_k and its `output` variables read as u_k.
+struct ControllerFmuSettings {
+  std::string path;                                ///< the .fmu, absolute (written relative to the scenario file)
+  std::vector<FmuSettings::Parameter> parameters;  ///< set by name before its initialization, in the order written
+  std::vector<std::string> state = {"x"};          ///< the FMU inputs that take x (n entries in all)
+  std::vector<std::string> output = {"u"};         ///< the FMU outputs that are u (m entries in all)
+  bool logging = false;                            ///< the FMU's debug messages too
+  SourceLocation where;                            ///< of the fmu section
+  SourceLocation where_state, where_output;
+};
 
 struct ControllerSettings {
   std::string name;
@@ -163,6 +176,7 @@ struct ControllerSettings {
   std::optional<control::RobustDesign> robust;      ///< law == Robust
   std::optional<control::RobustGainResult> robust_result;
   std::optional<DesignedGain> designed;  ///< set when K came from `design:` (LMI (16))
+  std::optional<ControllerFmuSettings> fmu;  ///< law == Fmu
   /// A DOBC law, or a component that names an observer, reads dobcsim/estimate; the others the plant output.
   bool needs_estimate() const { return law == ControllerLaw::Dobc || (law == ControllerLaw::Component && !observer.empty()); }
   /// What the controller runs: the law's name, or the component's.

@@ -37,4 +37,13 @@ namespace dobcsim::sdk {
 /// loaded or initialized.
 std::unique_ptr<sim::PlantSimulator> make_fmu_plant(const config::Scenario& scenario);
 
+/// The names and units of x (plant.fmu.state) and y (plant.fmu.output, when it names variables) from the FMU's
+/// modelDescription.xml, for a scenario whose `signals:` does not declare them, so that the plots, tables and
+/// run.json `signals` carry the FMU's units: each variable's unit (its own, or its declaredType's; none: no unit),
+/// and its name (an array's entries "name[1]", "name[2]", …). Unpacks the FMU into a temporary folder and parses
+/// the description: no binary is loaded. A list the scenario declares is kept; a list whose sizes cannot be told
+/// without instantiating (several arrays sized by structural parameters) is left undeclared. Returns a note for the
+/// log ("" when nothing was taken). Throws what the FMU loader throws for a package it cannot read.
+std::string complete_signals_from_fmu(config::Scenario& scenario);
+
 }  // namespace dobcsim::sdk

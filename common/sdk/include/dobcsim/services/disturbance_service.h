@@ -14,6 +14,7 @@
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/sdk/disturbance.h"
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -36,7 +37,15 @@ class DisturbanceService final : public runtime::Component {
   void handle(const runtime::Delivery& delivery) override;
   void on_run_until(std::uint64_t until_step, const runtime::RunCommand& command) override;
   void on_resend() override;
+  /// Publishes up to kBatchesPerTurn batches of what may go ahead; more_ says if there is more, for the next turn
+  /// of the loop (wakeup_time: now), so that a long lookahead never keeps the heartbeat and the other timers waiting
+  /// (25,000 samples under load took over the runner's heartbeat timeout in one go).
   void publish_ahead();
+  std::chrono::steady_clock::time_point wakeup_time() const override {
+    return more_ ? std::chrono::steady_clock::time_point::min() : std::chrono::steady_clock::time_point::max();
+  }
+  void on_wakeup() override { publish_ahead(); }
+  static constexpr int kBatchesPerTurn = 16;
   sdk::DisturbanceSegment checked_segment(std::uint64_t k);
 
   config::TimeSettings time_;
@@ -49,6 +58,7 @@ class DisturbanceService final : public runtime::Component {
   std::optional<sdk::DisturbanceSegment> ahead_;          // sample next_'s segment, taken but not yet batched
   std::map<std::uint64_t, runtime::Disturbance> sent_;    // first sample → batch, while the plant may need it
   std::uint64_t plant_step_ = 0;  // the plant has completed samples < plant_step_ (from its status)
+  bool more_ = false;             // publish_ahead stopped at kBatchesPerTurn with more allowed
 };
 
 }  // namespace dobcsim::services
