@@ -74,6 +74,11 @@ struct Runner::Impl {
   double loop_seconds = 0.0;  // from the release to the last row recorded (0 if the run did not complete)
   Clock::time_point last_progress = Clock::now();
   Clock::time_point last_print = Clock::now();
+  // The runner's own loop: when a tick comes more than a third of the heartbeat timeout after the one before (the
+  // runner was stopped, or starved), `listening_since` restarts, and no component is blamed for a silence the runner
+  // did not listen to (scripts/chaos --kinds stall-runner).
+  Clock::time_point last_tick = Clock::now();
+  Clock::time_point listening_since = Clock::now();
   Clock::time_point last_command_sent = Clock::now();
   std::uint64_t rows_at_last_progress = 0;
   std::string verdict;
@@ -551,6 +556,8 @@ struct Runner::Impl {
 
   void tick() {
     const auto now = Clock::now();
+    if (now - last_tick > options.heartbeat_timeout / 3) listening_since = now;
+    last_tick = now;
     const auto phase = machine.phase();
     if (phase == Phase::Starting) {
       if (command_seq > 0 && now - last_command_sent > std::chrono::milliseconds(250)) {  // an admission may be lost
@@ -581,7 +588,7 @@ struct Runner::Impl {
         }
       }
       for (const auto& [name, st] : seen) {
-        if (exited.count(name) == 0 && running.count(name) != 0 && now - st.at > options.heartbeat_timeout) {
+        if (exited.count(name) == 0 && running.count(name) != 0 && now - std::max(st.at, listening_since) > options.heartbeat_timeout) {
           fault(who(name) + " stopped answering: no heartbeat for " +
                 config::format_double(std::chrono::duration<double>(now - st.at).count()) + " s (last at step " +
                 std::to_string(st.status.step) + ")");
