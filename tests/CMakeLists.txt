@@ -27,7 +27,8 @@ dobcsim_add_gtest(config_tests
 dobcsim_add_gtest(runtime_tests
   SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp runtime/network_test.cpp
           runtime/supervision_test.cpp runtime/spawn_test.cpp runtime/supervision_machine_test.cpp runtime/dispatch_test.cpp
-  LIBS dobcsim::orchestrator LABELS integration)
+          runtime/runner_parts_test.cpp
+  LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json LABELS integration)
 
 if(TARGET dobcsim-alloc-counter)
   dobcsim_add_gtest(alloc_tests

@@ -7,6 +7,11 @@ add_library(dobcsim_orchestrator STATIC
   src/recorder.cpp
   src/runner.cpp
   src/supervision.cpp
+  src/roster.cpp
+  src/admission.cpp
+  src/watch.cpp
+  src/run_report.cpp
+  src/run_files.cpp
   src/make_pki.cpp
   src/record_formats.cpp
   src/link_report.cpp
