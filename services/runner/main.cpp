@@ -431,17 +431,18 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
                                      services::plan_components(s), ep->inbox());
   return services::Runner(s, *ep, launcher, ropt).run();
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  sdk::StopSignals signals("dobcsim-run");
-  CLI::App app{"dobcsim-run: run scenarios as separate processes over Fast DDS (or in one process), record every step, "
-               "compute the metrics and plot.\n\nExample: dobcsim-run scenarios/a4d/robust.yaml scenarios/a4d/dobc.yaml --out out/a4d"};
-  Options o;
+// A message for bad input on the command line: said, and exit code 2.
+int bad_input(const std::string& message) {
+  std::fprintf(stderr, "dobcsim-run: %s\n", message.c_str());
+  return kExitBadInput;
+}
+
+// The command line, declared: every option with its help (dobcsim-run --help). Returns the scenarios' option.
+CLI::Option* declare_options(CLI::App& app, Options& o, bool& key_reference) {
   auto* scenarios_opt = app.add_option("scenarios", o.scenarios, "Scenario files (YAML); several are run one after the other "
                                                                  "and compared")
                            ->check(CLI::ExistingFile);
-  bool key_reference = false;
   app.add_flag("--scenario-keys", key_reference, "Print the reference of every scenario section and key (kind, unit, "
                                                  "default, range) as Markdown, as docs/scenarios.md holds it, and exit");
   app.add_option("-o,--out", o.out, "Output folder (default: ./dobcsim-out). With several scenarios each run gets <out>/<name>; "
@@ -522,20 +523,12 @@ int main(int argc, char** argv) {
                            "--discovery-server", "--start-discovery-server", "--peers", "--wrap", "--fault", "--record"}) {
     app.get_option(name)->check(not_empty);
   }
-  try {
-    app.parse(argc, argv);
-    if (key_reference) {
-      std::fputs(config::scenario_key_reference().c_str(), stdout);
-      return 0;
-    }
-    if (scenarios_opt->count() == 0) throw CLI::RequiredError("scenarios");
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kExitBadInput;
-  }
-  auto bad_input = [](const std::string& message) {
-    std::fprintf(stderr, "dobcsim-run: %s\n", message.c_str());
-    return kExitBadInput;
-  };
+  return scenarios_opt;
+}
+
+// What the parser cannot check: values that depend on each other, and the environment ($DOBCSIM_RUN_ID,
+// $DOBCSIM_COMPONENT_PATH, $PATH). Returns an exit code on an error.
+std::optional<int> finish_options(Options& o, const CLI::App& app) {
   if (app.count("--out") > 0 && o.out.empty()) return bad_input("--out '': expected a folder name");
   for (const auto& f : o.faults) o.injected.push_back(parse_fault(f));  // each was checked by the parser
   for (const auto& w : o.wraps) o.wrap.insert(parse_wrap(w));
@@ -567,8 +560,66 @@ int main(int argc, char** argv) {
   if (const char* path = std::getenv("PATH")) {
     for (const auto& d : services::split_path_list(path)) o.component_path.push_back(d);
   }
-  // Load everything first: a bad scenario is reported before anything runs.
-  std::vector<config::Scenario> scenarios;
+  return std::nullopt;
+}
+
+// The output folder of `s`'s run: <out>/<name> with several scenarios or without --out, else <out> itself.
+fs::path run_dir_of(const config::Scenario& s, const Options& o, bool several) {
+  const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
+  return (several || o.out.empty()) ? base / s.name : base;
+}
+
+bool same_folder(const fs::path& a, const fs::path& b) {
+  std::error_code ea, eb;
+  auto folder = [](const fs::path& p, std::error_code& ec) {  // absolute, symlinks resolved, no trailing '/'
+    auto c = fs::weakly_canonical(fs::absolute(p), ec).lexically_normal();
+    return c.has_filename() ? c : c.parent_path();
+  };
+  const auto ca = folder(a, ea), cb = folder(b, eb);
+  return !ea && !eb && ca == cb;
+}
+
+// How the options fit scenario `i` of `all` (given as o.scenarios[i]): its faults and wraps name its components, its
+// name is its own among several, its output folder is no input's folder, a lab's PKI is made for it.
+std::optional<int> fits(const std::vector<config::Scenario>& all, std::size_t i, const Options& o) {
+  const auto& s = all[i];
+  const std::string& file = o.scenarios[i];
+  const bool several = all.size() > 1;
+  for (std::size_t k = 0; k < o.injected.size(); ++k) {
+    if (const auto why = fault_problem(o.injected[k], o.faults[k], s, file); !why.empty()) return bad_input(why);
+  }
+  for (const auto& [name, command] : o.wrap) {
+    bool known = name == "*";
+    for (const auto& c : services::plan_components(s)) known = known || c.name == name;
+    if (!known) return bad_input("--wrap " + name + "=…: scenario '" + s.name + "' (" + file + ") has no component '" + name + "'");
+  }
+  for (std::size_t j = 0; j < i; ++j) {
+    if (several && all[j].name == s.name) {
+      return bad_input(o.scenarios[j] + " and " + file + " both have name '" + s.name +
+                       "', and each run writes to <out>/<name>: the second would overwrite the first; give them different names");
+    }
+  }
+  for (std::size_t j = 0; j < all.size(); ++j) {
+    const fs::path input_dir = fs::path(o.scenarios[j]).parent_path();
+    if (same_folder(run_dir_of(s, o, several), input_dir.empty() ? fs::path(".") : input_dir)) {
+      return bad_input("--out '" + o.out.string() + "': the output folder " + run_dir_of(s, o, several).string() +
+                       " is the folder of the input scenario " + o.scenarios[j] +
+                       " (the run writes scenario.yaml and its results there); expected another folder");
+    }
+  }
+  if (!o.pki.empty()) {  // a lab's PKI must be this run's: said here, not left to Fast DDS's log and a start timeout
+    try {
+      dds::check_pki(o.pki, dds::pki_spec_for(s, o.dds.domain, o.run_id.empty() ? "" : run_id_for(s, o, several)));
+    } catch (const std::invalid_argument& e) {
+      return bad_input(e.what());
+    }
+  }
+  return std::nullopt;
+}
+
+// Everything loaded and checked before anything runs: the scenarios (includes, keys), the user components' own
+// checks (not in run_isolated's child: its parent did them) and how the options fit each scenario.
+std::optional<int> load_and_check(Options& o, std::vector<config::Scenario>& scenarios, bool child) {
   try {
     o.include_path = config::IncludePath::standard(o.include_dirs);
     for (const auto& f : o.scenarios) scenarios.push_back(config::load_scenario(f, o.include_path));
@@ -576,90 +627,84 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dobcsim-run: %s\n", e.what());
     return kExitBadInput;
   }
-  const bool child = std::getenv(kInProcessChild) != nullptr;  // run_isolated's child: its parent checked them
   for (std::size_t i = 0; i < scenarios.size() && !child; ++i) {
     if (const int code = check_components(scenarios[i], o.scenarios[i], o); code != 0) return code;
   }
-  const bool several = scenarios.size() > 1;
-  const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
-  auto run_dir = [&](const config::Scenario& s) { return (several || o.out.empty()) ? base / s.name : base; };
-  auto same_folder = [](const fs::path& a, const fs::path& b) {
-    std::error_code ea, eb;
-    auto folder = [](const fs::path& p, std::error_code& ec) {  // absolute, symlinks resolved, no trailing '/'
-      auto c = fs::weakly_canonical(fs::absolute(p), ec).lexically_normal();
-      return c.has_filename() ? c : c.parent_path();
-    };
-    const auto ca = folder(a, ea), cb = folder(b, eb);
-    return !ea && !eb && ca == cb;
-  };
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    for (std::size_t k = 0; k < o.injected.size(); ++k) {
-      if (const auto why = fault_problem(o.injected[k], o.faults[k], scenarios[i], o.scenarios[i]); !why.empty()) return bad_input(why);
-    }
-    for (const auto& [name, command] : o.wrap) {
-      bool known = name == "*";
-      for (const auto& c : services::plan_components(scenarios[i])) known = known || c.name == name;
-      if (!known) return bad_input("--wrap " + name + "=…: scenario '" + scenarios[i].name + "' (" + o.scenarios[i] + ") has no component '" + name + "'");
-    }
-    for (std::size_t j = 0; j < i; ++j) {
-      if (several && scenarios[j].name == scenarios[i].name) {
-        return bad_input(o.scenarios[j] + " and " + o.scenarios[i] + " both have name '" + scenarios[i].name +
-                         "', and each run writes to <out>/<name>: the second would overwrite the first; give them different names");
+    if (const auto code = fits(scenarios, i, o)) return code;
+  }
+  return std::nullopt;
+}
+
+// The run folder before the run: the resolved scenario (scenario.yaml), and gains.yaml when gains were designed at
+// load (the numbers and their LMI certificates). An FMU plant's units reach the plots when `signals:` names none.
+void prepare_run_folder(config::Scenario& s, const fs::path& dir) {
+  try {
+    if (const auto note = sdk::complete_signals_from_fmu(s); !note.empty()) std::fprintf(stderr, "[%s] note: %s\n", s.name.c_str(), note.c_str());
+  } catch (const std::exception& e) {  // never fatal: the names stay x1, x2, …; the plant's check judges the FMU
+    std::fprintf(stderr, "[%s] note: the FMU's units could not be read (%s); the plots name x1, x2, … without units\n",
+                 s.name.c_str(), e.what());
+  }
+  fs::create_directories(dir);
+  std::ostringstream resolved;
+  config::write_scenario(s, resolved);
+  record::write_file_atomic(dir / "scenario.yaml", resolved.str());
+  bool designed = false;
+  for (const auto& c : s.controllers) designed = designed || c.designed.has_value();
+  for (const auto& ob : s.observers) designed = designed || ob.designed.has_value();
+  if (designed) {
+    std::ostringstream gains;
+    config::write_gains(s, gains);
+    record::write_file_atomic(dir / "gains.yaml", gains.str());
+  }
+}
+
+// The worst exit code decides: interrupted, failed, degraded, a plot failed, ok (util/exit_codes.h).
+int worst(int a, int b) {
+  const auto rank = [](int code) {
+    return code == kExitOk ? 0 : code == kExitPlotFailed ? 1 : code == kExitDegraded ? 2 : code == kExitFailed ? 3 : 4;
+  };
+  return rank(b) > rank(a) ? b : a;
+}
+
+// After a run: its recording in the other formats (a complete recording only: a failed run's stays
+// recording.csv.partial) and its plots. A failed or degraded run is still plotted: its traces up to the failure,
+// its verdict and its partial metrics. Returns the run's exit code, made worse by what failed here.
+int keep_and_plot(const config::Scenario& s, const fs::path& dir, const Options& o, const services::RunResult& r) {
+  int code = r.exit_code;
+  if (r.exit_code != kExitFailed) {
+    try {
+      for (const auto& f : orchestrator::write_recording_formats(s, dir, o.record_formats ? *o.record_formats : s.run.record)) {
+        if (!o.quiet) std::fprintf(stderr, "[%s] wrote %s\n", s.name.c_str(), f.c_str());
       }
-    }
-    for (std::size_t j = 0; j < scenarios.size(); ++j) {
-      const fs::path input_dir = fs::path(o.scenarios[j]).parent_path();
-      if (same_folder(run_dir(scenarios[i]), input_dir.empty() ? fs::path(".") : input_dir)) {
-        return bad_input("--out '" + o.out.string() + "': the output folder " + run_dir(scenarios[i]).string() +
-                         " is the folder of the input scenario " + o.scenarios[j] +
-                         " (the run writes scenario.yaml and its results there); expected another folder");
-      }
-    }
-    if (!o.pki.empty()) {  // a lab's PKI must be this run's: said here, not left to Fast DDS's log and a start timeout
-      try {
-        dds::check_pki(o.pki, dds::pki_spec_for(scenarios[i], o.dds.domain, o.run_id.empty() ? "" : run_id_for(scenarios[i], o, several)));
-      } catch (const std::invalid_argument& e) {
-        return bad_input(e.what());
-      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dobcsim-run: [%s] could not write the recording formats: %s\n", s.name.c_str(), e.what());
+      code = worst(code, kExitFailed);
     }
   }
-  if (o.check_only) {
-    for (std::size_t i = 0; i < scenarios.size(); ++i) {
-      std::fprintf(stderr, "[%s] OK: %s loads and its components pass their checks\n", scenarios[i].name.c_str(),
-                   o.scenarios[i].c_str());
-    }
-    return kExitOk;
+  if (o.plots && run_program({(o.bin_dir / "dobcsim-plot").string(), "run", dir.string()}) != 0) {
+    std::string kept;  // only what the runner wrote, fsync'd and renamed (a successful run has all three)
+    for (const auto& f : r.files) kept += (kept.empty() ? "" : ", ") + f.filename().string();
+    std::fprintf(stderr, "dobcsim-run: [%s] plotting failed (%s)\n", s.name.c_str(),
+                 kept.empty() ? "no data file was verified written" : ("verified written: " + kept).c_str());
+    code = worst(code, kExitPlotFailed);
   }
+  return code;
+}
+
+// Each scenario's run, one after the other, then the comparison of several. Returns the worst exit code.
+int run_all(std::vector<config::Scenario>& scenarios, const Options& o, sdk::StopSignals& signals, bool child) {
+  const bool several = scenarios.size() > 1;
   int exit_code = kExitOk;
   std::vector<fs::path> done;
   for (auto& s : scenarios) {
     if (o.start_timeout > 0) s.run.start_timeout = o.start_timeout;
     if (o.realtime) s.run.mode = config::RunMode::Realtime;
     if (o.secure || !o.pki.empty()) s.run.security = true;
-    const fs::path dir = run_dir(s);
+    const fs::path dir = run_dir_of(s, o, several);
     services::RunResult r;
     try {
-      // An FMU plant's units reach the plots and tables when the scenario's signals: do not declare them.
-      try {
-        if (const auto note = sdk::complete_signals_from_fmu(s); !note.empty()) {
-          std::fprintf(stderr, "[%s] note: %s\n", s.name.c_str(), note.c_str());
-        }
-      } catch (const std::exception& e) {  // never fatal: the names stay x1, x2, …; the plant's check judges the FMU
-        std::fprintf(stderr, "[%s] note: the FMU's units could not be read (%s); the plots name x1, x2, … without units\n",
-                     s.name.c_str(), e.what());
-      }
-      fs::create_directories(dir);
-      std::ostringstream resolved;
-      config::write_scenario(s, resolved);
-      record::write_file_atomic(dir / "scenario.yaml", resolved.str());
-      bool designed = false;
-      for (const auto& c : s.controllers) designed = designed || c.designed.has_value();
-      for (const auto& ob : s.observers) designed = designed || ob.designed.has_value();
-      if (designed) {  // gains synthesised from LMIs at load: the numbers and their certificates
-        std::ostringstream gains;
-        config::write_gains(s, gains);
-        record::write_file_atomic(dir / "gains.yaml", gains.str());
-      }
+      prepare_run_folder(s, dir);
       const std::string run_id = run_id_for(s, o, several);
       if (!o.quiet && !child) {
         std::fprintf(stderr, "[%s] run %s, %s%s, domain %d, output %s\n", s.name.c_str(), run_id.c_str(),
@@ -674,33 +719,11 @@ int main(int argc, char** argv) {
       return kExitSetup;
     }
     if (!r.headline.empty()) std::fprintf(stderr, "[%s] %s: %s\n", s.name.c_str(), r.headline.c_str(), r.verdict.c_str());
-    // A failed or degraded run keeps its code (failed before degraded before a plot failure) and is still plotted
-    // and compared: its traces up to the failure, its verdict and its partial metrics (metrics.partial.json).
-    const auto rank = [](int code) {  // the worst decides: interrupted, failed, degraded, a plot failed, ok
-      return code == kExitOk ? 0 : code == kExitPlotFailed ? 1 : code == kExitDegraded ? 2 : code == kExitFailed ? 3 : 4;
-    };
-    const auto keep_worst = [&](int code) { exit_code = rank(code) > rank(exit_code) ? code : exit_code; };
-    keep_worst(r.exit_code);
-    if (r.exit_code != kExitFailed) {  // a complete recording (a failed run's stays recording.csv.partial)
-      try {
-        for (const auto& f : orchestrator::write_recording_formats(s, dir, o.record_formats ? *o.record_formats : s.run.record)) {
-          if (!o.quiet) std::fprintf(stderr, "[%s] wrote %s\n", s.name.c_str(), f.c_str());
-        }
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "dobcsim-run: [%s] could not write the recording formats: %s\n", s.name.c_str(), e.what());
-        keep_worst(kExitFailed);
-      }
-    }
+    exit_code = worst(exit_code, keep_and_plot(s, dir, o, r));
     done.push_back(dir);
-    if (o.plots && run_program({(o.bin_dir / "dobcsim-plot").string(), "run", dir.string()}) != 0) {
-      std::string kept;  // only what the runner wrote, fsync'd and renamed (a successful run has all three)
-      for (const auto& f : r.files) kept += (kept.empty() ? "" : ", ") + f.filename().string();
-      std::fprintf(stderr, "dobcsim-run: [%s] plotting failed (%s)\n", s.name.c_str(),
-                   kept.empty() ? "no data file was verified written" : ("verified written: " + kept).c_str());
-      keep_worst(kExitPlotFailed);
-    }
   }
   if (o.plots && done.size() > 1) {
+    const fs::path base = o.out.empty() ? fs::current_path() / "dobcsim-out" : o.out;
     std::vector<std::string> args = {(o.bin_dir / "dobcsim-plot").string(), "compare", "--out", base.string()};
     for (const auto& d : done) args.push_back(d.string());
     if (run_program(args) != 0) {
@@ -709,4 +732,35 @@ int main(int argc, char** argv) {
     }
   }
   return exit_code;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  sdk::StopSignals signals("dobcsim-run");
+  CLI::App app{"dobcsim-run: run scenarios as separate processes over Fast DDS (or in one process), record every step, "
+               "compute the metrics and plot.\n\nExample: dobcsim-run scenarios/a4d/robust.yaml scenarios/a4d/dobc.yaml --out out/a4d"};
+  Options o;
+  bool key_reference = false;
+  auto* scenarios_opt = declare_options(app, o, key_reference);
+  try {
+    app.parse(argc, argv);
+    if (key_reference) {
+      std::fputs(config::scenario_key_reference().c_str(), stdout);
+      return 0;
+    }
+    if (scenarios_opt->count() == 0) throw CLI::RequiredError("scenarios");
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+  if (const auto code = finish_options(o, app)) return *code;
+  const bool child = std::getenv(kInProcessChild) != nullptr;  // run_isolated's child
+  std::vector<config::Scenario> scenarios;
+  if (const auto code = load_and_check(o, scenarios, child)) return *code;
+  if (o.check_only) {
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      std::fprintf(stderr, "[%s] OK: %s loads and its components pass their checks\n", scenarios[i].name.c_str(), o.scenarios[i].c_str());
+    }
+    return kExitOk;
+  }
+  return run_all(scenarios, o, signals, child);
 }
