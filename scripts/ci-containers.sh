@@ -217,12 +217,13 @@ fi
 end
 
 begin "fault: controller killed mid-run"
-export SCENARIO=dobc CONTROLLER=dobc DOBCSIM_DOMAIN=$((base + 2)) OUT=$work/fault-kill START_TIMEOUT=60 RUNNER_ARGS="--no-plots"
+# scenarios/a4d/dobc_long.yaml (200 s): the kill comes at 1 %, long before the end, however slow podman exec is.
+export SCENARIO=dobc_long CONTROLLER=dobc DOBCSIM_DOMAIN=$((base + 2)) OUT=$work/fault-kill START_TIMEOUT=60 RUNNER_ARGS="--no-plots"
 mkdir -p "$OUT"
 compose up --no-color --abort-on-container-exit --exit-code-from runner >"$work/fault-kill.log" 2>&1 &
 up_pid=$!
 killed=0
-if await_progress 1 80 "$up_pid"; then
+if await_progress 1 50 "$up_pid"; then
   ctr=$(ctr_of controller)
   if podman exec "$ctr" sh -c 'kill -KILL "$(cat /run/dobcsim-component.pid)"'; then
     killed=1
@@ -232,7 +233,7 @@ fi
 r=0
 wait "$up_pid" || r=$?
 compose down --remove-orphans --timeout 5 >/dev/null 2>&1 || true
-verdict=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["verdict"])' "$OUT/a4d-dobc/run.json" 2>/dev/null || echo "(no run.json)")
+verdict=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["verdict"])' "$OUT/a4d-dobc_long/run.json" 2>/dev/null || echo "(no run.json)")
 echo "runner exit code $r; verdict: $verdict"
 grep -E 'runner.*(FAILED|stopped answering)' "$work/fault-kill.log" | tail -2 || true
 if ((killed && r == 1)) && [[ $verdict == *controller* && $verdict == *dobc* ]]; then
