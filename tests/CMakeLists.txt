@@ -27,7 +27,7 @@ dobcsim_add_gtest(config_tests
 dobcsim_add_gtest(runtime_tests
   SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp runtime/network_test.cpp
           runtime/supervision_test.cpp runtime/spawn_test.cpp runtime/supervision_machine_test.cpp runtime/dispatch_test.cpp
-          runtime/runner_parts_test.cpp
+          runtime/runner_parts_test.cpp runtime/lifecycle_hooks_test.cpp
   LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json LABELS integration)
 
 if(TARGET dobcsim-alloc-counter)
@@ -37,7 +37,8 @@ if(TARGET dobcsim-alloc-counter)
 endif()
 
 dobcsim_add_gtest(sdk_unit_tests
-  SOURCES sdk/stop_signals_test.cpp sdk/exit_codes_test.cpp sdk/convert_test.cpp
+  SOURCES sdk/stop_signals_test.cpp sdk/exit_codes_test.cpp sdk/convert_test.cpp sdk/lifecycle_test.cpp
+          sdk/controller_ownership_test.cpp
   LIBS dobcsim::sdk dobcsim::idl LABELS unit)
 # convert_test.cpp tests the SDK's one IDL ↔ core conversion per message (common/sdk/src/dds/convert.h, private).
 target_include_directories(sdk_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/sdk/src)

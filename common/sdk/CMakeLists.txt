@@ -14,7 +14,9 @@ add_library(dobcsim_sdk STATIC
   src/inbox.cpp
   src/in_memory_bus.cpp
   src/wiring.cpp
+  src/lifecycle.cpp
   src/component.cpp
+  src/controller_ownership.cpp
   src/plant_service.cpp
   src/timed_link.cpp
   src/disturbance_service.cpp

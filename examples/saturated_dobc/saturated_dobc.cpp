@@ -7,6 +7,8 @@
 //   c_{k+1} = c_k + (1 − e^{−h/τ}) (d̂_k − c_k)   — with anti_windup, frozen (conditional integration) while u_k
 //                                                  is saturated and the update would push u_c further out
 //   τ = 0: c_k = d̂_k, i.e. the paper's DOBC followed by saturation (and, unsaturated, exactly the paper's DOBC).
+//   c_{k₀} = d̂_{k₀} at its first sample k₀ (the SDK's on_activate or on_standby with first(): the start, or a join
+//   of a running loop, as the owner or a standby), so a law that joins late starts with no jump in its compensation.
 //
 // Inputs: x_k (or x̂_k), d̂_k from the controller's observer. Output: u_k. Parameters (scenario `params:`):
 //   K (m × n), u_max [input units, > 0], tau [s, ≥ 0, default 0], anti_windup [default true].
@@ -17,16 +19,22 @@
 
 namespace {
 using dobcsim::sdk::ControlInput;
+using dobcsim::sdk::Handover;
 
 class SaturatedDobc final : public dobcsim::sdk::ControlLaw {
  public:
   SaturatedDobc(Eigen::MatrixXd K, double u_max, double tau, bool anti_windup, double h)
       : K_(std::move(K)), u_max_(u_max), blend_(tau > 0 ? 1.0 - std::exp(-h / tau) : 1.0), anti_windup_(anti_windup) {}
 
+  // Its first sample, whether its output counts from there (on_activate) or another controller's does (on_standby):
+  // c starts from the current estimate.
+  void on_activate(const Handover& h) override { start(h); }
+  void on_standby(const Handover& h) override { start(h); }
+
   Eigen::VectorXd update(const ControlInput& in) override {
     if (in.d_hat.size() != K_.rows()) throw std::invalid_argument("saturated-dobc needs d̂ from an observer");
-    if (c_.size() == 0) c_ = in.d_hat;  // joins a running loop with the current estimate
-    if (blend_ == 1.0) c_ = in.d_hat;   // τ = 0: no lag, nothing to wind up
+    if (c_.size() != in.d_hat.size()) throw std::logic_error("saturated-dobc: update() before its first on_activate/on_standby");
+    if (blend_ == 1.0) c_ = in.d_hat;  // τ = 0: no lag, nothing to wind up
     const Eigen::VectorXd uc = K_ * in.x - c_;
     const Eigen::VectorXd u = uc.cwiseMax(-u_max_).cwiseMin(u_max_);
     const Eigen::VectorXd step = blend_ * (in.d_hat - c_);
@@ -39,6 +47,10 @@ class SaturatedDobc final : public dobcsim::sdk::ControlLaw {
   }
 
  private:
+  void start(const Handover& h) {
+    if (h.first()) c_ = h.in.d_hat;  // c_{k₀} = d̂_{k₀}
+  }
+
   Eigen::MatrixXd K_;
   double u_max_;
   double blend_;  // 1 − e^{−h/τ}

@@ -230,8 +230,9 @@ std::string ProcessLauncher::describe(const std::string& name) const {
   return out;
 }
 
-InlineLauncher::InlineLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events)
-    : scenario_(scenario), bus_(bus), events_(events) {}
+InlineLauncher::InlineLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events,
+                               Catalog catalog)
+    : scenario_(scenario), bus_(bus), events_(events), catalog_(std::move(catalog)) {}
 
 InlineLauncher::~InlineLauncher() { stop_all(std::chrono::milliseconds(2000)); }
 
@@ -241,7 +242,7 @@ void InlineLauncher::start(const PlannedComponent& c) {
   e.endpoint = bus_.connect(c.endpoint());
   auto options = component_options(scenario_);
   if (!timing_folder_.empty()) options.timing_file = record::timing_file(timing_folder_, c.name);
-  e.component = make_service(scenario_, c, *e.endpoint, std::move(options));
+  e.component = make_service(scenario_, c, *e.endpoint, std::move(options), catalog_);
   e.component->begin();
   entries_.push_back(std::move(e));
 }

@@ -77,9 +77,10 @@ void Component::flush_record() {
 }
 
 void Component::set_state(ComponentState state, std::string message) {
-  if (state == state_ && message == state_message_) return;
-  if (state != state_ && state != ComponentState::Running) flush_record();  // paused, done, failed: send it all
-  state_ = state;
+  const ComponentState before = life_.reported();
+  if (state == before && message == state_message_) return;
+  life_.report(state);  // a transition the life cycle refuses throws here, before anything changes: the handler fails
+  if (state != before && state != ComponentState::Running) flush_record();  // paused, done: send it all
   state_message_ = std::move(message);
   publish_status();
 }
@@ -88,13 +89,13 @@ void Component::publish_status() {
   Status s;
   s.name = name_;
   s.role = role_;
-  s.state = state_;
+  s.state = life_.reported();
   s.step = step_;
   s.strength = strength_;
   s.pid = static_cast<std::int32_t>(::getpid());
   s.matches = endpoint_.matches();
   s.message = state_message_;
-  if (s.message.empty() && state_ != ComponentState::Done) s.message = waiting_for();
+  if (s.message.empty() && s.state != ComponentState::Done) s.message = waiting_for();
   s.stats = loop_stats();
   s.drops = drops_;
   s.links = link_reports();
@@ -118,10 +119,9 @@ void Component::on_command(const RunCommand& cmd) {
   const std::string me = endpoint_.identity();
   for (const auto& r : cmd.refused) {
     if (r.identity == me) {
-      finished_ = true;
-      exit_code_ = kExitBadInput;  // its name is the input refused
-      state_message_ = "refused by the runner: the run already has a " + std::string(role_name(r.role)) + " named '" + r.name +
-                       "' (another process); start this one under another name";
+      finish(EndReason::Refused,  // its name is the input refused: kExitBadInput
+             "refused by the runner: the run already has a " + std::string(role_name(r.role)) + " named '" + r.name +
+                 "' (another process); start this one under another name");
       std::fprintf(stderr, "%s: %s\n", name_.c_str(), state_message_.c_str());
       return;
     }
@@ -136,6 +136,7 @@ void Component::on_command(const RunCommand& cmd) {
     data_open_ = true;
     direct_ready_.store(true, std::memory_order_release);  // no endpoint is created from here on (see deliver)
   }
+  on_command_arrived(cmd);
   // Samples are held until the run starts (not at an Admit: the members are still being admitted, and a peer's
   // sample must not be dropped as a stranger's only because its admission is still on its way).
   if (!have_members_ && cmd.kind != RunCommandKind::Admit) {
@@ -152,21 +153,18 @@ void Component::dispatch(const Event& event) {
       if (cmd->seq <= last_command_seq_) return;  // a repeat of a command already acted on
       last_command_seq_ = cmd->seq;
       on_command(*cmd);
-      if (finished_) return;
+      if (life_.finished()) return;
       switch (cmd->kind) {
         case RunCommandKind::RunUntil:
           until_ = cmd->until_step;
           on_run_until(cmd->until_step, *cmd);
           break;
         case RunCommandKind::Stop:
-          finished_ = true;
-          exit_code_ = kExitOk;
+          finish(EndReason::EndOfRun, state_message_);  // its message stays
           break;
         case RunCommandKind::Admit: break;  // the members only (on_command)
         case RunCommandKind::Abort:
-          finished_ = true;
-          exit_code_ = kExitStopped;
-          state_message_ = "aborted by the runner: " + cmd->reason;
+          finish(EndReason::Aborted, "aborted by the runner: " + cmd->reason);
           break;
       }
       return;
@@ -200,10 +198,10 @@ void Component::dispatch(const Event& event) {
                                (l->code == 1 ? " error" : " errors") + " so far): " + l->text);
     }
     if (l->kind == LocalEvent::Kind::StopRequested) {
-      if (draining_ || !have_members_ || until_ == 0 || caught_up(until_)) {
-        stop_now(l->text);
+      if (life_.draining() || !have_members_ || until_ == 0 || caught_up(until_)) {
+        finish(EndReason::Stopped, l->text);
       } else {  // finish the steps before the hold first (see request_stop)
-        draining_ = true;
+        life_.apply(LifeEvent::Drain);
         drain_until_ = until_;
         drain_reason_ = l->text;
         drain_deadline_ = Clock::now() + options_.drain_timeout;
@@ -212,18 +210,15 @@ void Component::dispatch(const Event& event) {
   }
 }
 
-void Component::stop_now(std::string why) {
-  finished_ = true;
-  exit_code_ = kExitStopped;
-  state_message_ = std::move(why);
+void Component::finish(EndReason why, std::string message) {
+  life_.apply(LifeEvent::Finish, why);
+  state_message_ = std::move(message);
 }
 
 void Component::fail(const std::string& why) {
-  exit_code_ = kExitFailed;
-  state_ = ComponentState::Failed;
+  if (!life_.allows(LifeEvent::Fail)) return;  // failed already: the first failure stands
+  life_.apply(LifeEvent::Fail);
   state_message_ = why;
-  finished_ = true;
-  failed_ = true;
 }
 
 void Component::begin() {
@@ -241,9 +236,13 @@ void Component::begin() {
                                                  : std::chrono::hours(24);  // no lease: asserting changes nothing
   last_input_ = now;
   try {
-    set_state(ComponentState::Ready);
+    configure();
+    life_.apply(LifeEvent::Configure);
+    publish_status();
   } catch (const std::exception& e) {
     fail(e.what());
+  } catch (...) {
+    fail("an exception that is not a std::exception");
   }
 }
 
@@ -251,7 +250,7 @@ Component::Clock::time_point Component::next_deadline() const {
   auto deadline = has_output_ ? std::min(next_status_, last_input_ + resend_after_) : next_status_;
   if (asserts_) deadline = std::min(deadline, next_liveliness_);
   if (record_count_ != 0) deadline = std::min(deadline, record_since_ + options_.record_latency);
-  if (draining_) deadline = std::min(deadline, drain_deadline_);
+  if (life_.draining()) deadline = std::min(deadline, drain_deadline_);
   return std::min(deadline, wakeup_time());
 }
 
@@ -259,11 +258,12 @@ void Component::step(const Event* event, bool timers) {
   const Stepping stepping;
   try {
     if (event != nullptr) dispatch(*event);
-    if (finished_) return;
+    if (life_.finished()) return;
     const auto now = Clock::now();
-    if (draining_ && (caught_up(drain_until_) || now >= drain_deadline_)) {
-      stop_now(caught_up(drain_until_) ? drain_reason_
-                                       : drain_reason_ + " (gave up waiting for the steps before " + std::to_string(drain_until_) + ")");
+    if (life_.draining() && (caught_up(drain_until_) || now >= drain_deadline_)) {
+      finish(EndReason::Stopped, caught_up(drain_until_) ? drain_reason_
+                                                         : drain_reason_ + " (gave up waiting for the steps before " +
+                                                               std::to_string(drain_until_) + ")");
       return;
     }
     if (event != nullptr) {
@@ -302,13 +302,13 @@ void Component::housekeeping(Clock::time_point now) {
 
 bool Component::poll(Clock::time_point now) {
   bool worked = false;
-  while (!finished_) {
+  while (!life_.finished()) {
     const auto event = endpoint_.inbox().try_pop();
     if (!event) break;
     step(&*event);  // the timers too
     worked = true;
   }
-  if (!worked && !finished_ && now >= next_deadline()) {
+  if (!worked && !life_.finished() && now >= next_deadline()) {
     step(nullptr);
     worked = true;
   }
@@ -316,16 +316,24 @@ bool Component::poll(Clock::time_point now) {
 }
 
 int Component::end() {
-  if (!failed_) {
+  const bool had_failed = life_.failed();
+  try {
+    shutdown(life_.end_reason().value_or(EndReason::EndOfRun), state_message_);  // a live one ends with the run
+  } catch (const std::exception& e) {
+    if (!had_failed) fail(e.what());
+  } catch (...) {
+    if (!had_failed) fail("an exception that is not a std::exception");
+  }
+  if (!life_.failed()) {
     try {
       flush_record();
-      if (exit_code_ == kExitOk) state_ = ComponentState::Done;
+      life_.apply(LifeEvent::Close);  // reports done if it ended with the run (EndOfRun)
       publish_status();
     } catch (const std::exception& e) {
       fail(e.what());
     }
   }
-  if (failed_) {
+  if (life_.failed()) {
     try {
       flush_record();
     } catch (...) {
@@ -345,12 +353,13 @@ int Component::end() {
   } catch (...) {
   }
   write_timing();
-  if (exit_code_ == kExitStopped) {  // stopped (a timeline stop, a signal, the runner's abort): say where it ended
+  const int exit_code = life_.exit_code();
+  if (exit_code == kExitStopped) {  // stopped (a timeline stop, a signal, the runner's abort): say where it ended
     std::fprintf(stderr, "%s: %s; at step %llu, record rows sent: %s\n", name_.c_str(), state_message_.c_str(),
                  static_cast<unsigned long long>(step_),
                  record_sent_ == 0 ? "none" : ("to step " + std::to_string(record_last_step_)).c_str());
   }
-  return exit_code_;
+  return exit_code;
 }
 
 void Component::write_timing() const {
@@ -387,13 +396,13 @@ bool Component::deliver(Event& event) {
     auto& inbox = endpoint_.inbox();
     // Arrival order: an event queued before this one (a run command) is handled first. Events leave the queue
     // only under this lock, so an empty queue here means every earlier one has been handled.
-    if (finished_ || !inbox.empty()) {
+    if (life_.finished() || !inbox.empty()) {
       inbox.enqueue(std::move(event));
       return true;
     }
     step(&event, false);  // the event only: the timers are run()'s thread's
     // run()'s thread sleeps until waiting_until_: wake it if it must do something sooner, or stop.
-    if (finished_ || next_deadline() < waiting_until_) inbox.wake();
+    if (life_.finished() || next_deadline() < waiting_until_) inbox.wake();
     return true;
   } catch (...) {  // the lock or the queue failed (step() catches everything): let push() queue it
     return false;
@@ -423,12 +432,12 @@ int Component::run() {
   for (;;) {
     {
       std::lock_guard lock(loop_mutex_);
-      if (finished_) break;
+      if (life_.finished()) break;
       waiting_until_ = next_deadline();
     }
     inbox.wait_until(waiting_until_);  // an event queued, a wake(), or the deadline; waiting_until_ is this thread's
     std::lock_guard lock(loop_mutex_);
-    if (finished_) break;  // a transport thread's event ended it while this one waited
+    if (life_.finished()) break;  // a transport thread's event ended it while this one waited
     const auto event = inbox.try_pop();  // taken under the lock: see deliver()
     step(event ? &*event : nullptr);
   }

@@ -27,7 +27,8 @@ ControllerService::ControllerService(const config::Scenario& scenario, const std
       n_(scenario.plant.model.states()),
       m_(scenario.plant.model.inputs()),
       first_step_(std::min(scenario.active_steps(name).first, scenario.time.steps)),
-      end_step_(scenario.active_steps(name).second) {
+      end_step_(scenario.active_steps(name).second),
+      ownership_(name) {
   if (!law_) throw std::invalid_argument("controller '" + name + "' has no control law");
   set_strength(strength_);
   const auto kind = needs_estimate_ ? net::LinkKind::ObserverToController : net::LinkKind::PlantToController;
@@ -67,8 +68,32 @@ void ControllerService::handle(const Delivery& delivery) {
   if (!next_) {
     const auto* first = pending_.min_by([](const Pending& p) { return p.stamp.step; }, [](const Pending&) { return true; });
     next_ = std::max(first->stamp.step, first_step_);
+    start_step_ = *next_;
   }
   drain();
+}
+
+void ControllerService::configure() { law_->on_configure({name(), first_step_, time_.steps, time_.step}); }
+
+void ControllerService::shutdown(EndReason why, const std::string& message) {
+  law_->on_shutdown({why, last_output_step(), message});
+}
+
+void ControllerService::on_command_arrived(const RunCommand& command) {
+  if (command.kind == RunCommandKind::RunUntil) ownership_.on_run_until(command.until_step, command.controllers);
+}
+
+void ControllerService::hand_over(const sdk::ControlInput& in) {
+  using Cause = sdk::HandoverCause;
+  const bool owns = ownership_.owns(in.k);
+  if (owned_ && *owned_ == owns) return;
+  const Cause cause = owned_ ? (owns ? Cause::Takeover : Cause::Overtaken) : (start_step_ == 0 ? Cause::Start : Cause::Join);
+  owned_ = owns;  // before the hook: one that throws fails the component, and is not called again
+  if (owns) {
+    law_->on_activate({cause, in});
+  } else {
+    law_->on_standby({cause, in});
+  }
 }
 
 void ControllerService::on_run_until(std::uint64_t, const RunCommand& command) {
@@ -117,9 +142,11 @@ void ControllerService::answer(const StepStamp& stamp, const Eigen::VectorXd& x,
   last_.stamp = stamp;
   last_.controller = name();
   last_.strength = strength_;
+  const sdk::ControlInput in{stamp.step, stamp.t, x, d_hat};
+  hand_over(in);
   {
     const auto timed = time_step();  // --timing: the law alone (a Python law's call included)
-    law_->update_into(sdk::ControlInput{stamp.step, stamp.t, x, d_hat}, last_.u);  // u_k = g(k, t_k, x_k, d̂_k; ξ_k)
+    law_->update_into(in, last_.u);  // u_k = g(k, t_k, x_k, d̂_k; ξ_k)
   }
   if (last_.u.size() != m_) {
     throw std::invalid_argument("the law of '" + name() + "' returned " + std::to_string(last_.u.size()) + " inputs at step " +

@@ -47,6 +47,12 @@ ObserverService::ObserverService(const config::Scenario& scenario, const std::st
   }
 }
 
+void ObserverService::configure() { observer_->on_configure({name(), first_step_, time_.steps, time_.step}); }
+
+void ObserverService::shutdown(EndReason why, const std::string& message) {
+  observer_->on_shutdown({why, last_output_step(), message});
+}
+
 void ObserverService::handle(const Delivery& delivery) {
   const auto* out = std::get_if<PlantOutput>(&delivery.message);
   if (out == nullptr) return;
@@ -75,6 +81,7 @@ const PlantOutput* ObserverService::next_pending() const {
 }
 
 void ObserverService::receive(const PlantOutput& out, double transport) {
+  if (!running_) observer_->on_activate({out.stamp.step, out.stamp.t, out.stamp.step > 0});  // k₀, before it is computed
   // --timing: one sample's estimate (update, prediction or the initial value, with the checks of its result)
   if (auto timed = time_step(); !link_ && !timed_link_) {
     update(out);

@@ -124,7 +124,8 @@ class ProcessLauncher final : public Launcher {
 class InlineLauncher final : public Launcher {
  public:
   LaunchKind kind() const override { return LaunchKind::InProcess; }
-  InlineLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events);
+  /// `catalog`: the component kinds it builds from (the built-in ones by default; a test may add its own).
+  InlineLauncher(const config::Scenario& scenario, runtime::InMemoryBus& bus, runtime::Inbox& events, Catalog catalog = {});
   ~InlineLauncher() override;
   void start(const PlannedComponent& component) override;
   void stop_all(std::chrono::milliseconds grace) override;
@@ -145,6 +146,7 @@ class InlineLauncher final : public Launcher {
   const config::Scenario& scenario_;
   runtime::InMemoryBus& bus_;
   runtime::Inbox& events_;
+  Catalog catalog_;
   std::vector<Entry> entries_;  // in start order
   std::filesystem::path timing_folder_;  // time_components(); empty: no timing
 };

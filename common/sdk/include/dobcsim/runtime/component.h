@@ -1,8 +1,12 @@
 #pragma once
-// The life cycle shared by the plant, disturbance generator, observer and controller services.
+// The life cycle shared by the plant, disturbance generator, observer and controller services: the state machine of
+// lifecycle.h, whose table every change of state goes through (an event it refuses fails the component).
 //
-//   starting → ready (endpoints created, heartbeat running) → running (first RunUntil) ⇄ paused → done
-//   any state → failed (an exception in the logic, a rejected sample); Stop → exit 0; Abort → kExitStopped (util/exit_codes.h).
+//   starting → ready (endpoints created, the service's configure(), heartbeat running) → running ⇄ paused → done
+//   a stop request with steps before the hold left → draining → shutting down; Stop, Abort, a refusal → shutting down
+//   → finalized (end()); any state → failed (an exception in the logic, a rejected sample).
+//   Stop → exit 0; a stop request or Abort → kExitStopped; a refusal → kExitBadInput (util/exit_codes.h).
+//   The service's shutdown() is called once, from end(), before the last record rows and status go out.
 //
 // Threads: the service's handlers run one at a time, never concurrently, each with the component's lock held.
 // With a DDS endpoint (Endpoint::delivers_on_transport_threads) and `direct_dispatch` (the default), a data
@@ -34,6 +38,7 @@
 // file no clock is read; with one, nothing measured reaches a message, the record or the status.
 #include "dobcsim/record/step_timing.h"
 #include "dobcsim/runtime/endpoint.h"
+#include "dobcsim/runtime/lifecycle.h"
 #include "dobcsim/util/exit_codes.h"
 
 #include <atomic>
@@ -44,6 +49,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,7 +88,7 @@ class Component {
   bool poll(Clock::time_point now);
   /// When the component next has something to do if no event arrives (a re-send, a heartbeat, real-time pacing).
   Clock::time_point next_deadline() const;
-  bool finished() const { return finished_; }
+  bool finished() const { return life_.finished(); }
   /// The last status and the record flushed; returns the ExitCode.
   int end();
   /// Thread-safe and async-signal-safe-adjacent (it only pushes an event): ends run() with kExitStopped, once the
@@ -94,7 +100,8 @@ class Component {
   const std::string& name() const { return name_; }
   /// What its state says (why it stopped or failed, once run() has returned).
   const std::string& state_message() const { return state_message_; }
-  ComponentState state() const { return state_; }
+  ComponentState state() const { return life_.reported(); }
+  const Lifecycle& lifecycle() const { return life_; }
   std::uint64_t step() const { return step_; }
   /// The compute time of its steps so far; nullptr unless ComponentOptions::timing_file is set.
   const record::StepTiming* timing() const { return timing_.get(); }
@@ -119,6 +126,15 @@ class Component {
   };
   TimedStep time_step() { return TimedStep(timing_.get()); }
 
+  /// begin(), before the component reports ready: the service's configure hook (its user component's on_configure).
+  /// Throwing fails the component.
+  virtual void configure() {}
+  /// end(), once, when its loop is over (`why`; `message`: the stop, abort or failure message), before its last
+  /// record rows and status go out. Throwing fails a component that had not failed.
+  virtual void shutdown(EndReason /*why*/, const std::string& /*message*/) {}
+  /// Every new run command, as soon as it arrives: before the samples it releases (those held until the run
+  /// started) are handled, and before on_run_until. The controller reads whom the plant obeys here.
+  virtual void on_command_arrived(const RunCommand&) {}
   /// A data sample (any topic but RunCommand, which the base handles).
   virtual void handle(const Delivery& delivery) = 0;
   virtual void on_run_until(std::uint64_t until_step, const RunCommand& command) = 0;
@@ -149,6 +165,10 @@ class Component {
   void set_strength(std::int32_t strength) { strength_ = strength; }
   /// Marks that this component has output worth re-sending.
   void mark_published() { has_output_ = true; }
+  /// The last step it published an output for (set_step after a publish); none before its first.
+  std::optional<std::uint64_t> last_output_step() const {
+    return has_output_ ? std::optional<std::uint64_t>(step_) : std::nullopt;
+  }
   Endpoint& endpoint() { return endpoint_; }
 
  private:
@@ -162,8 +182,10 @@ class Component {
   void housekeeping(Clock::time_point now);
   /// Inbox::Handler of run(): handles a transport thread's event at once, or returns false to have it queued.
   bool deliver(Event& event);
+  /// Fails it (never throws: called from the handlers' catch blocks). A failed component stays failed.
   void fail(const std::string& why);
-  void stop_now(std::string why);
+  /// Its loop ends for `why` with `message` as its state message.
+  void finish(EndReason why, std::string message);
   void flush_record();
   /// ComponentOptions::timing_file: the figures of timing_, written at the end (never fails the component).
   void write_timing() const;
@@ -176,7 +198,7 @@ class Component {
   Role role_;
   Endpoint& endpoint_;
   ComponentOptions options_;
-  ComponentState state_ = ComponentState::Starting;
+  Lifecycle life_;
   std::string state_message_;
   std::uint64_t step_ = 0;
   std::int32_t strength_ = 0;
@@ -191,14 +213,11 @@ class Component {
   Message record_message_{RecordBatch{}};  // the batch is built here (storage reused)
   Eigen::Index record_width_ = 0;
   std::chrono::steady_clock::time_point record_since_;
-  bool finished_ = false;
-  bool failed_ = false;
   std::uint64_t until_ = 0;                 // of the last RunUntil
-  bool draining_ = false;                   // stop requested: finishing the steps before drain_until_
+  // Draining (a stop requested): it finishes the steps before drain_until_, or gives up at drain_deadline_.
   std::uint64_t drain_until_ = 0;
   std::string drain_reason_;
   Clock::time_point drain_deadline_ = Clock::time_point::max();
-  int exit_code_ = kExitOk;
   // Loop timers (wall clock; never used for results).
   Clock::duration resend_first_{}, resend_max_{}, resend_after_{};
   bool asserts_ = false;  // writes dobcsim/control: asserts its liveliness

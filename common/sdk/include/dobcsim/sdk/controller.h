@@ -11,10 +11,30 @@
 //   DDS:   reads dobcsim/estimate (from its observer) if it names one, else dobcsim/plant/output;
 //          writes dobcsim/control (u_k with its name and strength) and its record row [u_k]
 //
+// Life cycle (hooks with empty defaults; hooks.h): a law is told when it starts, when its output starts or stops
+// counting (ownership by strength: the plant obeys the strongest controller of the runner's list, plant_service.h),
+// and when it ends. Every controller computes u_k at every step from its start, the owner and its standbys alike
+// (hot standby: a standby that takes over has its state ξ current). In the order they are called:
+//   on_configure(c)   once, before any sample (c.first_step: the earliest k₀; c.h: the sample time)
+//   on_activate(h)    just before update(k) of the first step k it computes as the owner: its first sample k₀
+//                     (h.cause Start if k₀ = 0, Join if it joins a running loop at k₀ > 0), or a step after it had
+//                     been a standby (Takeover: the stronger controller left the runner's list)
+//   on_standby(h)     just before update(k) of the first step k it computes while another controller owns the loop:
+//                     its first sample k₀ (Start or Join, as a standby), or the step a stronger controller took over
+//                     at (Overtaken)
+//   on_shutdown(s)    once, last: the end of the run, a stop or kill, the runner's abort, or a failure
+// h.in is the sample update() gets next, so a hook may seed ξ from it (h.first(): ξ has not started). Ownership is
+// as the runner's run commands say, from the step the plant switches at when that is a hold
+// (services/controller_ownership.h). A hold itself (the plant paused while the runner starts or stops a component)
+// calls no hook: no simulated time passes, and update(k + 1) follows update(k) as always. With a network link a
+// step whose input has not arrived is answered with u = 0 without calling the law; a hook then comes with the next
+// update(). Hooks come in step order with update(), never between a hook and the update() it precedes.
+//
 // A scenario names a component by `law:` (built in: dobc, robust, state_feedback) or `component:` (an
 // executable of its own, found on the component path; see docs/sdk.md). The built-in laws are registered through
 // exactly this interface (builtin_controllers()).
 #include "dobcsim/config/scenario.h"
+#include "dobcsim/sdk/hooks.h"
 #include "dobcsim/sdk/params.h"
 
 #include <Eigen/Core>
@@ -35,9 +55,33 @@ struct ControlInput {
   const Eigen::VectorXd& d_hat; ///< d̂_k ∈ Rᵐ, or empty without an observer
 };
 
+/// Why on_activate or on_standby is called at step k.
+enum class HandoverCause : std::uint8_t {
+  Start,      ///< its first sample, k₀ = 0: it starts with the loop
+  Join,       ///< its first sample, k₀ > 0: it joins a running loop (a timeline start, a controller started by hand)
+  Takeover,   ///< on_activate: it was a standby; the controller it stood by for has left the runner's list
+  Overtaken,  ///< on_standby: it was the owner; a stronger controller has joined
+};
+
+/// What on_activate and on_standby are told: the step and why; `in` is sample k, which update() gets next.
+struct Handover {
+  HandoverCause cause;
+  const ControlInput& in;
+  /// The law's first sample: its own state ξ starts here.
+  bool first() const { return cause == HandoverCause::Start || cause == HandoverCause::Join; }
+};
+
 class ControlLaw {
  public:
   virtual ~ControlLaw() = default;
+  /// Once, before any sample. Throw std::exception to fail the component before it reports ready.
+  virtual void on_configure(const Configuration& /*c*/) {}
+  /// Its output counts from step h.in.k on (see above): called just before that step's update().
+  virtual void on_activate(const Handover& /*h*/) {}
+  /// Another controller's output counts from step h.in.k on: called just before that step's update().
+  virtual void on_standby(const Handover& /*h*/) {}
+  /// Once, when its loop has ended (s.reason), after its last update(). Never followed by another call.
+  virtual void on_shutdown(const Shutdown& /*s*/) {}
   /// u_k ∈ Rᵐ; may advance the law's own state. Must not block, do I/O or read clocks; throw std::exception to fail
   /// the component (the verdict names it). A non-finite u fails the component before it is published.
   virtual Eigen::VectorXd update(const ControlInput& in) = 0;

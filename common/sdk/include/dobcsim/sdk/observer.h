@@ -14,9 +14,19 @@
 //   DDS:    reads dobcsim/plant/output; writes dobcsim/estimate (under the observer's scenario name) and its record
 //           row [d̂_k, ŵ_k, x̂_k].
 //
+// Life cycle (hooks with empty defaults; hooks.h), in the order they are called:
+//   on_configure(c)   once, before any sample
+//   on_activate(a)    once, at its first sample k₀ (a.join: k₀ > 0, it joins a running loop), before anything is
+//                     computed for k₀: before the update() that starts ζ, or, over a network link that has brought
+//                     nothing yet, before the steps answered with initial()
+//   on_shutdown(s)    once, last: the end of the run, a stop or kill, the runner's abort, or a failure
+// An observer has no standby: its estimate goes out at every step; which observer a controller listens to is the
+// controller's choice (its standby observers, controller_service.h).
+//
 // A scenario names an observer by `kind:` (built in: disturbance, full_order) or `component:` (an executable of
 // its own; docs/sdk.md). The built-in observers are registered through exactly this interface (builtin_observers()).
 #include "dobcsim/config/scenario.h"
+#include "dobcsim/sdk/hooks.h"
 #include "dobcsim/sdk/params.h"
 
 #include <Eigen/Core>
@@ -46,9 +56,22 @@ struct EstimateValue {
   Eigen::VectorXd x_hat;  ///< x̂_k ∈ Rⁿ
 };
 
+/// What on_activate is told: the observer's first sample k₀.
+struct ObserverStart {
+  std::uint64_t k = 0;  ///< k₀
+  double t = 0.0;       ///< t_{k₀} [s]
+  bool join = false;    ///< k₀ > 0: it joins a running loop
+};
+
 class Observer {
  public:
   virtual ~Observer() = default;
+  /// Once, before any sample. Throw std::exception to fail the component before it reports ready.
+  virtual void on_configure(const Configuration& /*c*/) {}
+  /// Once, at its first sample k₀, before anything is computed for it (see above).
+  virtual void on_activate(const ObserverStart& /*a*/) {}
+  /// Once, when its loop has ended (s.reason), after its last update(). Never followed by another call.
+  virtual void on_shutdown(const Shutdown& /*s*/) {}
   /// The estimate before any sample has arrived (over a network link): from the observer's initial conditions.
   virtual EstimateValue initial() const = 0;
   /// Sample k. The first call (any k₀) starts the observer; later calls come with k = previous k + 1. Must not block,

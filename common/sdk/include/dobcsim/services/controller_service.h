@@ -16,6 +16,10 @@
 // longer lists it as a member after it was one (the runner confirms the death of a process it supervises); the
 // controller then takes the next observer's estimate of the same step, so no step is lost.
 //
+// Life cycle of its law (sdk::ControlLaw's hooks, controller.h): on_configure in configure(); before update(k),
+// on_activate or on_standby when the step's owner, as the runner's list says (controller_ownership.h), is another
+// than at the step the law computed before (or at its first); on_shutdown in shutdown().
+//
 // Network (scenario `network:` links plant->controller or observer->controller, net/link.h): at t_k the law gets the
 // newest sample that has arrived, as if current, and again the same one when nothing new has arrived (hold); before
 // the first arrives the command is 0. In real time (TimedLink) the same rule runs on the monotonic clock: its
@@ -25,6 +29,7 @@
 #include "dobcsim/sdk/controller.h"
 #include "dobcsim/runtime/component.h"
 #include "dobcsim/runtime/recycled.h"
+#include "dobcsim/services/controller_ownership.h"
 #include "dobcsim/services/timed_link.h"
 
 #include <algorithm>
@@ -42,8 +47,14 @@ class ControllerService final : public runtime::Component {
 
  private:
   using Sample = std::pair<Eigen::VectorXd, Eigen::VectorXd>;  // (x or x̂, d̂)
+  void configure() override;
+  void shutdown(runtime::EndReason why, const std::string& message) override;
+  void on_command_arrived(const runtime::RunCommand& command) override;
   void handle(const runtime::Delivery& delivery) override;
   void on_run_until(std::uint64_t, const runtime::RunCommand& command) override;
+  /// The law's on_activate or on_standby if the owner of step in.k is another than at its last update (or it has
+  /// had none): just before update(in).
+  void hand_over(const sdk::ControlInput& in);
   /// Answers every step whose sample is there, in order.
   void drain();
   void on_resend() override;
@@ -70,6 +81,9 @@ class ControllerService final : public runtime::Component {
   std::uint64_t first_step_;  // its first sample: 0, or its timeline start (Scenario::active_steps)
   std::uint64_t end_step_;    // one past its last sample: its timeline stop, or N + 1
   std::optional<std::uint64_t> next_;
+  std::uint64_t start_step_ = 0;       // k₀: the first step it answers (set with next_)
+  OwnershipSchedule ownership_;
+  std::optional<bool> owned_;          // whether it owned the step of the law's last update(); none before the first
   /// A step's stamp and the sample of each source (the plant, or each of observers_, by index), kept in a pool
   /// whose entries keep their vectors: once sized, a step allocates nothing here.
   struct Source {

@@ -9,6 +9,9 @@
 // The first sample it receives (k₀, usually 0) starts it from ŵ(0) (and x̂(0)); an observer started mid-run
 // converges at the rate of its error dynamics. Samples are processed strictly in order.
 //
+// Life cycle of its observer (sdk::Observer's hooks, observer.h): on_configure in configure(), on_activate at the
+// first sample it receives (k₀) before anything is computed for it, on_shutdown in shutdown().
+//
 // Network (scenario `network:` link plant->observer, net/link.h): at t_k the observer uses the newest sample that
 // has arrived as if it were sample k. When none has arrived since t_{k−1} it holds that one (on_missing: hold) or
 // runs its model one step open loop (predict: Observer::predict, e.g. ŵ_k = e^{Wh} ŵ_{k−1}; an observer that cannot
@@ -35,6 +38,8 @@ class ObserverService final : public runtime::Component {
                   runtime::Endpoint& endpoint, runtime::ComponentOptions options);
 
  private:
+  void configure() override;
+  void shutdown(runtime::EndReason why, const std::string& message) override;
   void handle(const runtime::Delivery& delivery) override;
   void on_run_until(std::uint64_t, const runtime::RunCommand&) override {}
   void on_resend() override;
@@ -62,7 +67,7 @@ class ObserverService final : public runtime::Component {
   std::uint64_t first_step_;           // its first sample: 0, or its timeline start (Scenario::active_steps)
   std::uint64_t end_step_;             // one past its last sample: its timeline stop, or N + 1
   std::optional<std::uint64_t> next_;  // next sample to process
-  bool running_ = false;
+  bool running_ = false;               // it has answered its first sample (k₀): on_activate was called
   bool started_ = false;               // the observer has had its first sample
   runtime::PlantOutput previous_;      // the last sample given to the observer
   runtime::Message last_message_{runtime::Estimate{}};  // the latest estimate, re-sent as is
