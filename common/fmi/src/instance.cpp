@@ -719,6 +719,61 @@ std::string lower(std::string_view s) {
 
 }  // namespace
 
+namespace {
+// bind() of a name the FMU has not: close names suggested, or what there is listed.
+std::string unknown_variable(const ModelDescription& md, std::string_view name) {
+  std::set<std::string> candidates;
+  for (const auto& v : md.variables) {
+    candidates.insert(v.name);
+    for (const auto& a : v.aliases) candidates.insert(a.name);
+    for (const auto& e : array_elements_of(v.name)) candidates.insert(e.base);
+  }
+  std::vector<std::pair<std::size_t, std::string>> scored;
+  const std::string wanted = lower(name);
+  for (const auto& candidate : candidates) {
+    const std::size_t d = detail::edit_distance(wanted, lower(candidate));
+    if (d <= std::max<std::size_t>(2, name.size() / 3)) scored.emplace_back(d, candidate);
+  }
+  std::sort(scored.begin(), scored.end());
+  std::string message = "no variable " + detail::quote(name);
+  if (!scored.empty()) {
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < scored.size() && i < 5; ++i) names.push_back(detail::quote(scored[i].second));
+    message += " (did you mean " + detail::join(names, " or ") + "?)";
+  } else {
+    std::vector<std::string> inputs, outputs, parameters;
+    for (const auto& candidate : candidates) {
+      const Variable* v = md.find(candidate);
+      std::vector<std::string>* list = nullptr;
+      if (v == nullptr) {
+        continue;
+      } else if (v->causality == Causality::Input) {
+        list = &inputs;
+      } else if (v->causality == Causality::Output) {
+        list = &outputs;
+      } else if (v->causality == Causality::Parameter || v->causality == Causality::StructuralParameter) {
+        list = &parameters;
+      }
+      if (list != nullptr && list->size() < 12) list->push_back(candidate);
+    }
+    for (const auto& e : candidates) {
+      if (md.find(e) == nullptr && outputs.size() < 12) {  // assembled arrays
+        bool output = false;
+        for (const auto& v : md.variables) {
+          for (const auto& el : array_elements_of(v.name)) output = output || (el.base == e && v.causality == Causality::Output);
+        }
+        if (output) outputs.push_back(e + "[..]");
+      }
+    }
+    message += "; the FMU has " + std::to_string(md.variables.size()) + " variables, among them inputs: " +
+               (inputs.empty() ? "none" : detail::join(inputs, ", ")) +
+               "; outputs: " + (outputs.empty() ? "none" : detail::join(outputs, ", ")) +
+               "; parameters: " + (parameters.empty() ? "none" : detail::join(parameters, ", "));
+  }
+  return message;
+}
+}  // namespace
+
 Binding Instance::bind(std::string_view name) const {
   InstanceCore& c = *core_;
   const ModelDescription& md = c.fmu->md;
@@ -809,56 +864,7 @@ Binding Instance::bind(std::string_view name) const {
     }
     return b;
   }
-  // Unknown: suggest close names, or list what there is.
-  std::set<std::string> candidates;
-  for (const auto& v : md.variables) {
-    candidates.insert(v.name);
-    for (const auto& a : v.aliases) candidates.insert(a.name);
-    for (const auto& e : array_elements_of(v.name)) candidates.insert(e.base);
-  }
-  std::vector<std::pair<std::size_t, std::string>> scored;
-  const std::string wanted = lower(name);
-  for (const auto& candidate : candidates) {
-    const std::size_t d = detail::edit_distance(wanted, lower(candidate));
-    if (d <= std::max<std::size_t>(2, name.size() / 3)) scored.emplace_back(d, candidate);
-  }
-  std::sort(scored.begin(), scored.end());
-  std::string message = "no variable " + detail::quote(name);
-  if (!scored.empty()) {
-    std::vector<std::string> names;
-    for (std::size_t i = 0; i < scored.size() && i < 5; ++i) names.push_back(detail::quote(scored[i].second));
-    message += " (did you mean " + detail::join(names, " or ") + "?)";
-  } else {
-    std::vector<std::string> inputs, outputs, parameters;
-    for (const auto& candidate : candidates) {
-      const Variable* v = md.find(candidate);
-      std::vector<std::string>* list = nullptr;
-      if (v == nullptr) {
-        continue;
-      } else if (v->causality == Causality::Input) {
-        list = &inputs;
-      } else if (v->causality == Causality::Output) {
-        list = &outputs;
-      } else if (v->causality == Causality::Parameter || v->causality == Causality::StructuralParameter) {
-        list = &parameters;
-      }
-      if (list != nullptr && list->size() < 12) list->push_back(candidate);
-    }
-    for (const auto& e : candidates) {
-      if (md.find(e) == nullptr && outputs.size() < 12) {  // assembled arrays
-        bool output = false;
-        for (const auto& v : md.variables) {
-          for (const auto& el : array_elements_of(v.name)) output = output || (el.base == e && v.causality == Causality::Output);
-        }
-        if (output) outputs.push_back(e + "[..]");
-      }
-    }
-    message += "; the FMU has " + std::to_string(md.variables.size()) + " variables, among them inputs: " +
-               (inputs.empty() ? "none" : detail::join(inputs, ", ")) +
-               "; outputs: " + (outputs.empty() ? "none" : detail::join(outputs, ", ")) +
-               "; parameters: " + (parameters.empty() ? "none" : detail::join(parameters, ", "));
-  }
-  c.usage(message);
+  c.usage(unknown_variable(md, name));
 }
 
 // --- values ----------------------------------------------------------------------------------------------------

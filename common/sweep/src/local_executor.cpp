@@ -70,18 +70,16 @@ std::string run_id_of(const SweepSpec& spec, const Case& c) { return spec.name.s
 fs::path run_dir(const fs::path& out, const Case& c) { return out / "runs" / c.id; }
 fs::path case_file(const fs::path& out, const Case& c) { return out / "cases" / (c.id + ".yaml"); }
 
-LocalOutcome run_local(const SweepSpec& spec, const std::vector<Case>& cases, const LocalOptions& o) {
-  const fs::path runner = o.bin_dir / "dobcsim-run";
-  if (::access(runner.c_str(), X_OK) != 0) {
-    throw std::runtime_error("cannot run the sweep: " + runner.string() + " is missing or not executable (pass --bin-dir)");
-  }
-  // The slice's cases: write their scenario files, and find those already done with the same scenario.
-  struct Todo {
-    const Case* c;
-    std::string text;
-  };
+namespace {
+// A case of the slice still to run, with its scenario's text.
+struct Todo {
+  const Case* c;
+  std::string text;
+};
+
+// The slice's cases: their scenario files written, and those already done with the same scenario counted as resumed.
+std::vector<Todo> cases_to_run(const SweepSpec& spec, const std::vector<Case>& cases, const LocalOptions& o, LocalOutcome& outcome) {
   std::vector<Todo> todo;
-  LocalOutcome outcome;
   for (const auto& c : cases) {
     if (c.index % o.slices != o.slice) continue;
     const std::string text = case_scenario(spec, c);
@@ -95,6 +93,37 @@ LocalOutcome run_local(const SweepSpec& spec, const std::vector<Case>& cases, co
     }
     todo.push_back({&c, text});
   }
+  return todo;
+}
+
+// A stop signal came: each run still going gets SIGTERM, and SIGKILL after 5 s; every one is reaped.
+template <class Running>
+void stop_running(Running& running) {
+  for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
+  const auto deadline = Clock::now() + std::chrono::seconds(5);
+  while (!running.empty()) {
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      running.erase(pid);
+      continue;
+    }
+    if (pid < 0 && errno == ECHILD) break;
+    if (Clock::now() > deadline) {
+      for (const auto& [p, r] : running) ::kill(p, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+}  // namespace
+
+LocalOutcome run_local(const SweepSpec& spec, const std::vector<Case>& cases, const LocalOptions& o) {
+  const fs::path runner = o.bin_dir / "dobcsim-run";
+  if (::access(runner.c_str(), X_OK) != 0) {
+    throw std::runtime_error("cannot run the sweep: " + runner.string() + " is missing or not executable (pass --bin-dir)");
+  }
+  LocalOutcome outcome;
+  const std::vector<Todo> todo = cases_to_run(spec, cases, o, outcome);
   const StopSignals signals;
   struct Running {
     const Todo* t;
@@ -170,21 +199,7 @@ LocalOutcome run_local(const SweepSpec& spec, const std::vector<Case>& cases, co
   }
   if (g_stop) {
     outcome.interrupted = true;
-    for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
-    const auto deadline = Clock::now() + std::chrono::seconds(5);
-    while (!running.empty()) {
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-      if (pid > 0) {
-        running.erase(pid);
-        continue;
-      }
-      if (pid < 0 && errno == ECHILD) break;
-      if (Clock::now() > deadline) {
-        for (const auto& [p, r] : running) ::kill(p, SIGKILL);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    stop_running(running);
     if (o.progress) std::fprintf(stderr, "\n[sweep %s] interrupted (signal %d): the runs done so far are kept; run again to resume\n",
                                  spec.name.c_str(), static_cast<int>(g_stop));
   }
