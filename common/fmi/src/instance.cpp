@@ -1,11 +1,14 @@
 // Instance: one FMU instance driven through the FMI 2.0 / 3.0 state machine (fmu.hpp).
 //
-// Every FMI call goes through InstanceCore::call(), which
-// - refuses to call an instance that failed (Error/Fatal) or an FMU that returned Fatal anywhere;
-// - makes this instance's log context the thread's current one (for FMUs that log with a NULL environment);
-// - maps the returned status: Warning to the log sink, Discard/Error/Fatal to FmuError (Error/Fatal also mark
+// Every FMI call on an instance goes through InstanceCall's checks: call(), or its before() and after() by hand
+// where the raw status is needed first (fmi2DoStep's Discard with fmi2Terminated asks the FMU's status functions,
+// which are queries, before after() maps the status). Instantiation and freeing are outside them: the first has no
+// instance yet, the second must run whatever state it is in. The checks
+// - refuse to call an instance that failed (Error/Fatal) or an FMU that returned Fatal anywhere;
+// - make this instance's log context the thread's current one (for FMUs that log with a NULL environment);
+// - map the returned status: Warning to the log sink, Discard/Error/Fatal to FmuError (Error/Fatal also mark
 //   the instance Failed; Fatal marks the whole FMU), quoting what the FMU logged during the call;
-// - rethrows an exception the log sink threw inside the C callback, once the call has returned.
+// - rethrow an exception the log sink threw inside the C callback, once the call has returned.
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -185,22 +188,16 @@ bool in_range(From value) {
 
 }  // namespace
 
-struct InstanceCore {
+// The call wrapper (the top of this file): where the instance is in the FMI state machine, and every FMI call of it,
+// checked before and its status mapped after.
+struct InstanceCall {
   std::shared_ptr<LoadedFmu> fmu;
-  InstanceOptions options;
   std::unique_ptr<LogContext> log;
-  std::unique_ptr<fmi2CallbackFunctions> callbacks2;  // kept alive and unmoved: FMI 2.0 FMUs may keep the pointer
-  std::string name;
-  std::string resource;    // FMI 2.0: file:// URI; FMI 3.0: path with a trailing slash
-  std::string once_key;    // non-empty when registered for canBeInstantiatedOnlyOncePerProcess
   void* component = nullptr;
   InstanceState state = InstanceState::Instantiated;
   InstanceState after_configuration = InstanceState::Instantiated;
   std::optional<double> time;
   std::optional<double> step_end;  // during do_step: t + h, for messages
-  std::size_t n_states = 0;
-  std::size_t n_indicators = 0;
-  std::uint64_t generation = 0;
   std::string failure;  // what made the instance fail
 
   [[nodiscard]] bool fmi2() const { return fmu->md.version == FmiVersion::Fmi2; }
@@ -293,20 +290,18 @@ struct InstanceCore {
     t_current = previous;
     after(function, raw);
   }
+};
 
-  // --- counts ----------------------------------------------------------------------------------------------------
-  void refresh_counts() {
-    if (fmi2() || !me()) return;
-    std::size_t n = 0;
-    call("fmi3GetNumberOfContinuousStates", fmu->f3.getNumberOfContinuousStates, &n);
-    n_states = n;
-    call("fmi3GetNumberOfEventIndicators", fmu->f3.getNumberOfEventIndicators, &n);
-    n_indicators = n;
-  }
+// Variables set and read by value reference: a Binding checked against this instance, the standard's rules for
+// setting a variable in the current state, FMI 3.0's typed functions with conversion and range check.
+struct InstanceValues : InstanceCall {
+  std::uint64_t generation = 0;  // counts exit_configuration_mode calls: bindings of array variables go stale
 
-  // --- variables -------------------------------------------------------------------------------------------------
+  // What Binding::owner_ holds: the instance that made it.
+  [[nodiscard]] const void* identity() const { return this; }
+
   void check_binding(const Binding& b, std::size_t count, const char* what) const {
-    if (b.owner_ != this) usage(std::string(what) + "(" + b.name() + "): the binding was made by another instance");
+    if (b.owner_ != identity()) usage(std::string(what) + "(" + b.name() + "): the binding was made by another instance");
     if (b.array_variable_ && b.generation_ != generation) {
       usage(std::string(what) + "(" + b.name() +
             "): the binding is stale: structural parameters changed since bind(); bind it again");
@@ -494,6 +489,28 @@ struct InstanceCore {
     fmi3UInt64 value = 0;
     call("fmi3GetUInt64", fmu->f3.getUInt64, &vr, std::size_t{1}, &value, std::size_t{1});
     return value;
+  }
+};
+
+// One FMU instance: its C handle (freed by the destructor, terminated first if initialized), what it was
+// instantiated with, its numbers of continuous states and event indicators, and the event iteration.
+struct InstanceCore : InstanceValues {
+  InstanceOptions options;
+  std::unique_ptr<fmi2CallbackFunctions> callbacks2;  // kept alive and unmoved: FMI 2.0 FMUs may keep the pointer
+  std::string name;
+  std::string resource;    // FMI 2.0: file:// URI; FMI 3.0: path with a trailing slash
+  std::string once_key;    // non-empty when registered for canBeInstantiatedOnlyOncePerProcess
+  std::size_t n_states = 0;
+  std::size_t n_indicators = 0;
+
+  // --- counts ----------------------------------------------------------------------------------------------------
+  void refresh_counts() {
+    if (fmi2() || !me()) return;
+    std::size_t n = 0;
+    call("fmi3GetNumberOfContinuousStates", fmu->f3.getNumberOfContinuousStates, &n);
+    n_states = n;
+    call("fmi3GetNumberOfEventIndicators", fmu->f3.getNumberOfEventIndicators, &n);
+    n_indicators = n;
   }
 
   // --- events --------------------------------------------------------------------------------------------------
@@ -779,7 +796,7 @@ Binding Instance::bind(std::string_view name) const {
   const ModelDescription& md = c.fmu->md;
   Binding b;
   b.name_ = std::string(name);
-  b.owner_ = core_.get();
+  b.owner_ = c.identity();
   b.generation_ = c.generation;
   if (const Variable* v = md.find(name)) {
     b.type_ = v->type;

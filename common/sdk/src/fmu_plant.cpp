@@ -41,85 +41,76 @@ std::string shape_text(const fmi::Binding& b) {
   return "an array of " + s;
 }
 
-class FmuPlant final : public sim::PlantSimulator {
- public:
-  explicit FmuPlant(const config::Scenario& s)
-      : settings_(*s.plant.fmu),
-        nominal_(s.plant.model),
-        n_(s.plant.model.states()),
-        m_(s.plant.model.inputs()),
-        p_(s.plant.model.outputs()),
-        q_(s.disturbance.W.rows()),
-        options_(s.plant.integrator),
-        fmu_(open(settings_)),
-        inst_(instantiate()) {
-    me_ = fmu_.kind() == fmi::Kind::ModelExchange;
-    set_parameters();
-    bind_all();
-    inst_.enter_initialization(0.0, me_ ? std::nullopt : std::optional<double>(options_.rtol), s.time.duration);
-    inst_.exit_initialization();
-    if (me_) {
-      inst_.handle_event();  // ME is in Event Mode after initialization
-      inst_.enter_continuous_time_mode();
-      nx_ = static_cast<Eigen::Index>(inst_.number_of_continuous_states());
-      nz_ = static_cast<Eigen::Index>(inst_.number_of_event_indicators());
-      xc_.resize(nx_);
-      z_.resize(nx_ + q_);
-      derivatives_.resize(nx_);
-      indicators_.resize(nz_);
-      inst_.get_continuous_states(span(xc_));
-    }
-    u_.setZero(m_);
-    d_.setZero(m_);
-    w_.setZero(q_);
-    x0_.resize(n_);
-    read(state_, x0_);
-  }
+std::span<double> span(Eigen::VectorXd& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
 
-  Eigen::Index states() const override { return n_; }
-  Eigen::Index inputs() const override { return m_; }
-  Eigen::Index outputs() const override { return p_; }
-  Eigen::VectorXd initial_state() const override { return x0_; }
-  const Eigen::VectorXd& last_w() const override { return w_; }
-
-  void advance(double t0, double t1, Eigen::Ref<Eigen::VectorXd> x, const Eigen::Ref<const Eigen::VectorXd>& u,
-               const std::vector<sim::InputSwitch>& switches, const sim::ExosystemSegment& segment) override {
-    if (x.size() != n_ || u.size() != m_) throw std::invalid_argument("FMU plant step: x or u has the wrong size");
-    if (segment.W.rows() != q_ || segment.w.size() != q_ || segment.V.rows() != m_) {
-      throw std::invalid_argument("FMU plant step: the disturbance segment's W, V, w do not fit the plant");
-    }
-    segment_ = segment;
-    w_ = segment.w;
-    double a = t0;
-    u_ = u;
-    try {
-      for (std::size_t i = 0; i <= switches.size(); ++i) {
-        const double b = i < switches.size() ? switches[i].t : t1;
-        if (b > a) me_ ? integrate(a, b, t0) : co_simulate(a, b, t0);
-        if (i < switches.size()) u_ = switches[i].u;
-        a = std::max(a, b);
+// The values v of the parameter p (key: its scenario key) into its FMU variable b, as b's type: real, integer
+// (whole numbers of magnitude at most 9·10^15; unsigned: not negative) or Boolean (v ≠ 0).
+void set_parameter_values(fmi::Instance& inst, const fmi::Binding& b, const FmuSettings::Parameter& p,
+                          const std::string& key, const std::vector<double>& v) {
+  try {
+    if (b.type() == fmi::VarType::Float64 || b.type() == fmi::VarType::Float32) {
+      inst.set_float64(b, v);
+    } else if (b.type() == fmi::VarType::UInt64 || integer_type(b.type())) {
+      std::vector<std::int64_t> iv;
+      for (double e : v) {
+        if (e != std::floor(e) || std::abs(e) > 9.0e15) {
+          throw ConfigError(p.where, key, "the FMU's '" + p.name + "' is an integer; " + config::format_double(e) + " is not one");
+        }
+        iv.push_back(static_cast<std::int64_t>(e));
       }
-      read(state_, x);
-    } catch (const std::exception& e) {  // name the sample interval (the plant service adds nothing to it)
-      throw std::runtime_error(std::string(e.what()) + " (the sample interval [" + config::format_double(t0) + ", " +
-                               config::format_double(t1) + "] s)");
+      if (b.type() == fmi::VarType::UInt64) {
+        std::vector<std::uint64_t> uv;
+        for (auto e : iv) {
+          if (e < 0) throw ConfigError(p.where, key, "the FMU's '" + p.name + "' is unsigned; " + std::to_string(e) + " is negative");
+          uv.push_back(static_cast<std::uint64_t>(e));
+        }
+        inst.set_uint64(b, uv);
+      } else {
+        inst.set_int64(b, iv);
+      }
+    } else if (b.type() == fmi::VarType::Boolean) {
+      const auto flags = std::make_unique<bool[]>(v.size());  // std::vector<bool> is not contiguous
+      for (std::size_t i = 0; i < v.size(); ++i) flags[i] = v[i] != 0.0;
+      inst.set_boolean(b, {flags.get(), v.size()});
+    } else {
+      throw ConfigError(p.where, key, "the FMU's '" + p.name + "' is not a number (it cannot be set from the scenario)");
+    }
+  } catch (const fmi::UsageError& e) {  // e.g. a calculated output, or a variable not settable before initialization
+    throw ConfigError(p.where, key, e.what());
+  }
+}
+
+// The FMU instance as the plant's vectors: opened and instantiated (not yet initialized), the scenario's parameters
+// set, then its inputs fed from u and d, and x (plant.fmu.state) and y (plant.fmu.output) read as the concatenated
+// values of the variables named.
+class PlantInstance {
+ public:
+  PlantInstance(const FmuSettings& settings, Eigen::Index n, Eigen::Index m, Eigen::Index p)
+      : settings_(settings), m_(m), fmu_(open(settings_)), inst_(instantiate()) {
+    set_parameters();
+    bind_all(n, p);
+  }
+
+  fmi::Instance& instance() const { return inst_; }
+  bool model_exchange() const { return fmu_.kind() == fmi::Kind::ModelExchange; }
+  const std::string& file_name() const { return fmu_.file_name(); }
+  bool has_output() const { return !output_.empty(); }
+
+  // The FMU inputs from u and d.
+  void set_inputs(const Eigen::VectorXd& u, const Eigen::VectorXd& d) const {
+    for (const auto& in : inputs_) {
+      for (Eigen::Index i = 0; i < m_; ++i) {
+        const double ui = u[i], di = d[i];
+        buffer_[static_cast<std::size_t>(i)] = in.source == FmuSettings::Input::Source::U ? ui : in.source == FmuSettings::Input::Source::D ? di : ui + di;
+      }
+      inst_.set_float64(in.binding, {buffer_.data(), in.binding.size()});
     }
   }
 
-  void output_into(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d,
-                   Eigen::Ref<Eigen::VectorXd> y) const override {
-    if (output_.empty()) {
-      nominal_.output(t, x, d, y);
-      return;
-    }
-    d_ = d;  // the inputs at t_k: the input held over the last interval, the disturbance d_k
-    set_inputs();
-    read(output_, y);
-  }
+  void read_state(Eigen::Ref<Eigen::VectorXd> x) const { read(state_, x); }
+  void read_output(Eigen::Ref<Eigen::VectorXd> y) const { read(output_, y); }
 
  private:
-  static std::span<double> span(Eigen::VectorXd& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
-
   static fmi::Fmu open(const FmuSettings& f) {
     std::optional<fmi::Kind> kind;
     if (f.interface == FmuSettings::Interface::ModelExchange) kind = fmi::Kind::ModelExchange;
@@ -196,40 +187,11 @@ class FmuPlant final : public sim::PlantSimulator {
     for (Eigen::Index r = 0; r < p.value.rows(); ++r) {
       for (Eigen::Index c = 0; c < p.value.cols(); ++c) v.push_back(p.value(r, c));
     }
-    try {
-      if (b.type() == fmi::VarType::Float64 || b.type() == fmi::VarType::Float32) {
-        inst_.set_float64(b, v);
-      } else if (b.type() == fmi::VarType::UInt64 || integer_type(b.type())) {
-        std::vector<std::int64_t> iv;
-        for (double e : v) {
-          if (e != std::floor(e) || std::abs(e) > 9.0e15) {
-            throw ConfigError(p.where, key, "the FMU's '" + p.name + "' is an integer; " + config::format_double(e) + " is not one");
-          }
-          iv.push_back(static_cast<std::int64_t>(e));
-        }
-        if (b.type() == fmi::VarType::UInt64) {
-          std::vector<std::uint64_t> uv;
-          for (auto e : iv) {
-            if (e < 0) throw ConfigError(p.where, key, "the FMU's '" + p.name + "' is unsigned; " + std::to_string(e) + " is negative");
-            uv.push_back(static_cast<std::uint64_t>(e));
-          }
-          inst_.set_uint64(b, uv);
-        } else {
-          inst_.set_int64(b, iv);
-        }
-      } else if (b.type() == fmi::VarType::Boolean) {
-        const auto flags = std::make_unique<bool[]>(v.size());  // std::vector<bool> is not contiguous
-        for (std::size_t i = 0; i < v.size(); ++i) flags[i] = v[i] != 0.0;
-        inst_.set_boolean(b, {flags.get(), v.size()});
-      } else {
-        throw ConfigError(p.where, key, "the FMU's '" + p.name + "' is not a number (it cannot be set from the scenario)");
-      }
-    } catch (const fmi::UsageError& e) {  // e.g. a calculated output, or a variable not settable before initialization
-      throw ConfigError(p.where, key, e.what());
-    }
+    set_parameter_values(inst_, b, p, key, v);
   }
 
-  void bind_all() {
+  // The inputs (m values each), the variables of x (n values in all) and, when plant.fmu.output names any, of y (p).
+  void bind_all(Eigen::Index n, Eigen::Index p) {
     for (const auto& in : settings_.inputs) {
       auto b = bind(in.name, in.where, "plant.fmu.inputs." + in.name);
       if (b.causality() != fmi::Causality::Input) {
@@ -263,23 +225,12 @@ class FmuPlant final : public sim::PlantSimulator {
       }
       return out;
     };
-    state_ = gather(settings_.state, settings_.where_state, "plant.fmu.state", n_, "x");
-    if (!settings_.output.empty()) output_ = gather(settings_.output, settings_.where_output, "plant.fmu.output", p_, "y");
+    state_ = gather(settings_.state, settings_.where_state, "plant.fmu.state", n, "x");
+    if (!settings_.output.empty()) output_ = gather(settings_.output, settings_.where_output, "plant.fmu.output", p, "y");
     for (const auto& b : state_) width_ = std::max(width_, b.size());
     for (const auto& b : output_) width_ = std::max(width_, b.size());
     for (const auto& b : inputs_) width_ = std::max(width_, b.binding.size());
     buffer_.resize(width_);
-  }
-
-  // The FMU inputs from u_ and d_.
-  void set_inputs() const {
-    for (const auto& in : inputs_) {
-      for (Eigen::Index i = 0; i < m_; ++i) {
-        const double u = u_[i], d = d_[i];
-        buffer_[static_cast<std::size_t>(i)] = in.source == FmuSettings::Input::Source::U ? u : in.source == FmuSettings::Input::Source::D ? d : u + d;
-      }
-      inst_.set_float64(in.binding, {buffer_.data(), in.binding.size()});
-    }
   }
 
   // The values of `bindings`, concatenated, into out.
@@ -291,8 +242,53 @@ class FmuPlant final : public sim::PlantSimulator {
     }
   }
 
-  // Model exchange over [a, b] with u_ held: z = [x_c; w], d = V w.
-  void integrate(double a, double b, double) {
+  struct Input {
+    fmi::Binding binding;
+    FmuSettings::Input::Source source;
+  };
+
+  FmuSettings settings_;
+  Eigen::Index m_;
+  fmi::Fmu fmu_;
+  mutable fmi::Instance inst_;  // an FMU is stateful: reading an output sets its inputs first
+  std::vector<Input> inputs_;
+  std::vector<fmi::Binding> state_, output_;
+  std::size_t width_ = 1;
+  mutable std::vector<double> buffer_;
+};
+
+// The interval being stepped: u held (switched inside it at an input switch), d = V w the disturbance the FMU gets,
+// the exosystem segment (ẇ = W w) and its state w.
+struct Interval {
+  Eigen::VectorXd u;
+  mutable Eigen::VectorXd d;
+  sim::ExosystemSegment segment;
+  Eigen::VectorXd w;
+};
+
+// Model exchange (sdk/fmu_plant.h): the plant's integrator over z = [x_c; w], the FMU's event indicators its root
+// functions, the FMU's event iteration at a state event, a time event or when completedIntegratorStep asks for it.
+// Neither copied nor moved: the integrator's functions hold `this`.
+class ModelExchange {
+ public:
+  // After initialization (the FMU in Event Mode): its event iteration, then Continuous-Time Mode and x_c read.
+  ModelExchange(const PlantInstance& fmu, Interval& interval, Eigen::Index q, const sim::IntegratorOptions& options)
+      : fmu_(fmu), inst_(fmu.instance()), interval_(interval), q_(q), options_(options) {
+    inst_.handle_event();  // ME is in Event Mode after initialization
+    inst_.enter_continuous_time_mode();
+    nx_ = static_cast<Eigen::Index>(inst_.number_of_continuous_states());
+    nz_ = static_cast<Eigen::Index>(inst_.number_of_event_indicators());
+    xc_.resize(nx_);
+    z_.resize(nx_ + q_);
+    derivatives_.resize(nx_);
+    indicators_.resize(nz_);
+    inst_.get_continuous_states(span(xc_));
+  }
+  ModelExchange(const ModelExchange&) = delete;
+  ModelExchange& operator=(const ModelExchange&) = delete;
+
+  // Model exchange over [a, b] with u held: z = [x_c; w], d = V w.
+  void integrate(double a, double b) {
     if (!integrator_) {
       integrator_ = sim::make_integrator(
           nx_ + q_,
@@ -300,7 +296,7 @@ class FmuPlant final : public sim::PlantSimulator {
             evaluate(t, z);
             inst_.get_derivatives(span(derivatives_));
             zdot.head(nx_) = derivatives_;
-            zdot.tail(q_).noalias() = segment_.W * z.tail(q_);
+            zdot.tail(q_).noalias() = interval_.segment.W * z.tail(q_);
           },
           options_);
       if (nz_ > 0) {
@@ -313,7 +309,7 @@ class FmuPlant final : public sim::PlantSimulator {
       }
     }
     z_.head(nx_) = xc_;
-    z_.tail(q_) = w_;
+    z_.tail(q_) = interval_.w;
     integrator_->reset(a, z_);
     double t = a;
     while (t < b) {
@@ -323,7 +319,7 @@ class FmuPlant final : public sim::PlantSimulator {
       z_ = z;
       evaluate(t, z_);
       xc_ = z_.head(nx_);
-      w_ = z_.tail(q_);
+      interval_.w = z_.tail(q_);
       bool event = !integrator_->roots_found().empty() || (next_time_event_ && t >= *next_time_event_);
       const auto step = inst_.completed_integrator_step();
       if (step.terminate) throw std::runtime_error(fmu_.file_name() + " asked to terminate the simulation at t = " + config::format_double(t) + " s");
@@ -339,63 +335,125 @@ class FmuPlant final : public sim::PlantSimulator {
     }
   }
 
-  // The FMU at (t, z): its time, continuous states and inputs (u_ held, d = V w).
+ private:
+  // The FMU at (t, z): its time, continuous states and inputs (u held, d = V w).
   void evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& z) const {
     inst_.set_time(t);
     if (nx_ > 0) {
       scratch_ = z.head(nx_);
       inst_.set_continuous_states({scratch_.data(), static_cast<std::size_t>(nx_)});
     }
-    d_.noalias() = segment_.V * z.tail(q_);
-    set_inputs();
+    interval_.d.noalias() = interval_.segment.V * z.tail(q_);
+    fmu_.set_inputs(interval_.u, interval_.d);
   }
 
-  // Co-simulation over [a, b] (t_k = t0): `substeps` doSteps, inputs at each one's midpoint, w exact.
-  void co_simulate(double a, double b, double t0) {
-    const auto substeps = std::max<std::int64_t>(1, settings_.substeps);
-    const double h = (b - a) / static_cast<double>(substeps);
-    for (std::int64_t i = 0; i < substeps; ++i) {
-      const double ts = a + h * static_cast<double>(i);
-      const double mid = ts + h / 2;
-      d_.noalias() = segment_.V * ((segment_.W * (mid - t0)).exp() * segment_.w);
-      set_inputs();
-      const auto r = inst_.do_step(ts, h);
-      if (r.terminate || r.early_return) {
-        throw std::runtime_error(fmu_.file_name() + " ended its doStep from t = " + config::format_double(ts) + " s early (" +
-                                 (r.terminate ? "it asked to terminate" : "early return") + ")");
-      }
-    }
-    w_ = (segment_.W * (b - t0)).exp() * segment_.w;
-  }
-
-  struct Input {
-    fmi::Binding binding;
-    FmuSettings::Input::Source source;
-  };
-
-  FmuSettings settings_;
-  model::PlantModel nominal_;
-  Eigen::Index n_, m_, p_, q_;
+  const PlantInstance& fmu_;
+  fmi::Instance& inst_;
+  Interval& interval_;
+  Eigen::Index q_;
   sim::IntegratorOptions options_;
-  fmi::Fmu fmu_;
-  mutable fmi::Instance inst_;  // an FMU is stateful: reading an output sets its inputs first
-  bool me_ = true;
-  std::vector<Input> inputs_;
-  std::vector<fmi::Binding> state_, output_;
-  std::size_t width_ = 1;
-  mutable std::vector<double> buffer_;
-  Eigen::VectorXd x0_;
-  // Model exchange
   Eigen::Index nx_ = 0, nz_ = 0;
   std::unique_ptr<sim::Integrator> integrator_;
   Eigen::VectorXd xc_, z_, derivatives_, indicators_;
   mutable Eigen::VectorXd scratch_;
   std::optional<double> next_time_event_;
-  // The interval being stepped
-  Eigen::VectorXd u_;
-  mutable Eigen::VectorXd d_;
-  sim::ExosystemSegment segment_;
-  Eigen::VectorXd w_;
+};
+
+// The plant: model exchange (ModelExchange) or co-simulation (co_simulate) over each interval, split at the input
+// switches; y from the FMU's output variables, or the nominal output map without them.
+class FmuPlant final : public sim::PlantSimulator {
+ public:
+  explicit FmuPlant(const config::Scenario& s)
+      : nominal_(s.plant.model),
+        n_(s.plant.model.states()),
+        m_(s.plant.model.inputs()),
+        p_(s.plant.model.outputs()),
+        q_(s.disturbance.W.rows()),
+        substeps_(s.plant.fmu->substeps),
+        fmu_(*s.plant.fmu, n_, m_, p_) {
+    fmi::Instance& inst = fmu_.instance();
+    const bool me = fmu_.model_exchange();
+    inst.enter_initialization(0.0, me ? std::nullopt : std::optional<double>(s.plant.integrator.rtol), s.time.duration);
+    inst.exit_initialization();
+    if (me) me_.emplace(fmu_, interval_, q_, s.plant.integrator);
+    interval_.u.setZero(m_);
+    interval_.d.setZero(m_);
+    interval_.w.setZero(q_);
+    x0_.resize(n_);
+    fmu_.read_state(x0_);
+  }
+
+  Eigen::Index states() const override { return n_; }
+  Eigen::Index inputs() const override { return m_; }
+  Eigen::Index outputs() const override { return p_; }
+  Eigen::VectorXd initial_state() const override { return x0_; }
+  const Eigen::VectorXd& last_w() const override { return interval_.w; }
+
+  void advance(double t0, double t1, Eigen::Ref<Eigen::VectorXd> x, const Eigen::Ref<const Eigen::VectorXd>& u,
+               const std::vector<sim::InputSwitch>& switches, const sim::ExosystemSegment& segment) override {
+    if (x.size() != n_ || u.size() != m_) throw std::invalid_argument("FMU plant step: x or u has the wrong size");
+    if (segment.W.rows() != q_ || segment.w.size() != q_ || segment.V.rows() != m_) {
+      throw std::invalid_argument("FMU plant step: the disturbance segment's W, V, w do not fit the plant");
+    }
+    interval_.segment = segment;
+    interval_.w = segment.w;
+    double a = t0;
+    interval_.u = u;
+    try {
+      for (std::size_t i = 0; i <= switches.size(); ++i) {
+        const double b = i < switches.size() ? switches[i].t : t1;
+        if (b > a) {
+          if (me_) me_->integrate(a, b);
+          else co_simulate(a, b, t0);
+        }
+        if (i < switches.size()) interval_.u = switches[i].u;
+        a = std::max(a, b);
+      }
+      fmu_.read_state(x);
+    } catch (const std::exception& e) {  // name the sample interval (the plant service adds nothing to it)
+      throw std::runtime_error(std::string(e.what()) + " (the sample interval [" + config::format_double(t0) + ", " +
+                               config::format_double(t1) + "] s)");
+    }
+  }
+
+  void output_into(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& d,
+                   Eigen::Ref<Eigen::VectorXd> y) const override {
+    if (!fmu_.has_output()) {
+      nominal_.output(t, x, d, y);
+      return;
+    }
+    interval_.d = d;  // the inputs at t_k: the input held over the last interval, the disturbance d_k
+    fmu_.set_inputs(interval_.u, interval_.d);
+    fmu_.read_output(y);
+  }
+
+ private:
+  // Co-simulation over [a, b] (t_k = t0): `substeps` doSteps, inputs at each one's midpoint, w exact.
+  void co_simulate(double a, double b, double t0) {
+    const sim::ExosystemSegment& segment = interval_.segment;
+    const auto substeps = std::max<std::int64_t>(1, substeps_);
+    const double h = (b - a) / static_cast<double>(substeps);
+    for (std::int64_t i = 0; i < substeps; ++i) {
+      const double ts = a + h * static_cast<double>(i);
+      const double mid = ts + h / 2;
+      interval_.d.noalias() = segment.V * ((segment.W * (mid - t0)).exp() * segment.w);
+      fmu_.set_inputs(interval_.u, interval_.d);
+      const auto r = fmu_.instance().do_step(ts, h);
+      if (r.terminate || r.early_return) {
+        throw std::runtime_error(fmu_.file_name() + " ended its doStep from t = " + config::format_double(ts) + " s early (" +
+                                 (r.terminate ? "it asked to terminate" : "early return") + ")");
+      }
+    }
+    interval_.w = (segment.W * (b - t0)).exp() * segment.w;
+  }
+
+  model::PlantModel nominal_;
+  Eigen::Index n_, m_, p_, q_;
+  std::int64_t substeps_;
+  PlantInstance fmu_;
+  Interval interval_;
+  std::optional<ModelExchange> me_;  // empty: co-simulation
+  Eigen::VectorXd x0_;
 };
 
 }  // namespace

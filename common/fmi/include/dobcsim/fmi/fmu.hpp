@@ -115,6 +115,7 @@ struct DoStepResult {  // CS do_step
 
 namespace detail {
 struct LoadedFmu;
+struct InstanceValues;
 struct InstanceCore;
 }  // namespace detail
 
@@ -140,7 +141,7 @@ class Binding {
 
  private:
   friend class Instance;
-  friend struct detail::InstanceCore;
+  friend struct detail::InstanceValues;  // checks a binding against the instance it is used with
   std::string name_;
   std::vector<std::uint64_t> shape_;
   std::size_t size_ = 1;
