@@ -62,7 +62,7 @@ BENCHMARK_CAPTURE(PlantStep, dopri5, sim::IntegrationMethod::Dopri5)->Iterations
 
 void ObserverUpdate(benchmark::State& state) {
   const auto& s = scenario();
-  estimation::DisturbanceObserver obs(s.plant.model, s.disturbance.W, s.disturbance.V, s.observers[0].L, s.time.step);
+  estimation::DisturbanceObserver obs(s.plant.model, s.disturbance.W, s.disturbance.V, s.observers[0].L(), s.time.step);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(2), v_next, x = s.plant.x0, u = Eigen::VectorXd::Ones(1);
   obs.next_v(0.1, v, x, u, v_next);
   const AllocationCount count;
@@ -76,7 +76,7 @@ void ObserverUpdate(benchmark::State& state) {
 BENCHMARK(ObserverUpdate);
 
 void ControlLaw(benchmark::State& state) {
-  control::ControlLaw law(control::LawKind::Dobc, scenario().controllers[0].K);
+  control::ControlLaw law(control::LawKind::Dobc, scenario().controllers[0].K());
   Eigen::VectorXd x = scenario().plant.x0, d = Eigen::VectorXd::Ones(1), u(1);
   const AllocationCount count;
   for (auto _ : state) {

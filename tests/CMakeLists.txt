@@ -22,7 +22,7 @@ dobcsim_add_gtest(core_tests
           core/atomic_file_test.cpp core/link_test.cpp core/step_timing_test.cpp
   LIBS dobcsim::core nlohmann_json::nlohmann_json LABELS unit)
 dobcsim_add_gtest(config_tests
-  SOURCES config/scenario_test.cpp config/include_path_test.cpp
+  SOURCES config/scenario_test.cpp config/include_path_test.cpp config/params_test.cpp
   LIBS dobcsim::core LABELS unit)
 dobcsim_add_gtest(runtime_tests
   SOURCES runtime/closed_loop_test.cpp runtime/protocol_test.cpp runtime/output_loss_test.cpp runtime/network_test.cpp

@@ -17,6 +17,8 @@ add_library(dobcsim_core
   src/config_node.cpp
   src/include_path.cpp
   src/readers.cpp
+  src/params.cpp
+  src/builtin_params.cpp
   src/scenario.cpp
   src/sections_plant.cpp
   src/sections_components.cpp

@@ -8,7 +8,6 @@
 # What runs a run (runner, launcher, recorder, spawn, the PKI's making) is the orchestrator (common/orchestrator),
 # which links this library; this one never links it.
 add_library(dobcsim_sdk STATIC
-  src/params.cpp
   src/messages.cpp
   src/run_id.cpp
   src/inbox.cpp

@@ -96,17 +96,17 @@ int main(int argc, char** argv) {
         d.options = o.designed ? o.designed->options : design::DesignOptions{};
         d.options.alpha = alpha_l >= 0 ? alpha_l : (o.designed ? o.designed->options.alpha : 1.0);
         auto g = full ? design::design_full_order_observer(plant, W, Vd, d.options) : design::design_disturbance_observer(plant, W, Vd, d.options);
-        o.L = g.gain;
+        o.values.set("L", g.gain);
         d.certificate = g.certificate;
         o.designed = d;
       } else if (!o.designed) {
         config::DesignedGain d;
         d.verified_only = true;
-        d.certificate = full ? design::verify_full_order_observer(plant, W, Vd, o.L) : design::verify_disturbance_observer(plant, W, Vd, o.L);
+        d.certificate = full ? design::verify_full_order_observer(plant, W, Vd, o.L()) : design::verify_disturbance_observer(plant, W, Vd, o.L());
         o.designed = d;
       }
       all_hold = all_hold && o.designed->certificate.holds;
-      print("observer '" + o.name + "'", *o.designed, o.L);
+      print("observer '" + o.name + "'", *o.designed, o.L());
     }
     for (auto& c : s.controllers) {
       if (c.law == config::ControllerLaw::Fmu) {
@@ -120,12 +120,12 @@ int main(int argc, char** argv) {
       }
       if (c.law == config::ControllerLaw::Robust) {
         const auto& r = *c.robust_result;
-        const auto range = control::petersen_hollot_epsilon_range(plant.A0, plant.B0, *c.robust);
+        const auto range = control::petersen_hollot_epsilon_range(plant.A0, plant.B0, c.robust_design());
         std::printf("controller '%s' — Petersen–Hollot Riccati equation, ε = %g: P > 0 (λ_min %.4g), residual %.3g\n",
                     c.name.c_str(), r.epsilon, r.min_eigenvalue_P, r.relative_residual);
         std::printf("  eigenvalues of A0 + B0 K_r: %s\n  solvable for %.6g ≤ ε < %.6g\n", eigs(r.closed_loop_eigenvalues).c_str(),
                     range.lo, range.hi);
-        std::cout << "  gain:\n" << c.K.format(Eigen::IOFormat(6, 0, ", ", "\n", "    [", "]")) << "\n";
+        std::cout << "  gain:\n" << c.K().format(Eigen::IOFormat(6, 0, ", ", "\n", "    [", "]")) << "\n";
         continue;
       }
       if (redesign || alpha_k >= 0) {
@@ -133,17 +133,17 @@ int main(int argc, char** argv) {
         d.options = c.designed ? c.designed->options : design::DesignOptions{};
         d.options.alpha = alpha_k >= 0 ? alpha_k : (c.designed ? c.designed->options.alpha : 1.0);
         auto g = design::design_state_feedback(plant, d.options);
-        c.K = g.gain;
+        c.values.set("K", g.gain);
         d.certificate = g.certificate;
         c.designed = d;
       } else if (!c.designed) {
         config::DesignedGain d;
         d.verified_only = true;
-        d.certificate = design::verify_state_feedback(plant, c.K);
+        d.certificate = design::verify_state_feedback(plant, c.K());
         c.designed = d;
       }
       all_hold = all_hold && c.designed->certificate.holds;
-      print("controller '" + c.name + "'", *c.designed, c.K);
+      print("controller '" + c.name + "'", *c.designed, c.K());
     }
   } catch (const design::DesignError& e) {
     std::fprintf(stderr, "dobcsim-design: %s\n", e.what());

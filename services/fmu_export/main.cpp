@@ -102,7 +102,7 @@ fmu_export::Resource make_resource(const config::Scenario& s, const config::Cont
     throw BadInput("controller '" + c.name + "' uses observer '" + o.name + "', which is " + o.kind_name() +
                    ": the FMU holds the Section 4 disturbance observer (13) only (kind: disturbance)");
   }
-  if (o.discretization != estimation::Discretization::ZeroOrderHold) {
+  if (o.values.string("discretization") != "zoh") {
     throw BadInput("observer '" + o.name + "' is discretised by forward Euler: the FMU holds the exact (zero-order hold) one");
   }
   const auto& p = s.plant.model;
@@ -123,9 +123,9 @@ fmu_export::Resource make_resource(const config::Scenario& s, const config::Cont
   };
   put("h", Eigen::MatrixXd::Constant(1, 1, s.time.step));
   put("x", s.plant.x0);
-  put("K", c.K);
-  put("L", o.L);
-  put("w_hat0", o.w_hat0.size() == 0 ? Eigen::VectorXd::Zero(r.sizes.q) : o.w_hat0);
+  put("K", c.K());
+  put("L", o.L());
+  put("w_hat0", o.values.vector("w_hat0"));
   put("A0", p.A0);
   put("B0", p.B0);
   if (r.sizes.q1 > 0) put("F01", p.F01);

@@ -63,7 +63,7 @@ TEST_F(ScenarioFiles, PaperScenariosLoad) {
   const auto robust = load_scenario(kA4d + "robust.yaml");
   const auto& c = robust.controller("robust");
   ASSERT_TRUE(c.robust_result.has_value());
-  EXPECT_EQ(c.K.rows(), 1);
+  EXPECT_EQ(c.K().rows(), 1);
   EXPECT_GT(c.robust_result->min_eigenvalue_P, 0.0);
 }
 
@@ -76,7 +76,7 @@ TEST_F(ScenarioFiles, ResolvedScenarioRoundTripsBitForBit) {
     std::ostringstream twice;
     write_scenario(again, twice);
     EXPECT_EQ(once.str(), twice.str()) << f;
-    EXPECT_EQ((s.controllers[0].K - again.controllers[0].K).norm(), 0.0);
+    EXPECT_EQ((s.controllers[0].K() - again.controllers[0].K()).norm(), 0.0);
     EXPECT_EQ((s.plant.model.A0 - again.plant.model.A0).norm(), 0.0);
   }
 }
@@ -443,15 +443,15 @@ TEST_F(ScenarioFiles, DesignEntriesAreSolvedAtLoadWithCertificates) {
   write_scenario(s, resolved);
   const auto again = parse_scenario(ConfigNode::parse(resolved.str(), "resolved"), "resolved");
   EXPECT_FALSE(again.controller("dobc").designed.has_value());
-  EXPECT_EQ(again.controller("dobc").K, c.K);
-  EXPECT_EQ(again.observer("dob").L, s.observer("dob").L);
+  EXPECT_EQ(again.controller("dobc").K(), c.K());
+  EXPECT_EQ(again.observer("dob").L(), s.observer("dob").L());
 }
 
 TEST_F(ScenarioFiles, OutputFeedbackLoadsAndAnUnobservableOneIsRefused) {
   const auto s = load_scenario(kA4d + "output_feedback.yaml");
   EXPECT_EQ(s.observer("fo").kind, ObserverKind::FullOrder);
-  EXPECT_EQ(s.observer("fo").L.rows(), 6);
-  EXPECT_EQ(s.observer("fo").L.cols(), 3);
+  EXPECT_EQ(s.observer("fo").L().rows(), 6);
+  EXPECT_EQ(s.observer("fo").L().cols(), 3);
   EXPECT_THROW(s.observer("dob"), std::out_of_range);  // removed with `dob: null`
   fs::copy_file(kA4d + "output_feedback.yaml", dir_ / "output_feedback.yaml", fs::copy_options::overwrite_existing);
   const auto msg = error_of("include: output_feedback.yaml\nplant: {C0: [[0, 0, 0, 0]]}\n");
@@ -485,8 +485,8 @@ TEST_F(ScenarioFiles, AGainsFileWrittenByDesignIsIncludable) {
   write("gains.yaml", gains.str());
   const auto path = write("use.yaml", "include: [a4d.yaml, gains.yaml]\nname: use\ncontrollers: {dobc: {law: dobc, observer: dob}}\n");
   const auto used = load_scenario(path);
-  EXPECT_EQ(used.controller("dobc").K, s.controller("dobc").K);
-  EXPECT_EQ(used.observer("dob").L, s.observer("dob").L);
+  EXPECT_EQ(used.controller("dobc").K(), s.controller("dobc").K());
+  EXPECT_EQ(used.observer("dob").L(), s.observer("dob").L());
 }
 
 // Observers that join and leave (launch: timeline, stop:): each controller must run within its observer's lifetime,

@@ -109,7 +109,7 @@ TEST(Allocations, TheInPlaceObserverUpdateIsTheZohFormula) {
   // the same to rounding (it sums Γ's column blocks separately).
   const auto& s = a4d();
   const auto& m = s.plant.model;
-  const estimation::DisturbanceObserver dob(m, s.disturbance.W, s.disturbance.V, s.observers.at(0).L, s.time.step);
+  const estimation::DisturbanceObserver dob(m, s.disturbance.W, s.disturbance.V, s.observers.at(0).L(), s.time.step);
   const Eigen::VectorXd v = (Eigen::VectorXd(2) << 0.3, -1.2).finished(), x = (Eigen::VectorXd(4) << 1, -2, 0.5, 3).finished();
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.7);
   Eigen::VectorXd xi(dob.Gamma().cols()), v_next;

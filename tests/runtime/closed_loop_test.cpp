@@ -32,12 +32,12 @@ TEST(ClosedLoop, InProcessDobcEqualsAStraightLineLoopBitForBit) {
 
   const auto& m = s.plant.model;
   const auto& o = s.observer("dob");
-  estimation::DisturbanceObserver obs(m, s.disturbance.W, s.disturbance.V, o.L, s.time.step);
-  control::ControlLaw law(control::LawKind::Dobc, s.controller("dobc").K);
+  estimation::DisturbanceObserver obs(m, s.disturbance.W, s.disturbance.V, o.L(), s.time.step);
+  control::ControlLaw law(control::LawKind::Dobc, s.controller("dobc").K());
   sim::PlantStepper stepper(m, s.plant.integrator);
   model::Exosystem exo(s.disturbance.W, s.disturbance.V);
   Eigen::VectorXd x = s.plant.x0;
-  Eigen::VectorXd v = obs.initial_v(x, o.w_hat0);
+  Eigen::VectorXd v = obs.initial_v(x, o.values.vector("w_hat0"));
   for (std::uint64_t k = 0; k < s.time.steps; ++k) {
     const double t = s.time.time_of(k);
     const Eigen::VectorXd w = exo.state_after(t, s.disturbance.w0);

@@ -130,7 +130,7 @@ TEST(Network, OneWholeStepOfActuationDelayGivesTheAugmentedLoop) {
 TEST(Network, TheA4dLoopDivergesBeyondTheDelayMarginOfItsGain) {
   const auto base = testing::with_duration(config::load_scenario(testing::a4d("dobc.yaml")), 3.0);
   const auto& m = base.plant.model;
-  const Eigen::MatrixXd& Kd = base.controller("dobc").K;
+  const Eigen::MatrixXd& Kd = base.controller("dobc").K();
   using C = std::complex<double>;
   double margin = 0.0, previous = 0.0;
   for (double lw = -1.0; lw < 4.0; lw += 1e-4) {
@@ -279,9 +279,9 @@ TEST(Network, AnObserverHoldingSampleZeroHoldsItWithNoInput) {
   std::vector<std::string> header;
   const auto rows = read_csv(out / "recording.csv", &header);
   const auto& o = s.observers.at(0);
-  const estimation::DisturbanceObserver dob(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step);
+  const estimation::DisturbanceObserver dob(s.plant.model, s.disturbance.W, s.disturbance.V, o.L(), s.time.step);
   const Eigen::VectorXd x0 = s.plant.x0;
-  const Eigen::VectorXd v1 = dob.next_v(0.0, dob.initial_v(x0, o.w_hat0), x0, Eigen::VectorXd::Zero(1));
+  const Eigen::VectorXd v1 = dob.next_v(0.0, dob.initial_v(x0, o.values.vector("w_hat0")), x0, Eigen::VectorXd::Zero(1));
   const Eigen::VectorXd w1 = dob.w_hat(v1, x0);
   ASSERT_GT(rows.size(), 2u);
   EXPECT_NEAR(rows[1][column(header, "dob.what1")], w1[0], 1e-12);

@@ -261,7 +261,7 @@ TEST(ObserverProtocol, StartsAtTheFirstSampleItSeesAndIgnoresStaleOnes) {
   const auto e7 = h.next<Estimate>();
   ASSERT_TRUE(e7);
   EXPECT_EQ(e7->stamp.step, 7u);
-  EXPECT_EQ(e7->w_hat, s.observer("dob").w_hat0);  // ŵ starts at ŵ(0)
+  EXPECT_EQ(e7->w_hat, s.observer("dob").values.vector("w_hat0"));  // ŵ starts at ŵ(0)
   p.stamp = {3, 0.003};
   h.send(p);
   p.stamp = {8, 0.008};

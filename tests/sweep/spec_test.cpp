@@ -75,10 +75,10 @@ TEST_F(SweepSpecTest, TheCaseScenarioHasTheSettingsAndLoadsAsAScenario) {
   // Everything else is the base scenario's.
   const auto base = config::load_scenario(spec.scenarios[0].path.string());
   EXPECT_EQ(s.plant.model.A0(0, 1), base.plant.model.A0(0, 1));
-  EXPECT_EQ(s.controllers[0].robust->D, base.controllers[0].robust->D);
+  EXPECT_EQ(s.controllers[0].values.matrix("D"), base.controllers[0].values.matrix("D"));
   EXPECT_EQ(s.disturbance.W, base.disturbance.W);
   // The robust gain is derived from A0 at load: it follows the changed entry (the case file has no stale K).
-  EXPECT_NE(s.controllers[0].K, base.controllers[0].K);
+  EXPECT_NE(s.controllers[0].K(), base.controllers[0].K());
 }
 
 TEST_F(SweepSpecTest, DrawsArePureFunctionsOfSeedDrawAndKeySoSlicesAndAddedKeysKeepThem) {

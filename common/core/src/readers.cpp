@@ -166,6 +166,14 @@ std::string as_string(const ConfigNode& node) {
 }
 
 std::string as_choice(const ConfigNode& node, std::initializer_list<std::string_view> choices) {
+  return as_choice(node, std::vector<std::string_view>(choices));
+}
+
+std::string as_choice(const ConfigNode& node, const std::vector<std::string>& choices) {
+  return as_choice(node, std::vector<std::string_view>(choices.begin(), choices.end()));
+}
+
+std::string as_choice(const ConfigNode& node, const std::vector<std::string_view>& choices) {
   const std::string s = as_string(node);
   std::string list;
   for (auto c : choices) {

@@ -47,19 +47,19 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
     offset.push_back(dim);
     size.push_back(fo ? n + q : q);
     dim += size.back();
-    full.emplace_back(fo ? std::optional(estimation::FullOrderObserver(m, W, V, o.L, s.time.step)) : std::nullopt);
+    full.emplace_back(fo ? std::optional(estimation::FullOrderObserver(m, W, V, o.L(), s.time.step)) : std::nullopt);
   }
   const auto oi = [](Eigen::Index i) { return static_cast<std::size_t>(i); };
   // (x̂, d̂) of observer i at z; for the disturbance observer x̂ = x, ŵ = v − L x.
   auto estimate = [&](const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Index i) -> std::pair<Eigen::VectorXd, Eigen::VectorXd> {
     const auto si = z.segment(offset[oi(i)], size[oi(i)]);
     if (full[oi(i)]) return {full[oi(i)]->x_hat(si), full[oi(i)]->d_hat(si)};
-    return {z.head(n), V * (si - s.observers[oi(i)].L * z.head(n))};
+    return {z.head(n), V * (si - s.observers[oi(i)].L() * z.head(n))};
   };
   auto control = [&](const Eigen::Ref<const Eigen::VectorXd>& z) -> Eigen::VectorXd {
-    if (!dobc) return c.K * z.head(n);
+    if (!dobc) return c.K() * z.head(n);
     const auto [x_hat, d_hat] = estimate(z, used);
-    return -d_hat + c.K * x_hat;  // u = −d̂ + K x̂ (x̂ = x for the disturbance observer)
+    return -d_hat + c.K() * x_hat;  // u = −d̂ + K x̂ (x̂ = x for the disturbance observer)
   };
   sim::CvodeIntegrator integrator(
       dim,
@@ -76,7 +76,7 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
             const Eigen::VectorXd y = m.output(t, x, V * w);
             zdot.segment(offset[oi(i)], size[oi(i)]) = full[oi(i)]->z_dot(t, si, u, y);  // (4)
           } else {
-            const auto& L = s.observers[oi(i)].L;
+            const auto& L = s.observers[oi(i)].L();
             const Eigen::MatrixXd M = W + L * m.B0 * V;
             zdot.segment(offset[oi(i)], q) = M * (si - L * x) + L * (m.A0 * x + m.B0 * u + m.F01 * f);  // (13)
           }
@@ -90,9 +90,9 @@ Recording simulate_reference(const config::Scenario& s, const std::string& contr
   for (Eigen::Index i = 0; i < nobs; ++i) {
     const auto& o = s.observers[oi(i)];
     if (full[oi(i)]) {
-      z.segment(offset[oi(i)], size[oi(i)]) = full[oi(i)]->initial_z(o.x_hat0, o.w_hat0);
+      z.segment(offset[oi(i)], size[oi(i)]) = full[oi(i)]->initial_z(o.values.vector("x_hat0"), o.values.vector("w_hat0"));
     } else {
-      z.segment(offset[oi(i)], q) = o.w_hat0 + o.L * s.plant.x0;  // ŵ(0) = v(0) − L x(0)
+      z.segment(offset[oi(i)], q) = o.values.vector("w_hat0") + o.L() * s.plant.x0;  // ŵ(0) = v(0) − L x(0)
     }
   }
   integrator.reset(0.0, z);

@@ -45,8 +45,8 @@ static void emit_derived(YAML::Emitter& e, const Scenario& s) {
   for (const auto& c : s.controllers) {
     if (c.law == ControllerLaw::Fmu) continue;  // its gains are in the FMU
     e << YAML::Key << ("controller_" + c.name) << YAML::Value << YAML::BeginMap;
-    kvm(e, "K", c.K);
-    kv(e, "eig_A0_plus_B0K", format_eigenvalues(eigenvalues(m.A0 + m.B0 * c.K)));
+    kvm(e, "K", c.K());
+    kv(e, "eig_A0_plus_B0K", format_eigenvalues(eigenvalues(m.A0 + m.B0 * c.K())));
     if (c.robust_result) {
       kvm(e, "P", c.robust_result->P);
       kvd(e, "relative_residual", c.robust_result->relative_residual);
@@ -59,10 +59,10 @@ static void emit_derived(YAML::Emitter& e, const Scenario& s) {
     if (o.kind == ObserverKind::Component) continue;  // its gains are its own
     e << YAML::Key << ("observer_" + o.name) << YAML::Value << YAML::BeginMap;
     if (o.kind == ObserverKind::Disturbance) {
-      kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L * m.B0 * s.disturbance.V)));
+      kv(e, "eig_W_plus_LB0V", format_eigenvalues(eigenvalues(s.disturbance.W + o.L() * m.B0 * s.disturbance.V)));
     } else {
       const auto aug = design::augment(m, s.disturbance.W, s.disturbance.V);
-      kv(e, "eig_A_minus_LC", format_eigenvalues(eigenvalues(aug.A - o.L * aug.C)));
+      kv(e, "eig_A_minus_LC", format_eigenvalues(eigenvalues(aug.A - o.L() * aug.C)));
     }
     if (o.designed) emit_certificate(e, *o.designed);
     e << YAML::EndMap;
@@ -125,6 +125,20 @@ std::vector<std::string> ControllerSettings::observers() const {
 }
 
 std::string ControllerSettings::kind_name() const { return law == ControllerLaw::Component ? component : to_string(law); }
+
+namespace {
+const Eigen::MatrixXd& matrix_or_empty(const Params& values, const char* name) {
+  static const Eigen::MatrixXd empty;
+  return values.has(name) ? values.matrix(name) : empty;
+}
+}  // namespace
+
+const Eigen::MatrixXd& ControllerSettings::K() const { return matrix_or_empty(values, "K"); }
+const Eigen::MatrixXd& ObserverSettings::L() const { return matrix_or_empty(values, "L"); }
+
+control::RobustDesign ControllerSettings::robust_design() const {
+  return {values.number("epsilon"), values.matrix("Q"), values.matrix("D"), values.matrix("E")};
+}
 
 namespace sections {
 namespace {
@@ -395,7 +409,7 @@ void write_gains(const Scenario& s, std::ostream& out) {
   for (const auto& c : s.controllers) {
     if (c.law == ControllerLaw::Robust || c.law == ControllerLaw::Component || c.law == ControllerLaw::Fmu) continue;
     e << YAML::Key << c.name << YAML::Value << YAML::BeginMap;
-    kvm(e, "K", c.K);
+    kvm(e, "K", c.K());
     e << YAML::EndMap;
   }
   e << YAML::EndMap;
@@ -403,7 +417,7 @@ void write_gains(const Scenario& s, std::ostream& out) {
   for (const auto& o : s.observers) {
     if (o.kind == ObserverKind::Component) continue;
     e << YAML::Key << o.name << YAML::Value << YAML::BeginMap;
-    kvm(e, "L", o.L);
+    kvm(e, "L", o.L());
     e << YAML::EndMap;
   }
   e << YAML::EndMap;

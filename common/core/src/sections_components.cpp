@@ -2,6 +2,8 @@
 // share: component names and references, eigenvalue checks.
 #include "scenario_sections.h"
 
+#include "dobcsim/config/builtin_params.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -118,6 +120,142 @@ void builtin_observer(const ConfigNode& n, const O& o, const std::string& key) {
   }
 }
 
+// ---- The built-in kinds' parameters (builtin_params.h) as section keys ----
+
+// The reference's shape of a matrix or vector: "m × n", "(n + q) × p", "q entries"; "" for the other kinds.
+std::string shape_text(const ParamSpec& p) {
+  const auto word = [](const std::string& w) {
+    if (w.empty()) return std::string("any");
+    if (w.find('+') == std::string::npos) return w;
+    std::string out = "(";
+    for (char c : w) out += c == '+' ? std::string(" + ") : std::string(1, c);
+    return out + ")";
+  };
+  if (p.kind == ParamKind::Vector) return word(p.rows) + " entries";
+  if (p.kind == ParamKind::Matrix) return word(p.rows) + " × " + word(p.cols);
+  std::string range = param_range_text(p);
+  for (std::size_t i = 0; (i = range.find('|', i)) != std::string::npos; i += 2) range.replace(i, 1, "\\|");
+  return range;
+}
+
+// A built-in role: its kinds, each with its name and schema, and how a section names its kind.
+template <class S, class Kind>
+struct BuiltinRole {
+  std::string role;                            // "observer", "law", for messages
+  std::vector<Kind> kinds;                      // the built-in kinds, in the reference's order
+  std::function<std::string(Kind)> name_of;     // "disturbance", "robust"
+  std::function<const ParamSchema&(Kind)> schema_of;
+  std::function<Kind(const S&)> kind_of;
+  std::function<bool(const S&)> is_builtin;     // false: a component (or an FMU law), whose keys are in params/fmu
+  std::function<void(const ConfigNode&, const S&, const std::string&)> refuse_not_builtin;
+
+  // The built-in kinds that declare `key`, and the list of their names ("robust", "dobc and state_feedback").
+  std::vector<Kind> declaring(const std::string& key) const {
+    std::vector<Kind> out;
+    for (Kind k : kinds) {
+      if (schema_of(k).find(key) != nullptr) out.push_back(k);
+    }
+    return out;
+  }
+  std::string names(const std::vector<Kind>& ks) const {
+    std::string out;
+    for (std::size_t i = 0; i < ks.size(); ++i) out += (i == 0 ? "" : i + 1 == ks.size() ? " and " : ", ") + name_of(ks[i]);
+    return out;
+  }
+  // The reference of `key`: one row whatever the kinds that declare it (their shapes and descriptions differ).
+  std::pair<KeyDoc, std::string> doc(const std::string& key) const {
+    const auto ks = declaring(key);
+    const ParamSpec& first = *schema_of(ks.front()).find(key);
+    std::string kind = param_kind_text(first);
+    kind = kind.substr(0, kind.find(" ("));
+    const bool everywhere = ks.size() == kinds.size();
+    std::string dflt = !first.default_text                  ? "required"
+                       : first.fill == ParamFill::Empty && (first.kind == ParamKind::Vector || first.kind == ParamKind::Matrix)
+                           ? ""
+                           : param_default_text(first);
+    if (dflt == "required" && !everywhere) dflt += " (" + names(ks) + ")";
+    std::string range, description;
+    bool same_shape = true, same_text = true;
+    for (Kind k : ks) {
+      same_shape = same_shape && shape_text(*schema_of(k).find(key)) == shape_text(first);
+      same_text = same_text && schema_of(k).find(key)->description == first.description;
+    }
+    for (Kind k : ks) {
+      const ParamSpec& p = *schema_of(k).find(key);
+      if (!same_shape) range += (range.empty() ? "" : ", ") + shape_text(p) + " (" + name_of(k) + ")";
+      if (!same_text) description += (description.empty() ? "" : "; ") + name_of(k) + ": " + p.description;
+    }
+    if (same_shape) range = shape_text(first);
+    if (same_text) description = first.description;
+    if (!everywhere) description += " (" + names(ks) + " only)";
+    return {KeyDoc{kind, first.unit, dflt, range}, description};
+  }
+  // `key` given in a section of kind `o`: refused unless o's schema declares it.
+  const ParamSpec& spec_for(const ConfigNode& n, const S& o, const std::string& key) const {
+    if (!is_builtin(o)) refuse_not_builtin(n, o, key);
+    const ParamSchema& schema = schema_of(kind_of(o));
+    if (const ParamSpec* p = schema.find(key)) return *p;
+    std::string own;
+    for (const auto& p : schema.specs()) own += (own.empty() ? "" : ", ") + p.name;
+    n.fail("'" + key + "' does not apply to " + role + " " + name_of(kind_of(o)) + ", whose parameters are " +
+           (own.empty() ? std::string("none") : own) + " ('" + key + "' is a parameter of " + names(declaring(key)) + ")");
+  }
+};
+
+// Writes a parameter's value back (the resolved scenario), in the form the scenario reader reads.
+void emit_value(YAML::Emitter& e, const ParamSpec& p, const Params& v) {
+  switch (p.kind) {
+    case ParamKind::Number: kvd(e, p.name, v.number(p.name)); break;
+    case ParamKind::Integer: kv(e, p.name, v.integer(p.name)); break;
+    case ParamKind::Bool: kv(e, p.name, v.boolean(p.name)); break;
+    case ParamKind::String:
+    case ParamKind::Choice: kv(e, p.name, v.string(p.name)); break;
+    case ParamKind::Vector: kvv(e, p.name, v.vector(p.name)); break;
+    case ParamKind::Matrix: kvm(e, p.name, v.matrix(p.name)); break;
+  }
+}
+
+// One key per parameter the role's built-in kinds declare, in the order of their schemas: parsed against the
+// schema of the section's own kind (which a key declared before it set), filled from its default when absent,
+// written back from `values`. A new parameter in a schema is a new key, in the reference too.
+template <class S, class Kind>
+void builtin_param_keys(Section<S, Scenario>& s, const BuiltinRole<S, Kind>& role) {
+  std::vector<std::string> keys;
+  for (Kind k : role.kinds) {
+    for (const auto& p : role.schema_of(k).specs()) {
+      if (std::find(keys.begin(), keys.end(), p.name) == keys.end()) keys.push_back(p.name);
+    }
+  }
+  for (const auto& key : keys) {
+    auto [doc, description] = role.doc(key);
+    s.key(key, std::move(doc), std::move(description),
+          [role, key](const ConfigNode& n, S& o, const Scenario& sc) {
+            o.values.read(role.spec_for(n, o, key), &n, n, loop_sizes(sc));
+          },
+          [role, key](YAML::Emitter& e, const S& o) {
+            if (!role.is_builtin(o)) return;
+            if (const ParamSpec* p = role.schema_of(role.kind_of(o)).find(key)) emit_value(e, *p, o.values);
+          })
+        .otherwise([role, key](const MapReader& r, S& o, const Scenario& sc) {
+          if (!role.is_builtin(o)) return;
+          const ParamSpec* p = role.schema_of(role.kind_of(o)).find(key);
+          if (p == nullptr) return;
+          if (!p->default_text) r.required(key);
+          o.values.read(*p, nullptr, r.node(), loop_sizes(sc));
+        });
+  }
+}
+
+BuiltinRole<O, ObserverKind> observer_role() {
+  return {"observer",
+          builtin_observer_kinds(),
+          [](ObserverKind k) { return k == ObserverKind::FullOrder ? std::string("full_order") : std::string("disturbance"); },
+          observer_schema,
+          [](const O& o) { return o.kind; },
+          [](const O& o) { return o.kind != ObserverKind::Component; },
+          [](const ConfigNode& n, const O& o, const std::string& key) { builtin_observer(n, o, key); }};
+}
+
 Section<O, Scenario> declare_observer() {
   Section<O, Scenario> s("observers.NAME",
                          "an observer: the Section 4 disturbance observer (13) (full state measured), the Section 3 "
@@ -163,21 +301,7 @@ Section<O, Scenario> declare_observer() {
         [](YAML::Emitter& e, const O& o) {
           if (o.kind != ObserverKind::Component) kv(e, "kind", o.kind_name());
         });
-  s.key("L", {"matrix", "", "", "q × n (disturbance), (n + q) × p (full_order)"},
-        "the gain; W + L B0 V (disturbance) or A − L C (full_order) must be Hurwitz (checked). Either L or design",
-        [](const ConfigNode& n, O& o, const Scenario& sc) {
-          builtin_observer(n, o, "L");
-          o.L = as_matrix(n);
-          const auto states = sc.plant.model.states(), q = sc.disturbance.W.rows();
-          if (o.kind == ObserverKind::FullOrder) {
-            require_shape(n, o.L, states + q, sc.plant.model.outputs(), "(states + rows of W) × outputs");
-          } else {
-            require_shape(n, o.L, q, states, "rows of W × states");
-          }
-        },
-        [](YAML::Emitter& e, const O& o) {
-          if (o.kind != ObserverKind::Component) kvm(e, "L", o.L);
-        });
+  builtin_param_keys(s, observer_role());
   s.key("design", {"section", "", "", "`design`"},
         "L from an LMI at load: (17) (disturbance) or (12) (full_order); the resolved scenario holds the L found",
         [](const ConfigNode& n, O& o, const Scenario&) {
@@ -185,41 +309,6 @@ Section<O, Scenario> declare_observer() {
           o.designed = parse_designed(n);
         },
         [](YAML::Emitter&, const O&) {});
-  s.key("w_hat0", {"vector", "", "0", "q entries"}, "ŵ(0)",
-        [](const ConfigNode& n, O& o, const Scenario& sc) {
-          builtin_observer(n, o, "w_hat0");
-          o.w_hat0 = as_vector(n, sc.disturbance.W.rows());
-        },
-        [](YAML::Emitter& e, const O& o) {
-          if (o.kind != ObserverKind::Component) kvv(e, "w_hat0", o.w_hat0);
-        })
-      .otherwise([](const MapReader&, O& o, const Scenario& sc) {
-        if (o.kind != ObserverKind::Component) o.w_hat0 = Eigen::VectorXd::Zero(sc.disturbance.W.rows());
-      });
-  s.key("x_hat0", {"vector", "state units", "0", "n entries"}, "x̂(0) (full_order only)",
-        [](const ConfigNode& n, O& o, const Scenario& sc) {
-          builtin_observer(n, o, "x_hat0");
-          if (o.kind != ObserverKind::FullOrder) n.fail("only a full_order observer estimates x; x_hat0 does not apply");
-          o.x_hat0 = as_vector(n, sc.plant.model.states());
-        },
-        [](YAML::Emitter& e, const O& o) {
-          if (o.kind == ObserverKind::FullOrder) kvv(e, "x_hat0", o.x_hat0);
-        })
-      .otherwise([](const MapReader&, O& o, const Scenario& sc) {
-        if (o.kind != ObserverKind::Component) o.x_hat0 = Eigen::VectorXd::Zero(o.kind == ObserverKind::FullOrder ? sc.plant.model.states() : 0);
-      });
-  s.key("discretization", {"choice", "", "zoh", "zoh \\| euler"},
-        "disturbance only: zoh is exact for held inputs; euler exists only to show why not",
-        [](const ConfigNode& n, O& o, const Scenario&) {
-          builtin_observer(n, o, "discretization");
-          if (o.kind == ObserverKind::FullOrder) n.fail("a full_order observer is always discretised exactly (zero-order hold)");
-          o.discretization = as_choice(n, {"zoh", "euler"}) == "zoh" ? estimation::Discretization::ZeroOrderHold
-                                                                     : estimation::Discretization::ForwardEuler;
-        },
-        [](YAML::Emitter& e, const O& o) {
-          if (o.kind != ObserverKind::Disturbance) return;
-          kv(e, "discretization", std::string(o.discretization == estimation::Discretization::ZeroOrderHold ? "zoh" : "euler"));
-        });
   s.check([](const MapReader& r, O& o, const Scenario& sc) {
     if (o.kind == ObserverKind::Component) return;
     const bool full = o.kind == ObserverKind::FullOrder;
@@ -235,7 +324,7 @@ Section<O, Scenario> declare_observer() {
       try {
         auto g = full ? design::design_full_order_observer(plant, W, V, o.designed->options)
                       : design::design_disturbance_observer(plant, W, V, o.designed->options);
-        o.L = g.gain;
+        o.values.set("L", g.gain);  // the resolved scenario holds the L found
         o.designed->certificate = g.certificate;
       } catch (const design::DesignError& e) {
         d_node->fail(e.what());
@@ -244,7 +333,7 @@ Section<O, Scenario> declare_observer() {
     // The linear error dynamics must decay, or the estimate never converges: (14) for the disturbance observer,
     // A − L C for the full-order one.
     const auto aug = design::augment(plant, W, V);
-    const Eigen::MatrixXd M = full ? Eigen::MatrixXd(aug.A - o.L * aug.C) : Eigen::MatrixXd(W + o.L * plant.B0 * V);
+    const Eigen::MatrixXd M = full ? Eigen::MatrixXd(aug.A - o.L() * aug.C) : Eigen::MatrixXd(W + o.L() * plant.B0 * V);
     if (!hurwitz(M)) {
       (l_node ? *l_node : *d_node)
           .fail(std::string(full ? "A − L C" : "W + L B0 V") + " is not Hurwitz (eigenvalues " +
@@ -269,9 +358,14 @@ void law_key(const ConfigNode& n, const K& c, const std::string& key, Laws laws)
   }
 }
 
-control::RobustDesign& robust_of(K& c) {
-  if (!c.robust) c.robust.emplace();
-  return *c.robust;
+BuiltinRole<K, ControllerLaw> law_role() {
+  return {"law",
+          builtin_laws(),
+          [](ControllerLaw l) { return to_string(l); },
+          law_schema,
+          [](const K& c) { return c.law; },
+          [](const K& c) { return c.law != ControllerLaw::Component && c.law != ControllerLaw::Fmu; },
+          [](const ConfigNode& n, const K& c, const std::string& key) { law_key(n, c, key, Laws::Builtin); }};
 }
 
 Section<K, Scenario> declare_controller() {
@@ -336,54 +430,7 @@ Section<K, Scenario> declare_controller() {
           if (c.launch != Launch::Start) kv(e, "launch", std::string(c.launch == Launch::Timeline ? "timeline" : "manual"));
         });
   cpu_key(s);
-  s.key("epsilon", {"number", "", "required (robust)", "0 < v ≤ 1e6"},
-        "ε of the Riccati equation; refused, with the solvable range, if no stabilising P > 0 exists (robust only)",
-        [](const ConfigNode& n, K& c, const Scenario&) {
-          law_key(n, c, "epsilon", Laws::Robust);
-          robust_of(c).epsilon = as_double_in(n, 0.0, 1e6, true);
-        },
-        [](YAML::Emitter& e, const K& c) {
-          if (c.robust) kvd(e, "epsilon", c.robust->epsilon);
-        })
-      .otherwise([](const MapReader& r, K& c, const Scenario&) {
-        if (c.law == ControllerLaw::Robust) r.required("epsilon");
-      });
-  s.key("Q", {"matrix", "", "identity", "n × n"}, "the Riccati equation's weight (robust only)",
-        [](const ConfigNode& n, K& c, const Scenario& sc) {
-          law_key(n, c, "Q", Laws::Robust);
-          robust_of(c).Q = as_matrix(n, sc.plant.model.states(), sc.plant.model.states());
-        },
-        [](YAML::Emitter& e, const K& c) {
-          if (c.robust) kvm(e, "Q", c.robust->Q);
-        })
-      .otherwise([](const MapReader&, K& c, const Scenario& sc) {
-        if (c.law == ControllerLaw::Robust) robust_of(c).Q = Eigen::MatrixXd::Identity(sc.plant.model.states(), sc.plant.model.states());
-      });
-  for (const char* key : {"D", "E"}) {
-    const bool is_D = key[0] == 'D';
-    s.key(key, {"matrix", "", "required (robust)", is_D ? "n × r" : "s × n"},
-          is_D ? "the uncertainty's input matrix (robust only)" : "the uncertainty's output matrix (robust only)",
-          [key, is_D](const ConfigNode& n, K& c, const Scenario& sc) {
-            law_key(n, c, key, Laws::Robust);
-            const auto states = sc.plant.model.states();
-            (is_D ? robust_of(c).D : robust_of(c).E) = is_D ? as_matrix(n, states, -1) : as_matrix(n, -1, states);
-          },
-          [key, is_D](YAML::Emitter& e, const K& c) {
-            if (c.robust) kvm(e, key, is_D ? c.robust->D : c.robust->E);
-          })
-        .otherwise([key](const MapReader& r, K& c, const Scenario&) {
-          if (c.law == ControllerLaw::Robust) r.required(key);
-        });
-  }
-  s.key("K", {"matrix", "", "", "m × n"}, "the state feedback gain; A0 + B0 K must be Hurwitz (checked). Either K or design",
-        [](const ConfigNode& n, K& c, const Scenario& sc) {
-          law_key(n, c, "K", Laws::NotRobust);
-          c.K = as_matrix(n);
-          require_shape(n, c.K, sc.plant.model.inputs(), sc.plant.model.states(), "columns of B0 × states");
-        },
-        [](YAML::Emitter& e, const K& c) {
-          if (c.law == ControllerLaw::Dobc || c.law == ControllerLaw::StateFeedback) kvm(e, "K", c.K);
-        });
+  builtin_param_keys(s, law_role());
   s.key("design", {"section", "", "", "`design`"}, "K from LMI (16) at load; the resolved scenario holds the K found",
         [](const ConfigNode& n, K& c, const Scenario&) {
           law_key(n, c, "design", Laws::NotRobust);
@@ -414,10 +461,11 @@ Section<K, Scenario> declare_controller() {
     if (c.law == ControllerLaw::Component || c.law == ControllerLaw::Fmu) return;
     if (c.law == ControllerLaw::Robust) {
       const auto& eps_node = r.required("epsilon");
+      const auto robust = c.robust_design();
       try {
-        c.robust_result = control::petersen_hollot_gain(plant.A0, plant.B0, *c.robust);
+        c.robust_result = control::petersen_hollot_gain(plant.A0, plant.B0, robust);
       } catch (const control::RiccatiError& e) {
-        const auto range = control::petersen_hollot_epsilon_range(plant.A0, plant.B0, *c.robust);
+        const auto range = control::petersen_hollot_epsilon_range(plant.A0, plant.B0, robust);
         std::ostringstream os;
         os << e.what() << "; expected an ε for which a stabilising P > 0 exists: "
            << (range.found ? "on this plant that is about " + format_double(range.lo) + " ≤ ε < " + format_double(range.hi)
@@ -426,7 +474,7 @@ Section<K, Scenario> declare_controller() {
       } catch (const std::invalid_argument& e) {
         r.node().fail(e.what());
       }
-      c.K = c.robust_result->K;
+      c.values.set("K", c.robust_result->K);  // derived: robust's schema has no K, so it is not written back
       return;
     }
     const auto* given = r.optional("K");
@@ -437,15 +485,15 @@ Section<K, Scenario> declare_controller() {
     if (d_node != nullptr) {
       try {
         auto g = design::design_state_feedback(plant, c.designed->options);
-        c.K = g.gain;
+        c.values.set("K", g.gain);  // the resolved scenario holds the K found
         c.designed->certificate = g.certificate;
       } catch (const design::DesignError& e) {
         d_node->fail(e.what());
       }
     }
-    if (!hurwitz(plant.A0 + plant.B0 * c.K)) {
+    if (!hurwitz(plant.A0 + plant.B0 * c.K())) {
       (given ? *given : *d_node)
-          .fail("A0 + B0 K is not Hurwitz (eigenvalues " + format_eigenvalues(eigenvalues(plant.A0 + plant.B0 * c.K)) +
+          .fail("A0 + B0 K is not Hurwitz (eigenvalues " + format_eigenvalues(eigenvalues(plant.A0 + plant.B0 * c.K())) +
                 "): this gain does not stabilise the nominal plant");
     }
   });

@@ -1,4 +1,5 @@
 // The paper's observers on the observer SDK (sdk/observer.h), the same interface a user's observer implements.
+#include "dobcsim/config/builtin_params.h"
 #include "dobcsim/estimation/disturbance_observer.h"
 #include "dobcsim/estimation/full_order_observer.h"
 #include "dobcsim/sdk/observer.h"
@@ -9,26 +10,28 @@
 
 namespace dobcsim::sdk {
 
-LoopSizes ObserverContext::sizes() const {
-  const auto& m = scenario.plant.model;
-  return {m.states(), m.inputs(), m.outputs(), scenario.disturbance.W.rows()};
-}
+LoopSizes ObserverContext::sizes() const { return config::loop_sizes(scenario); }
 
 std::unique_ptr<Observer> make_observer(const std::vector<ObserverComponent>& components, const config::Scenario& scenario,
                                         const config::ObserverSettings& settings) {
   return detail::make_from_registry(
       components, settings.kind_name(), "observer '" + settings.name + "'", "observers." + settings.name, settings.params,
-      settings.where, [&](const Params& p) { return ObserverContext{scenario, settings, p}; }, "observer");
+      settings.where, [&](const Params& p) { return ObserverContext{scenario, settings, p}; }, "observer",
+      settings.kind == config::ObserverKind::Component ? nullptr : &settings.values);
 }
 
 namespace {
 
 // Section 4, (13): v_k from v_{k−1} with x_{k−1}, f01(x_{k−1}, t_{k−1}) and u_{k−1} held over [t_{k−1}, t_k);
-// ŵ_k = v_k − L x_k, d̂_k = V ŵ_k, and x̂_k = x_k (measured).
+// ŵ_k = v_k − L x_k, d̂_k = V ŵ_k, and x̂_k = x_k (measured). Its parameters (L, w_hat0, discretization) are
+// declared in config::observer_schema and read as a user observer reads its own.
 class PaperDisturbanceObserver final : public Observer {
  public:
-  PaperDisturbanceObserver(const config::Scenario& s, const config::ObserverSettings& o)
-      : dob_(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step, o.discretization), w_hat0_(o.w_hat0) {}
+  PaperDisturbanceObserver(const config::Scenario& s, const Params& p)
+      : dob_(s.plant.model, s.disturbance.W, s.disturbance.V, p.matrix("L"), s.time.step,
+             p.string("discretization") == "zoh" ? estimation::Discretization::ZeroOrderHold
+                                                 : estimation::Discretization::ForwardEuler),
+        w_hat0_(p.vector("w_hat0")) {}
 
   EstimateValue initial() const override {
     return {dob_.d_hat(w_hat0_), w_hat0_, Eigen::VectorXd::Zero(dob_.L().cols())};
@@ -70,10 +73,13 @@ class PaperDisturbanceObserver final : public Observer {
 };
 
 // Section 3, (4): ẑ = [x̂; ŵ] from y; ẑ_k from ẑ_{k−1} with u_{k−1} and y_{k−1} held over [t_{k−1}, t_k).
+// Its parameters (L, w_hat0, x_hat0): config::observer_schema.
 class PaperFullOrderObserver final : public Observer {
  public:
-  PaperFullOrderObserver(const config::Scenario& s, const config::ObserverSettings& o)
-      : fo_(s.plant.model, s.disturbance.W, s.disturbance.V, o.L, s.time.step), x_hat0_(o.x_hat0), w_hat0_(o.w_hat0) {}
+  PaperFullOrderObserver(const config::Scenario& s, const Params& p)
+      : fo_(s.plant.model, s.disturbance.W, s.disturbance.V, p.matrix("L"), s.time.step),
+        x_hat0_(p.vector("x_hat0")),
+        w_hat0_(p.vector("w_hat0")) {}
 
   EstimateValue initial() const override {
     return {fo_.d_hat(fo_.initial_z(x_hat0_, w_hat0_)), w_hat0_, x_hat0_};
@@ -115,10 +121,11 @@ class PaperFullOrderObserver final : public Observer {
 };
 
 ObserverComponent builtin(std::string name, std::string description, bool full) {
-  return {std::move(name), std::move(description), ParamSchema{},
+  return {std::move(name), std::move(description),
+          config::observer_schema(full ? config::ObserverKind::FullOrder : config::ObserverKind::Disturbance),
           [full](const ObserverContext& c) -> std::unique_ptr<Observer> {
-            if (full) return std::make_unique<PaperFullOrderObserver>(c.scenario, c.settings);
-            return std::make_unique<PaperDisturbanceObserver>(c.scenario, c.settings);
+            if (full) return std::make_unique<PaperFullOrderObserver>(c.scenario, c.params);
+            return std::make_unique<PaperDisturbanceObserver>(c.scenario, c.params);
           }};
 }
 }  // namespace

@@ -48,6 +48,8 @@ bool as_bool(const ConfigNode& node);
 std::string as_string(const ConfigNode& node);
 /// One of `choices`; the error lists them.
 std::string as_choice(const ConfigNode& node, std::initializer_list<std::string_view> choices);
+std::string as_choice(const ConfigNode& node, const std::vector<std::string>& choices);
+std::string as_choice(const ConfigNode& node, const std::vector<std::string_view>& choices);
 /// Most rows or columns of a matrix and entries of a vector. A 1000×1000 matrix is 8 MB and the loader's checks
 /// on it (eigenvalues, Riccati) take seconds; larger sizes would run the machine out of memory before an error.
 inline constexpr Eigen::Index kMaxDimension = 1000;

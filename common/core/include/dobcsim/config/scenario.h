@@ -8,7 +8,7 @@
 //   time:        step h [s] > 0, duration T [s] (T/h must be a whole number of steps)
 //   plant:       A0, B0, F01, f01 (terms), U1, C0, D0, F02, f02, U2, x0, integrator
 //   disturbance: W, V, w0, lookahead (steps the generator may run ahead of the plant)
-//   observers:   name → {kind: disturbance, L, w_hat0, discretization}
+//   observers:   name → {kind: disturbance, L, w_hat0, discretization} (a built-in kind's keys: builtin_params.h)
 //   controllers: name → {law: dobc | robust | state_feedback, K | (epsilon, Q, D, E), observer, strength}
 //                or {component: NAME, observer, strength, params: {...}} (a user component, docs/sdk.md)
 //                every component section also takes cpu: N (its process pinned to CPU N by the runner)
@@ -18,6 +18,7 @@
 //   signals:     x, u, y, d, w: [{name, unit}, ...] (plots, comparison tables, run.json "signals")
 //   derived:     written by the runner (the robust gain and its certificate); ignored when read
 #include "dobcsim/config/config_node.h"
+#include "dobcsim/config/params.h"
 #include "dobcsim/control/riccati.h"
 #include "dobcsim/design/dobc_design.h"
 #include "dobcsim/estimation/disturbance_observer.h"
@@ -125,10 +126,11 @@ enum class Launch { Start, Timeline, Manual };
 struct ObserverSettings {
   std::string name;
   ObserverKind kind = ObserverKind::Disturbance;
-  Eigen::MatrixXd L;       ///< q×n (disturbance) or (n+q)×p (full order)
-  Eigen::VectorXd w_hat0;  ///< ŵ(0), default 0
-  Eigen::VectorXd x_hat0;  ///< x̂(0), full order only, default 0
-  estimation::Discretization discretization = estimation::Discretization::ZeroOrderHold;
+  /// A built-in kind's parameters, as its schema declares them (builtin_params.h: L, w_hat0, x_hat0,
+  /// discretization), with L replaced by the design's when `design:` found it: what the resolved scenario writes.
+  Params values;
+  /// The gain in use, q×n (disturbance) or (n+q)×p (full order): the given L, or the design's; empty for a component.
+  const Eigen::MatrixXd& L() const;
   std::optional<DesignedGain> designed;  ///< set when L came from `design:` (LMI (17) or (12))
   std::string component;              ///< kind == Component: its executable, as for ControllerSettings::component
   std::optional<ConfigNode> params;   ///< kind == Component: its `params:` (checked by the component's own schema)
@@ -163,7 +165,12 @@ struct ControllerSettings {
   std::string component;
   std::optional<ConfigNode> params;  ///< law == Component: its `params:` (checked by the component's own schema)
   SourceLocation where;              ///< of this controller's section, for errors found later (params)
-  Eigen::MatrixXd K;         ///< m×n; for robust, the Petersen–Hollot K_r computed at load
+  /// A built-in law's parameters, as its schema declares them (builtin_params.h: K; epsilon, Q, D, E for robust),
+  /// with K replaced by the design's when `design:` found it: what the resolved scenario writes.
+  /// For robust, K is the Petersen–Hollot K_r computed at load (in `values`, not written back: it is derived).
+  Params values;
+  /// The gain in use, m×n: the given K, the design's, or the robust law's K_r; empty for a component or an FMU.
+  const Eigen::MatrixXd& K() const;
   std::string observer;      ///< the observer whose d̂ a DOBC law uses
   /// Hot standbys of that observer (`observer: [dob, dob2]`), in order: when the runner confirms that the observer in
   /// use has died, the controller takes the next one's estimate of the same step (no step lost).
@@ -173,7 +180,6 @@ struct ControllerSettings {
   int strength = 100;        ///< ownership strength: the live controller with the highest strength drives the plant
   Launch launch = Launch::Start;
   std::int32_t cpu = -1;              ///< `cpu:` the runner pins this component's process to that CPU (sched_setaffinity); -1: not pinned
-  std::optional<control::RobustDesign> robust;      ///< law == Robust
   std::optional<control::RobustGainResult> robust_result;
   std::optional<DesignedGain> designed;  ///< set when K came from `design:` (LMI (16))
   std::optional<ControllerFmuSettings> fmu;  ///< law == Fmu
@@ -181,6 +187,8 @@ struct ControllerSettings {
   bool needs_estimate() const { return law == ControllerLaw::Dobc || (law == ControllerLaw::Component && !observer.empty()); }
   /// What the controller runs: the law's name, or the component's.
   std::string kind_name() const;
+  /// law == Robust: the Riccati equation's data (epsilon, Q, D, E) from `values`.
+  control::RobustDesign robust_design() const;
 };
 
 struct MetricsSettings {

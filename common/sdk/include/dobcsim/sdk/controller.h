@@ -94,7 +94,7 @@ class ControlLaw {
 struct ControllerContext {
   const config::Scenario& scenario;             ///< the whole (resolved) scenario: time step, plant, disturbance
   const config::ControllerSettings& settings;   ///< this controller's section (name, observer, strength, K, ...)
-  const Params& params;                         ///< its `params:`, checked against the component's schema
+  const Params& params;  ///< its `params:`, checked against its schema (a built-in law: its keys, parsed with the scenario)
   LoopSizes sizes() const;
 };
 

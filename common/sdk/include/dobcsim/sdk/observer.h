@@ -90,7 +90,7 @@ class Observer {
 struct ObserverContext {
   const config::Scenario& scenario;           ///< the whole (resolved) scenario: time step, plant, exosystem
   const config::ObserverSettings& settings;   ///< this observer's section (name, L, w_hat0, ...)
-  const Params& params;                       ///< its `params:`, checked against the component's schema
+  const Params& params;                       ///< its `params:`, checked against its schema (a built-in kind: its keys, parsed with the scenario)
   LoopSizes sizes() const;
 };
 
