@@ -172,6 +172,35 @@ void configure4(Instance& inst) {
   EXPECT_THROW(inst.set_uint64(inst.bind("n"), std::array<std::uint64_t, 1>{2}), UsageError);  // not configuring
 }
 
+// A binding is checked against the instance that uses it: one made by another instance of the same FMU, or one
+// made before the structural parameters changed, is refused by name.
+TEST(StateSpace, ABindingOfAnotherInstanceOrAStaleOneIsRefusedByName) {
+  REQUIRE_FMU("StateSpace");
+  Fmu fmu = Fmu::open(fmu_path("StateSpace"), Kind::ModelExchange);
+  Instance first = fmu.instantiate();
+  Instance second = fmu.instantiate();
+  const Binding a = first.bind("A");
+  const auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "no UsageError";
+    return std::string();
+  };
+  auto msg = message([&] { second.set_float64(a, std::vector<double>{-1}); });
+  EXPECT_NE(msg.find("(A): the binding was made by another instance"), std::string::npos) << msg;
+  first.set_float64(a, std::vector<double>{-1});  // its own instance takes it
+  first.enter_configuration_mode();
+  first.set_uint64(first.bind("n"), std::array<std::uint64_t, 1>{2});
+  first.exit_configuration_mode();
+  msg = message([&] { first.set_float64(a, std::vector<double>(4, 0.0)); });
+  EXPECT_NE(msg.find("(A): the binding is stale: structural parameters changed since bind(); bind it again"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(StateSpace, StructuralParametersModelExchange) {
   REQUIRE_FMU("StateSpace");
   Fmu fmu = Fmu::open(fmu_path("StateSpace"), Kind::ModelExchange);
