@@ -88,7 +88,8 @@ py::dict params_dict(const sdk::ParamSchema& schema, const sdk::Params& p) {
       case sdk::ParamKind::Number: d[s.name.c_str()] = p.number(s.name); break;
       case sdk::ParamKind::Integer: d[s.name.c_str()] = p.integer(s.name); break;
       case sdk::ParamKind::Bool: d[s.name.c_str()] = p.boolean(s.name); break;
-      case sdk::ParamKind::String: d[s.name.c_str()] = p.string(s.name); break;
+      case sdk::ParamKind::String:
+      case sdk::ParamKind::Choice: d[s.name.c_str()] = p.string(s.name); break;
       case sdk::ParamKind::Vector: d[s.name.c_str()] = to_numpy(p.vector(s.name), true); break;
       case sdk::ParamKind::Matrix: d[s.name.c_str()] = to_numpy(p.matrix(s.name), false); break;
     }

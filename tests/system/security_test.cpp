@@ -1,5 +1,6 @@
 // DDS Security (docs/security.md): the PKI a secure run makes, and a secure run with outsiders and insiders trying
-// to read and write. Each test has its own domain ids (156, 157, 172, 173, and 205-208 for the runs beside stress-ng).
+// to read and write. Each test has its own domain ids (156, 157, 172, 173, 196, 198, 213, 215, and 205-208 for the runs
+// beside stress-ng).
 #include "../runtime/test_support.h"
 #include "dobcsim/dds/pki.h"
 #include "process_test.h"
@@ -57,6 +58,30 @@ TEST(Pki, EachRoleIsGrantedExactlyTheTopicsItsEndpointUses) {
   const auto pub = xml.substr(xml.find("<publish>"), xml.find("</publish>") - xml.find("<publish>"));
   EXPECT_TRUE(has(pub, "<topic>dobcsim/estimate</topic>")) << pub;
   EXPECT_FALSE(has(pub, "dobcsim/control")) << pub;
+}
+
+// Each protection level (run.protection) writes its governance: the kinds of docs/security.md's table, with
+// authentication and access control on at every level.
+TEST(Pki, EachProtectionLevelWritesItsGovernance) {
+  using config::Protection;
+  const std::map<Protection, std::vector<std::string>> kinds = {
+      {Protection::Encrypt, {"ENCRYPT", "ENCRYPT", "ENCRYPT", "ENCRYPT"}},
+      {Protection::Payload, {"ENCRYPT", "ENCRYPT", "NONE", "ENCRYPT"}},
+      {Protection::Sign, {"SIGN", "SIGN", "SIGN", "NONE"}}};  // the payload signed within its DATA submessage
+  for (const auto& [level, k] : kinds) {
+    const auto xml = dds::governance_xml(level);
+    const auto tag = [&](const std::string& t, const std::string& v) { return "<" + t + ">" + v + "</" + t + ">"; };
+    EXPECT_TRUE(has(xml, tag("discovery_protection_kind", k[0]))) << xml;
+    EXPECT_TRUE(has(xml, tag("liveliness_protection_kind", k[1]))) << xml;
+    EXPECT_TRUE(has(xml, tag("metadata_protection_kind", k[2]))) << xml;
+    EXPECT_TRUE(has(xml, tag("data_protection_kind", k[3]))) << xml;
+    for (const char* on : {"enable_join_access_control", "enable_read_access_control", "enable_write_access_control"}) {
+      EXPECT_TRUE(has(xml, tag(on, "true"))) << on << ": " << xml;
+    }
+    EXPECT_TRUE(has(xml, tag("allow_unauthenticated_participants", "false"))) << xml;
+    EXPECT_TRUE(has(xml, "protection level " + config::to_string(level))) << xml;
+  }
+  EXPECT_EQ(dds::governance_xml(), dds::governance_xml(Protection::Encrypt));
 }
 
 TEST_F(Security, APkiHasVerifiableCertificatesAndSignedGrantsAndNoCaKey) {
@@ -120,6 +145,46 @@ TEST_F(Security, APkiMadeForAnotherRunIsRefusedBeforeAnythingStarts) {
   fs::remove_all(pki / "controller.dobc");
   out = refused({"--pki", pki.string(), "--run-id", "lab-1", "--domain", "173"}, "member");
   EXPECT_TRUE(has(out, head + "the PKI " + pki.string() + " has no identity 'controller.dobc'")) << out;
+}
+
+// Every protection level gives the plain run's bytes, and run.json says which level protected the run. A lab's PKI
+// whose governance is of another level than the scenario's is refused before anything starts.
+TEST_F(Security, EachProtectionLevelGivesThePlainBytesAndALabPkiOfAnotherLevelIsRefused) {
+  const auto plain_s = scenario("dobc.yaml", 3.0);
+  const auto plain = testing::run({kBin + "/dobcsim-run", plain_s, "--out", (dir_ / "plain").string(), "--domain", "196",
+                                   "--no-plots", "-q"},
+                                  dir_ / "plain.log");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  const auto plain_rec = testing::read_file(dir_ / "plain/recording.csv");
+  const std::map<std::string, std::string> domain = {{"payload", "198"}, {"sign", "213"}};
+  for (const auto& [level, d] : domain) {
+    const auto s = write("s-" + level + ".yaml", "include: " + plain_s + "\nrun: {protection: " + level + "}\n");
+    const auto r = testing::run({kBin + "/dobcsim-run", s, "--out", (dir_ / level).string(), "--domain", d, "--secure",
+                                 "--no-plots", "-q"},
+                                dir_ / (level + ".log"));
+    ASSERT_EQ(r.exit_code, 0) << level << ": " << r.output;
+    EXPECT_EQ(testing::read_file(dir_ / level / "recording.csv"), plain_rec) << level;
+    const auto j = nlohmann::json::parse(testing::read_file(dir_ / level / "run.json"));
+    EXPECT_EQ(j["security"]["protection"], level) << j.dump(1);
+    EXPECT_EQ(testing::read_file(dir_ / level / "pki/governance.xml"), dds::governance_xml(level == "sign" ? config::Protection::Sign
+                                                                                                          : config::Protection::Payload));
+  }
+  // A lab's PKI made for the payload level, given to a run of the default (encrypt) level.
+  const auto pki = dir_ / "lab-pki";
+  const auto payload_s = dir_ / "s-payload.yaml";
+  ASSERT_EQ(testing::run({kBin + "/dobcsim-pki", payload_s.string(), "--run-id", "lab", "--domain", "215", "--out", pki.string()},
+                         dir_ / "pki.log").exit_code,
+            0);
+  const auto r = testing::run({kBin + "/dobcsim-run", plain_s, "--out", (dir_ / "refused").string(), "--pki", pki.string(),
+                               "--run-id", "lab", "--domain", "215", "--no-plots", "-q"},
+                              dir_ / "refused.log");
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "refused")) << r.output;
+  EXPECT_TRUE(has(r.output, "--pki " + pki.string() + ": its governance protects at level 'payload' (metadata_protection_kind "
+                                                      "NONE, data_protection_kind ENCRYPT), and the scenario's run.protection "
+                                                      "is 'encrypt'; expected a PKI made for this scenario (dobcsim-pki "
+                                                      "SCENARIO ...), or run.protection: payload"))
+      << r.output;
 }
 
 // A component whose certificate is refused (here the plant's, from another CA) stops while starting: the verdict names

@@ -126,6 +126,15 @@ std::vector<std::string> ControllerSettings::observers() const {
 
 std::string ControllerSettings::kind_name() const { return law == ControllerLaw::Component ? component : to_string(law); }
 
+std::string to_string(Protection p) {
+  switch (p) {
+    case Protection::Encrypt: return "encrypt";
+    case Protection::Payload: return "payload";
+    case Protection::Sign: return "sign";
+  }
+  return "encrypt";
+}
+
 namespace {
 const Eigen::MatrixXd& matrix_or_empty(const Params& values, const char* name) {
   static const Eigen::MatrixXd empty;

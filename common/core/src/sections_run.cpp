@@ -148,6 +148,17 @@ const Section<RunSettings>& run() {
                 Bound::at_most(1e300))
         .choice("security", &RunSettings::security, {{"on", true}, {"off", false}},
                 "DDS Security: a CA per run, least-privilege grants (docs/security.md)")
+        .key("protection", {"choice", "", "encrypt", "encrypt \\| payload \\| sign"},
+             "with security, what the governance protects (docs/security.md, \"Protection levels\"): encrypt: discovery, "
+             "liveliness, every submessage and payload encrypted and authenticated; payload: the samples, discovery and "
+             "liveliness so, the reliability submessages in the clear; sign: all authenticated, nothing encrypted",
+             [](const ConfigNode& n, RunSettings& run, const double&) {
+               const auto v = as_choice(n, {"encrypt", "payload", "sign"});
+               run.protection = v == "encrypt" ? Protection::Encrypt : v == "payload" ? Protection::Payload : Protection::Sign;
+             },
+             [](YAML::Emitter& e, const RunSettings& run) {
+               if (run.protection != Protection::Encrypt) kv(e, "protection", to_string(run.protection));
+             })
         .integer("priority", &RunSettings::priority,
                  "realtime: SCHED_FIFO priority of every component (0: the default scheduler; refused → a note, not an error)",
                  0, 99)

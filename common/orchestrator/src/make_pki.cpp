@@ -53,7 +53,7 @@ void make_pki(const fs::path& dir, const PkiSpec& spec) {
   run({"req", "-new", "-x509", "-sha256", "-days", "3650", "-key", ca_key.string(), "-out", ca_cert.string(), "-subj",
        "/O=dobcsim/CN=dobcsim CA of run " + spec.run_id},
       "req (the CA)");
-  record::write_file_atomic(dir / "governance.xml", governance_xml());
+  record::write_file_atomic(dir / "governance.xml", governance_xml(spec.protection));
   sign(dir / "governance.xml", dir / "governance.p7s");
   const std::string partition = run_partition(spec.run_id);
   int serial = 1;
@@ -106,6 +106,42 @@ PkiGrant read_grant(const fs::path& file) {
   return g;
 }
 
+namespace {
+// The text between <tag> and </tag> in `xml`, or "" if there is none.
+std::string element(const std::string& xml, const std::string& tag) {
+  const auto open = xml.find("<" + tag + ">");
+  if (open == std::string::npos) return "";
+  const auto from = open + tag.size() + 2;
+  const auto close = xml.find("</" + tag + ">", from);
+  return close == std::string::npos ? "" : xml.substr(from, close - from);
+}
+
+// The governance's protection level must be the scenario's: run.json and the docs say what the run was protected by.
+void check_protection(const fs::path& dir, const PkiSpec& spec, const std::string& head) {
+  std::ifstream in(dir / "governance.p7s", std::ios::binary);
+  if (!in) throw std::invalid_argument(head + "no governance.p7s; expected a PKI made by dobcsim-pki or dobcsim-run --secure");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string xml = text.str();  // S/MIME with -text: the signed document is in the clear
+  const std::string metadata = element(xml, "metadata_protection_kind"), data = element(xml, "data_protection_kind");
+  std::string level;
+  for (auto p : {config::Protection::Encrypt, config::Protection::Payload, config::Protection::Sign}) {
+    const std::string want = governance_xml(p);
+    if (element(want, "metadata_protection_kind") == metadata && element(want, "data_protection_kind") == data) {
+      level = config::to_string(p);
+    }
+  }
+  if (level == config::to_string(spec.protection)) return;
+  throw std::invalid_argument(
+      head + "its governance protects " +
+      (level.empty() ? "in a way dobcsim does not write" : "at level '" + level + "'") + " (metadata_protection_kind " +
+      (metadata.empty() ? "absent" : metadata) + ", data_protection_kind " + (data.empty() ? "absent" : data) +
+      "), and the scenario's run.protection is '" + config::to_string(spec.protection) +
+      "'; expected a PKI made for this scenario (dobcsim-pki SCENARIO ...)" +
+      (level.empty() ? std::string() : ", or run.protection: " + level));
+}
+}  // namespace
+
 void check_pki(const fs::path& dir, const PkiSpec& spec) {
   const std::string head = "--pki " + dir.string() + ": ";
   const std::string run = (spec.run_id.empty() ? std::string("a new run id (no --run-id or $DOBCSIM_RUN_ID given)")
@@ -133,6 +169,7 @@ void check_pki(const fs::path& dir, const PkiSpec& spec) {
                                 std::to_string(spec.domain) + " --out DIR), or run with --run-id " + g.run_id + " --domain " +
                                 std::to_string(g.domain));
   }
+  check_protection(dir, spec, head);
 }
 
 }  // namespace dobcsim::dds

@@ -174,7 +174,9 @@ std::string run_json(const config::Scenario& s, const RunReport& report) {
   if (report.quality.degraded && !failed) q["accepted"] = report.accepted;
   j["quality"] = q;
   j["mode"] = s.run.mode == config::RunMode::Lockstep ? "lockstep" : "realtime";
-  j["security"] = report.pki_dir.empty() ? ordered_json{{"enabled", false}} : ordered_json{{"enabled", true}, {"pki", report.pki_dir.string()}};
+  j["security"] = report.pki_dir.empty() ? ordered_json{{"enabled", false}}
+                                         : ordered_json{{"enabled", true}, {"pki", report.pki_dir.string()},
+                                                        {"protection", config::to_string(s.run.protection)}};
   j["rows"] = result.rows;
   j["steps"] = s.time.steps;
   j["wall_seconds"] = result.wall_seconds;

@@ -53,7 +53,7 @@ std::string topics_block(const char* tag, const std::vector<runtime::Topic>& top
 }  // namespace
 
 PkiSpec pki_spec_for(const config::Scenario& scenario, int domain, const std::string& run_id) {
-  PkiSpec spec{domain, run_id, {}};
+  PkiSpec spec{domain, run_id, {}, scenario.run.protection};
   auto add = [&](runtime::Role role, const runtime::EndpointSpec& e) {
     spec.members.push_back({identity_of(role, e.name), e.writes, e.reads});
   };
@@ -62,10 +62,23 @@ PkiSpec pki_spec_for(const config::Scenario& scenario, int domain, const std::st
   return spec;
 }
 
-std::string governance_xml() {
-  return R"(<?xml version="1.0" encoding="UTF-8"?>
-<!-- dobcsim governance: only authenticated participants holding a grant join; every topic is read- and
-     write-access controlled; discovery, liveliness, submessage metadata and payloads are encrypted (AES-GCM). -->
+std::string governance_xml(config::Protection protection) {
+  using config::Protection;
+  const char* outer = protection == Protection::Sign ? "SIGN" : "ENCRYPT";  // discovery, liveliness
+  const char* metadata = protection == Protection::Encrypt ? "ENCRYPT" : protection == Protection::Payload ? "NONE" : "SIGN";
+  // sign: the payload is authenticated as part of its DATA submessage (metadata SIGN covers the whole submessage);
+  // Fast DDS 2.9.1 cannot decode a payload protected by SIGN itself ("Error decoding encoded payload").
+  const char* data = protection == Protection::Sign ? "NONE" : "ENCRYPT";
+  const char* what = protection == Protection::Encrypt
+                         ? "discovery, liveliness, submessage metadata and payloads are encrypted (AES-GCM)"
+                     : protection == Protection::Payload
+                         ? "discovery, liveliness and payloads are encrypted (AES-GCM); the reliability submessages "
+                           "(heartbeats, acknowledgements, gaps) are neither encrypted nor authenticated"
+                         : "discovery, liveliness, submessages and payloads are authenticated (AES-GMAC), not encrypted";
+  std::ostringstream o;
+  o << R"(<?xml version="1.0" encoding="UTF-8"?>
+<!-- dobcsim governance, protection level )" << config::to_string(protection) << R"(: only authenticated participants
+     holding a grant join; every topic is read- and write-access controlled; )" << what << R"(. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
@@ -73,8 +86,8 @@ std::string governance_xml() {
       <domains><id_range><min>0</min><max>232</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
-      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
-      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <discovery_protection_kind>)" << outer << R"(</discovery_protection_kind>
+      <liveliness_protection_kind>)" << outer << R"(</liveliness_protection_kind>
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
@@ -83,14 +96,15 @@ std::string governance_xml() {
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>)" << metadata << R"(</metadata_protection_kind>
+          <data_protection_kind>)" << data << R"(</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>
 </dds>
 )";
+  return o.str();
 }
 
 std::string permissions_xml(const PkiMember& member, int domain, const std::string& partition) {

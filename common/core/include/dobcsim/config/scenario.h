@@ -198,6 +198,13 @@ struct MetricsSettings {
 
 enum class RunMode { Lockstep, Realtime };
 
+/// run.protection: encrypt: discovery, liveliness, every submessage and every payload encrypted and authenticated
+/// (AES-GCM); payload: the samples, discovery and liveliness so, the reliability submessages (heartbeats,
+/// acknowledgements, gaps) in the clear; sign: all of it authenticated (AES-GMAC; a sample as part of its DATA
+/// submessage), nothing encrypted.
+enum class Protection { Encrypt, Payload, Sign };
+std::string to_string(Protection p);
+
 /// run.quality: the thresholds a real-time run is judged by at its end (run.json "quality"; a degraded run exits
 /// kExitDegraded unless accepted). A lockstep run is always ok: the plant waits for every command.
 struct QualitySettings {
@@ -226,6 +233,10 @@ struct RunSettings {
   /// DDS Security (docs/security.md): every participant authenticates with a certificate of the run's own CA and
   /// holds only its role's grants; data are encrypted. Distributed runs only (in one process nothing is on a network).
   bool security = false;
+  /// With security: what the governance protects, and how (docs/security.md, "Protection levels"). Every level
+  /// authenticates every participant and enforces the grants; they differ in what a network eavesdropper can read
+  /// and which messages a forger could alter.
+  Protection protection = Protection::Encrypt;
   /// Real time only: SCHED_FIFO priority of every component process (0: the default scheduler), and mlockall.
   std::int64_t priority = 0;
   bool lock_memory = false;

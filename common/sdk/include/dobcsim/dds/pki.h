@@ -41,14 +41,20 @@ struct PkiSpec {
   int domain = 0;
   std::string run_id;
   std::vector<PkiMember> members;
+  config::Protection protection = config::Protection::Encrypt;  ///< the scenario's run.protection: the governance's kinds
 };
 
 /// The PKI of a scenario's run: the runner and every component the scenario names (standbys, timeline and manual
 /// controllers included), each with its role's topics.
 PkiSpec pki_spec_for(const config::Scenario& scenario, int domain, const std::string& run_id);
 
-/// The governance document (unsigned XML).
-std::string governance_xml();
+/// The governance document (unsigned XML) of a protection level (run.protection, docs/security.md):
+///   level     discovery, liveliness   submessages (metadata)   payloads (data)
+///   encrypt   ENCRYPT                 ENCRYPT                  ENCRYPT
+///   payload   ENCRYPT                 NONE                     ENCRYPT
+///   sign      SIGN                    SIGN                     NONE (signed within its DATA submessage)
+/// Every level refuses unauthenticated participants and controls join, read and write access on every topic.
+std::string governance_xml(config::Protection protection = config::Protection::Encrypt);
 /// The permissions document of one member (unsigned XML): one grant, default DENY.
 std::string permissions_xml(const PkiMember& member, int domain, const std::string& partition);
 
