@@ -21,11 +21,15 @@
 
 #include <signal.h>
 #include <sys/prctl.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
+#include <iostream>
 #include <cstdio>
 #include <system_error>
 #include <cstdlib>
@@ -108,6 +112,8 @@ struct Options {
   std::vector<std::string> include_dirs;  ///< --include-path
   config::IncludePath include_path;       ///< --include-path, then $DOBCSIM_PATH, the default folder (include_path.h)
   bool check_only = false;                ///< --check: load and check, run nothing
+  bool keep_recording = true;             ///< !--no-recording: keep recording.csv
+  bool serve = false;                     ///< --serve: a sweep's worker, cases from stdin (serve())
   std::vector<std::string> faults;
   std::string record = "csv";  ///< --record: csv,mcap,mat (orchestrator/record_formats.h)
   std::optional<std::vector<orchestrator::RecordFormat>> record_formats;  ///< given: overrides each scenario's run.record
@@ -376,6 +382,7 @@ services::RunResult run_one(const config::Scenario& s, const fs::path& dir, Opti
   ropt.faults = o.injected;
   ropt.accept_degraded = o.accept_degraded;
   ropt.timing = o.timing;
+  ropt.record = o.keep_recording;
   if (s.run.security && !o.in_process) {
     if (!o.dds.discovery_server.empty() || !o.start_discovery_server.empty()) {
       throw std::runtime_error("a secure run cannot use a discovery server: Fast DDS 2.9.1 does not relay secure endpoint "
@@ -512,6 +519,15 @@ CLI::Option* declare_options(CLI::App& app, Options& o, bool& key_reference) {
                                       "bytes, and run.json gains nothing. Not with --external")
       ->excludes("--external");
   app.add_flag("-q,--quiet", o.quiet, "No progress line");
+  app.add_flag("!--no-recording", o.keep_recording, "Keep no recording.csv (nor other formats or plots, which are drawn from it): "
+                                            "the metrics are still computed as the rows are joined, and written. What a "
+                                            "sweep's runs use unless --keep-recordings");
+  app.add_flag("--serve", o.serve, "A sweep's worker (dobcsim-sweep starts it): run in-process cases one after the other, "
+                                   "each read from stdin as a line SCENARIO<TAB>OUT<TAB>RUN_ID and run as 'dobcsim-run "
+                                   "SCENARIO --out OUT --run-id RUN_ID' with the other options given here, its messages "
+                                   "in OUT/run.log; each run's exit code is answered on stdout, a line each. Needs "
+                                   "--in-process; no scenario on the command line")
+      ->needs("--in-process");
   app.add_option("--fault", o.faults, "Inject a fault to test supervision: kill:NAME@STEP (SIGKILL) or stop:NAME@STEP "
                                      "(SIGSTOP) once STEP steps are recorded; NAME a component of the scenario, STEP 0..N in decimal digits")
       ->each([](const std::string& f) { parse_fault(f); });
@@ -544,6 +560,15 @@ std::optional<int> finish_options(Options& o, const CLI::App& app) {
     }
   }
 
+  if (!o.keep_recording) o.plots = false;  // the plots are drawn from recording.csv
+  if (!o.keep_recording && o.record_formats &&
+      std::any_of(o.record_formats->begin(), o.record_formats->end(), [](auto f) { return f != config::RecordFormat::Csv; })) {
+    return bad_input("--no-recording with --record " + o.record + ": the other formats are converted from recording.csv; "
+                     "leave out one of the two");
+  }
+  if (o.serve && !o.scenarios.empty()) {
+    return bad_input("--serve reads its cases from stdin: expected no scenario on the command line (got " + o.scenarios.front() + ")");
+  }
   o.run_id = runtime::run_id_or_env(o.run_id);
   if (!o.run_id.empty() && !runtime::is_valid_run_id(o.run_id)) {
     try {
@@ -672,7 +697,7 @@ int worst(int a, int b) {
 // its verdict and its partial metrics. Returns the run's exit code, made worse by what failed here.
 int keep_and_plot(const config::Scenario& s, const fs::path& dir, const Options& o, const services::RunResult& r) {
   int code = r.exit_code;
-  if (r.exit_code != kExitFailed) {
+  if (r.exit_code != kExitFailed && o.keep_recording) {
     try {
       for (const auto& f : orchestrator::write_recording_formats(s, dir, o.record_formats ? *o.record_formats : s.run.record)) {
         if (!o.quiet) std::fprintf(stderr, "[%s] wrote %s\n", s.name.c_str(), f.c_str());
@@ -733,6 +758,65 @@ int run_all(std::vector<config::Scenario>& scenarios, const Options& o, sdk::Sto
   }
   return exit_code;
 }
+// One case of --serve: "SCENARIO<TAB>OUT<TAB>RUN_ID" run as `dobcsim-run SCENARIO --out OUT --run-id RUN_ID` with
+// `base`'s other options, its stdout and stderr in OUT/run.log. Returns the run's exit code.
+int serve_case(const std::string& line, const Options& base, sdk::StopSignals& signals) {
+  const auto tab1 = line.find('\t'), tab2 = tab1 == std::string::npos ? tab1 : line.find('\t', tab1 + 1);
+  if (tab2 == std::string::npos || tab2 + 1 >= line.size()) {
+    std::fprintf(stderr, "dobcsim-run --serve: the case line '%s': expected SCENARIO<TAB>OUT<TAB>RUN_ID\n", line.c_str());
+    return kExitBadInput;
+  }
+  Options o = base;
+  o.scenarios = {line.substr(0, tab1)};
+  o.out = line.substr(tab1 + 1, tab2 - tab1 - 1);
+  o.run_id = line.substr(tab2 + 1);
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  const int log = ::open((o.out / "run.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0) {
+    std::fprintf(stderr, "dobcsim-run --serve: cannot write %s: %s\n", (o.out / "run.log").c_str(), std::strerror(errno));
+    return kExitSetup;
+  }
+  // The case's messages go to its run.log, as they would from a dobcsim-run of its own (fd 1 too: a component that
+  // prints); the worker's own log gets them back afterwards.
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const int worker_log = ::dup(STDERR_FILENO);
+  ::dup2(log, STDOUT_FILENO);
+  ::dup2(log, STDERR_FILENO);
+  ::close(log);
+  int code = kExitSetup;
+  try {
+    if (!runtime::is_valid_run_id(o.run_id)) runtime::require_valid_run_id(o.run_id);
+    std::vector<config::Scenario> scenarios;
+    const auto refused = load_and_check(o, scenarios, false);
+    code = refused ? *refused : run_all(scenarios, o, signals, false);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dobcsim-run: %s\n", e.what());
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::dup2(worker_log, STDOUT_FILENO);
+  ::dup2(worker_log, STDERR_FILENO);
+  ::close(worker_log);
+  return code;
+}
+
+// --serve: cases from stdin until it ends, each run's exit code answered on the original stdout (nothing else is
+// written there). Exit 0 at the end of stdin; a case a stop signal interrupted ends the worker with its code.
+int serve(const Options& base, sdk::StopSignals& signals) {
+  const int answers = ::dup(STDOUT_FILENO);
+  ::dup2(STDERR_FILENO, STDOUT_FILENO);  // nobody else writes to the answers
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    if (line.empty()) continue;
+    const int code = serve_case(line, base, signals);
+    const std::string reply = std::to_string(code) + "\n";
+    if (::write(answers, reply.data(), reply.size()) != static_cast<ssize_t>(reply.size())) return kExitSetup;  // the sweep is gone
+    if (code == kExitInterrupted) return code;
+  }
+  return kExitOk;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -748,11 +832,12 @@ int main(int argc, char** argv) {
       std::fputs(config::scenario_key_reference().c_str(), stdout);
       return 0;
     }
-    if (scenarios_opt->count() == 0) throw CLI::RequiredError("scenarios");
+    if (scenarios_opt->count() == 0 && app.count("--serve") == 0) throw CLI::RequiredError("scenarios");
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
   if (const auto code = finish_options(o, app)) return *code;
+  if (o.serve) return serve(o, signals);
   const bool child = std::getenv(kInProcessChild) != nullptr;  // run_isolated's child
   std::vector<config::Scenario> scenarios;
   if (const auto code = load_and_check(o, scenarios, child)) return *code;

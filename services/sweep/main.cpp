@@ -31,6 +31,7 @@ struct Cli {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int domain = 200;
   bool gather_only = false, no_gather = false, keep = false, no_plots = false, quiet = false, list = false;
+  bool process_per_run = false;
   std::vector<std::string> include_dirs;
   sweep::SlurmOptions slurm;
 };
@@ -48,7 +49,11 @@ void declare_options(CLI::App& app, Cli& o) {
   app.add_option("--bin-dir", o.bin_dir, "Folder of dobcsim-run and dobcsim-plot (default: beside dobcsim-sweep)");
   app.add_option("--component-path", o.component_path, "Passed to each dobcsim-run: where user components are");
   app.add_option("--include-path", o.include_dirs, config::kIncludePathHelp)->type_name("DIR");
-  app.add_flag("--keep-recordings", o.keep, "Keep each run's recording.csv (about 5 MB for the A4D 20 s case)");
+  app.add_flag("--keep-recordings", o.keep, "Keep each run's recording.csv (about 5 MB for the A4D 20 s case); without it "
+                                            "the runs write none, their metrics computed as the rows are joined");
+  app.add_flag("--process-per-run", o.process_per_run, "In-process sweeps: start a dobcsim-run for each case instead of "
+                                                       "--jobs workers that run one case after another (slower; the "
+                                                       "same results)");
   app.add_option("--worst-metric", o.worst_metric, "The metric whose worst case is run again with plots (default x1.peak)");
   app.add_flag("--no-plots", o.no_plots, "No plots, and no re-run of the worst cases");
   app.add_flag("--list", o.list, "Print the cases and their varied values, run nothing");
@@ -91,6 +96,7 @@ void list_cases(const std::vector<sweep::Case>& cases) {
 int submit(const Cli& o, const sweep::SweepSpec& spec, std::size_t cases, sweep::LocalOptions& local) {
   std::vector<std::string> forward = {"--bin-dir", fs::absolute(o.bin_dir).string()};
   if (o.keep) forward.push_back("--keep-recordings");
+  if (o.process_per_run) forward.push_back("--process-per-run");
   if (o.no_plots) forward.push_back("--no-plots");
   if (o.quiet) forward.push_back("-q");
   forward.insert(forward.end(), {"--worst-metric", o.worst_metric});
@@ -166,6 +172,7 @@ int main(int argc, char** argv) {
   local.jobs = o.jobs;
   local.domain_base = o.domain;
   local.keep_recordings = o.keep;
+  local.process_per_run = o.process_per_run;
   local.progress = !o.quiet;
   if (!o.component_path.empty()) local.run_args = {"--component-path", o.component_path};
   if (!o.slice_text.empty() && !parse_slice(o.slice_text, local)) return kExitBadInput;

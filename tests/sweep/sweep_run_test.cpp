@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
+#include <sstream>
 #include <thread>
 
 namespace dobcsim {
@@ -181,6 +183,92 @@ TEST_F(Sweep, AWorstMetricThatNoRunHasIsAnErrorNotASilentOk) {
   EXPECT_EQ(none.exit_code, 1) << none.output;
   EXPECT_NE(none.output.find("--worst-metric 'x9.peak' is no metric of these runs (they have: x1.peak"), std::string::npos) << none.output;
   EXPECT_EQ(none.output.find("] OK:"), std::string::npos) << none.output;
+}
+
+// The pids of `parent`'s children whose command line has `word` (a sweep's workers: "--serve").
+std::vector<pid_t> children_with(pid_t parent, const std::string& word) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = testing::read_file(e.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    std::string cmdline = testing::read_file(e.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (ppid == parent && cmdline.find(word) != std::string::npos) out.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return out;
+}
+
+// In-process sweeps run their cases in --jobs workers (dobcsim-run --serve): the same bytes as a dobcsim-run per
+// case, with no recording.csv written unless --keep-recordings (then the same bytes as the run's own).
+TEST_F(Sweep, WorkersGiveTheBytesOfAProcessPerRunAndKeepRecordingsOnlyWhenAsked) {
+  const auto file = sweep_file("s.yaml", draws(3));
+  ASSERT_EQ(sweep({file, "--out", (dir_ / "ppr").string(), "--jobs", "2", "--no-plots", "-q", "--process-per-run"}, "ppr.log").exit_code, 0);
+  ASSERT_EQ(sweep({file, "--out", (dir_ / "nr").string(), "--jobs", "2", "--no-plots", "-q"}, "nr.log").exit_code, 0);
+  const auto w = sweep({file, "--out", (dir_ / "w").string(), "--jobs", "2", "--no-plots", "--keep-recordings"}, "w.log");
+  ASSERT_EQ(w.exit_code, 0) << w.output;
+  for (const char* f : {"results.csv", "summary.csv", "summary.md", "by_point.csv"}) {
+    EXPECT_EQ(testing::read_file(dir_ / "w" / f), testing::read_file(dir_ / "ppr" / f)) << f;
+    EXPECT_EQ(testing::read_file(dir_ / "nr" / f), testing::read_file(dir_ / "ppr" / f)) << f << ": without recordings";
+  }
+  for (const char* c : {"a4d-robust/0-0", "a4d-dobc/0-2"}) {
+    EXPECT_EQ(testing::read_file(dir_ / "w/runs" / c / "metrics.json"), testing::read_file(dir_ / "ppr/runs" / c / "metrics.json")) << c;
+    EXPECT_EQ(testing::read_file(dir_ / "nr/runs" / c / "metrics.json"), testing::read_file(dir_ / "ppr/runs" / c / "metrics.json")) << c;
+    EXPECT_FALSE(fs::exists(dir_ / "ppr/runs" / c / "recording.csv")) << c;
+    EXPECT_FALSE(fs::exists(dir_ / "nr/runs" / c / "recording.csv")) << c;
+    EXPECT_FALSE(fs::exists(dir_ / "nr/runs" / c / "recording.csv.partial")) << c;
+    const auto direct = testing::run({kBin + "/dobcsim-run", (dir_ / "w/cases" / (std::string(c) + ".yaml")).string(), "--out",
+                                      (dir_ / "direct" / c).string(), "--in-process", "--no-plots", "-q"},
+                                     dir_ / "direct.log");
+    ASSERT_EQ(direct.exit_code, 0) << direct.output;
+    EXPECT_EQ(testing::read_file(dir_ / "w/runs" / c / "recording.csv"), testing::read_file(dir_ / "direct" / c / "recording.csv")) << c;
+    // Each case's messages are in its own run.log, as from a dobcsim-run of its own.
+    EXPECT_NE(testing::read_file(dir_ / "w/runs" / c / "run.log").find("OK: completed"), std::string::npos) << c;
+  }
+  // Two workers ran the 6 cases, and ended with the sweep.
+  EXPECT_TRUE(fs::exists(dir_ / "w/workers/worker-1.log"));
+  EXPECT_FALSE(fs::exists(dir_ / "w/workers/worker-2.log"));
+  // A worker answers a line it cannot read with exit code 2, and says why on its own stderr.
+  const auto bad = testing::run({"/bin/sh", "-c", "printf 'no tabs here\\n' | " + kBin + "/dobcsim-run --serve --in-process"},
+                                dir_ / "bad-line.log");
+  EXPECT_EQ(bad.exit_code, 0) << bad.output;
+  EXPECT_NE(bad.output.find("2\n"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("the case line 'no tabs here': expected SCENARIO<TAB>OUT<TAB>RUN_ID"), std::string::npos) << bad.output;
+  const auto alone = testing::run({kBin + "/dobcsim-run", "--serve"}, dir_ / "serve-alone.log");
+  EXPECT_EQ(alone.exit_code, 2) << alone.output;
+  EXPECT_NE(alone.output.find("--in-process"), std::string::npos) << alone.output;
+}
+
+// A worker killed in the middle of a case: that case fails saying so, a new worker runs the rest.
+TEST_F(Sweep, AWorkerThatDiesFailsItsCaseSayingHowAndANewOneRunsTheRest) {
+  for (const char* law : {"robust", "dobc"}) {  // 40 s runs: time to find the worker and kill it mid-case
+    write(std::string("long-") + law + ".yaml", "include: " + testing::source_dir() + "/scenarios/sweeps/" + law +
+                                                    ".yaml\ntime: {duration: 40}\nmetrics: {window_start: 1, estimate_window: 0.5}\n");
+  }
+  const auto file = write("s.yaml", "scenarios: [long-robust.yaml, long-dobc.yaml]\n" + draws(2));
+  const auto out = dir_ / "out";
+  testing::Child child({kBin + "/dobcsim-sweep", file, "--out", out.string(), "--jobs", "1", "--no-plots"}, dir_ / "sweep.log");
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  std::vector<pid_t> workers;
+  while ((workers.empty() || !fs::exists(out / "runs/a4d-robust/0-0/run.log")) && std::chrono::steady_clock::now() < deadline) {
+    workers = children_with(child.pid(), "--serve");
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(workers.size(), 1u) << testing::read_file(dir_ / "sweep.log");
+  ::kill(workers.front(), SIGKILL);
+  EXPECT_EQ(child.wait(300s), 1) << testing::read_file(dir_ / "sweep.log");
+  const auto log = testing::read_file(dir_ / "sweep.log");
+  EXPECT_NE(log.find("INCOMPLETE: 3 ok, 1 failed, 0 missing"), std::string::npos) << log;
+  EXPECT_NE(log.find("run a4d-robust/0-0 failed (dobcsim-run worker " + std::to_string(workers.front()) +
+                     " was killed by signal 9 (SIGKILL) while running it"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(out / "workers/worker-1.log")) << "a second worker took the rest";
+  EXPECT_TRUE(children_with(child.pid(), "--serve").empty());
 }
 
 }  // namespace

@@ -236,15 +236,17 @@ void Recorder::write_ready_rows() {
   const std::uint64_t first = next_row_;
   while (!rows_.empty() && ready(rows_.front())) {
     Row& r = rows_.front();
-    const double t = static_cast<double>(next_row_) * step_;  // t_k = k h, as every component computes it
-    block_ += std::to_string(next_row_);
-    block_ += ',';
-    append_number(block_, t);
-    append(block_, r.values.data(), at.dw());  // x, y, u, ucmd
-    block_ += ',';
-    block_ += r.u_source;
-    append(block_, r.values.data() + at.dw(), width_ - at.dw());  // d, w, each observer's d̂, ŵ
-    block_ += '\n';
+    if (csv_ != nullptr) {  // without a CSV the row only goes into the metrics
+      const double t = static_cast<double>(next_row_) * step_;  // t_k = k h, as every component computes it
+      block_ += std::to_string(next_row_);
+      block_ += ',';
+      append_number(block_, t);
+      append(block_, r.values.data(), at.dw());  // x, y, u, ucmd
+      block_ += ',';
+      block_ += r.u_source;
+      append(block_, r.values.data() + at.dw(), width_ - at.dw());  // d, w, each observer's d̂, ŵ
+      block_ += '\n';
+    }
     held_.add(r.u_source);
     done_.push_back(std::move(r));
     rows_.pop_front();

@@ -26,6 +26,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 namespace dobcsim::services {
 namespace fs = std::filesystem;
@@ -93,7 +94,7 @@ struct RunState {
   ProgressWatch progress;
   std::vector<TopicDrops> own_drops;  // what the runner itself dropped
   std::size_t next_event = 0;         // the first timeline event not acted on
-  record::PartialFile csv;            // recording.csv.partial until the end of the run
+  std::optional<record::PartialFile> csv;  // recording.csv.partial until the end of the run; none without options.record
   bool csv_lost = false;              // a row could not be written: the file is never renamed to recording.csv
   Recorder recorder;
   SupervisionMachine machine;         // the plant may publish samples < machine.hold_step()
@@ -123,10 +124,17 @@ struct RunState {
   RunState(const config::Scenario& scenario, Endpoint& ep, Launcher& l, const RunnerOptions& o)
       : s(scenario), endpoint(ep), launcher(l), options(o), roster(scenario, l.kind()),
         heartbeats(std::chrono::duration<double>(o.heartbeat_timeout).count()), progress(min_progress_rows(scenario)),
-        csv(remove_earlier_outputs(o.out_dir) / "recording.csv"), recorder(scenario, &csv),
+        csv(recording_file(o)), recorder(scenario, csv ? &*csv : nullptr),
         machine(SupervisionLimits{scenario.time.steps, scenario.run.start_timeout, scenario.run.stall_timeout, 5.0}),
         progress_line(scenario, o.progress) {
     for (const auto& f : o.faults) pending_faults.push_back({f, false});
+  }
+
+  // The earlier run's outputs in the folder removed, then recording.csv.partial opened (unless o.record is false).
+  static std::optional<record::PartialFile> recording_file(const RunnerOptions& o) {
+    const auto dir = remove_earlier_outputs(o.out_dir);
+    if (!o.record) return std::nullopt;
+    return std::optional<record::PartialFile>(std::in_place, dir / "recording.csv");
   }
 
   double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - epoch).count(); }
@@ -151,9 +159,14 @@ struct RunState {
   std::string step_note() const {
     const auto rows = recorder.rows_written();
     if (csv_lost) {
-      return "; " + csv.current_path().filename().string() + " keeps " +
+      return "; " + csv->current_path().filename().string() + " keeps " +
              (rows == 0 ? std::string("no step") : "steps 0–" + std::to_string(rows - 1) + " of " + std::to_string(s.time.steps)) +
              " (whole rows) and is not renamed to recording.csv";
+    }
+    if (!csv) {  // --no-recording: the rows were joined into the metrics, no file keeps them
+      return rows == 0 ? "; no step was joined (no recording: --no-recording)"
+                       : "; steps 0–" + std::to_string(rows - 1) + " of " + std::to_string(s.time.steps) +
+                             " were joined (no recording: --no-recording)";
     }
     return rows == 0 ? "; no step was recorded"
                      : "; the recording keeps steps 0–" + std::to_string(rows - 1) + " of " + std::to_string(s.time.steps);
@@ -615,10 +628,10 @@ struct Runner::Impl : Supervision {
   // run.json with the verdict and the quality.
   RunResult finish() {
     RunResult result;
-    if (!csv_lost) {
+    if (csv && !csv_lost) {
       try {
-        csv.commit();
-        result.files.push_back(csv.final_path());
+        csv->commit();
+        result.files.push_back(csv->final_path());
       } catch (const record::FileWriteError& e) {
         csv_lost = true;
         output_fault(std::string("could not keep the recording: ") + e.what());

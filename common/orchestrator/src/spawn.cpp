@@ -34,8 +34,10 @@ std::string resolve(const std::string& program) {
 }
 }  // namespace
 
-pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal, int cpu,
-            const std::vector<std::string>& env) {
+namespace {
+// fork + execve with the child's stdin and stdout taken from `in` and `out` (-1: /dev/null and the log).
+pid_t spawn_with(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal, int cpu,
+                 const std::vector<std::string>& env, int in, int out) {
   if (cpu >= CPU_SETSIZE) throw std::invalid_argument("spawn: CPU " + std::to_string(cpu) + " is beyond CPU_SETSIZE");
   cpu_set_t pin;
   CPU_ZERO(&pin);
@@ -71,15 +73,14 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
     // The parent's stop handler (sdk::StopSignals) writes to the parent's pipe: not this process's until exec.
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
+    ::signal(SIGPIPE, SIG_DFL);  // an ignored signal stays ignored across exec (a sweep ignores SIGPIPE)
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-    }
-    const int null = ::open("/dev/null", O_RDONLY);
+    if (out >= 0 || fd >= 0) ::dup2(out >= 0 ? out : fd, STDOUT_FILENO);
+    if (fd >= 0) ::dup2(fd, STDERR_FILENO);
+    const int null = in >= 0 ? in : ::open("/dev/null", O_RDONLY);
     if (null >= 0) ::dup2(null, STDIN_FILENO);
     if (cpu >= 0 && ::sched_setaffinity(0, sizeof pin, &pin) != 0) {
       const char* why = ::strerrordesc_np(errno);
@@ -92,6 +93,35 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
     ::_exit(127);
   }
   return pid;
+}
+}  // namespace
+
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal, int cpu,
+            const std::vector<std::string>& env) {
+  return spawn_with(args, log, death_signal, cpu, env, -1, -1);
+}
+
+PipedChild spawn_piped(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal) {
+  int to[2], from[2];  // [read end, write end], close-on-exec: dup2 gives the child its own copies without the flag
+  if (::pipe2(to, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe failed: ") + std::strerror(errno));
+  if (::pipe2(from, O_CLOEXEC) != 0) {
+    const int e = errno;
+    ::close(to[0]);
+    ::close(to[1]);
+    throw std::runtime_error(std::string("pipe failed: ") + std::strerror(e));
+  }
+  PipedChild c;
+  try {
+    c.pid = spawn_with(args, log, death_signal, -1, {}, to[0], from[1]);
+  } catch (...) {
+    for (int fd : {to[0], to[1], from[0], from[1]}) ::close(fd);
+    throw;
+  }
+  ::close(to[0]);
+  ::close(from[1]);
+  c.to_child = to[1];
+  c.from_child = from[0];
+  return c;
 }
 
 std::vector<int> allowed_cpus() {

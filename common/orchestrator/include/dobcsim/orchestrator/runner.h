@@ -76,6 +76,8 @@ struct RunnerOptions {
   /// The discovery server the run's participants use (--discovery-server IP:PORT); empty: none. A start or join
   /// timeout names it.
   std::string discovery_server;
+  /// false (--no-recording, a sweep's runs): no recording.csv; the metrics are still computed as the rows are joined.
+  bool record = true;
 };
 
 struct RunResult {

@@ -23,6 +23,17 @@ namespace dobcsim::runtime {
 pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal = SIGTERM, int cpu = -1,
             const std::vector<std::string>& env = {});
 
+/// A child that talks through pipes: it reads `to_child` on its stdin and writes its stdout to `from_child`
+/// (stderr still goes to the log). Both are this process's ends, close-on-exec, -1 when closed.
+struct PipedChild {
+  pid_t pid = -1;
+  int to_child = -1;
+  int from_child = -1;
+};
+/// spawn() with stdin and stdout as pipes to this process (a sweep's `dobcsim-run --serve` worker). Throws
+/// std::runtime_error if the pipes or fork fail.
+PipedChild spawn_piped(const std::vector<std::string>& args, const std::filesystem::path& log, int death_signal = SIGTERM);
+
 /// The CPUs this process may run on (sched_getaffinity), ascending.
 std::vector<int> allowed_cpus();
 

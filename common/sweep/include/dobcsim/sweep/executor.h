@@ -9,8 +9,11 @@
 //   results.csv, summary.csv, summary.md     sweep/results.h; distributions.png, heatmap_<scenario>.png (plots)
 //   worst/<scenario>/                        the worst case of each scenario run again with its recording and plots
 //
-// Local executor: `jobs` runs at a time, each a dobcsim-run process (in-process or distributed per the sweep's
-// mode; distributed runs of one slot share DDS domain domain_base + slot, and every run has its own run id).
+// Local executor: `jobs` runs at a time. In-process sweeps: `jobs` workers (`dobcsim-run --serve --in-process`),
+// each running one case after another in its own process, fed through a pipe (a worker that dies is replaced and its
+// case counted failed); without keep_recordings the runs write no recording.csv (--no-recording), the metrics being
+// computed as the rows are joined. Distributed sweeps, or process_per_run: a dobcsim-run process per case (runs of
+// one slot share DDS domain domain_base + slot, and every run has its own run id).
 // SIGINT/SIGTERM stop it: running cases are stopped, nothing complete is lost, the next invocation resumes.
 // Slurm executor: the same cases as a job array (each task a slice: case i belongs to task i mod tasks), then a
 // gather job that runs after all tasks, also when some failed.
@@ -30,7 +33,8 @@ struct LocalOptions {
   int jobs = 1;
   int domain_base = 200;  ///< DDS domains domain_base … domain_base + jobs − 1 (distributed mode)
   std::uint64_t slice = 0, slices = 1;  ///< run only cases with index % slices == slice
-  bool keep_recordings = false;  ///< else each run's recording.csv is removed once its metrics are read
+  bool keep_recordings = false;  ///< else the runs write no recording.csv (process_per_run: removed once read)
+  bool process_per_run = false;  ///< in-process sweeps too: a dobcsim-run per case (as before the workers)
   bool progress = true;
   std::vector<std::string> run_args;  ///< passed to every dobcsim-run (e.g. --component-path)
 };
