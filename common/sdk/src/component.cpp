@@ -85,6 +85,14 @@ void Component::set_state(ComponentState state, std::string message) {
   publish_status();
 }
 
+namespace {
+std::int64_t matched_total(const std::vector<EndpointMatch>& matches) {
+  std::int64_t n = 0;
+  for (const auto& m : matches) n += m.matched;
+  return n;
+}
+}  // namespace
+
 void Component::publish_status() {
   Status s;
   s.name = name_;
@@ -94,6 +102,7 @@ void Component::publish_status() {
   s.strength = strength_;
   s.pid = static_cast<std::int32_t>(::getpid());
   s.matches = endpoint_.matches();
+  status_matched_ = matched_total(s.matches);
   s.message = state_message_;
   if (s.message.empty() && s.state != ComponentState::Done) s.message = waiting_for();
   s.stats = loop_stats();
@@ -294,7 +303,8 @@ void Component::housekeeping(Clock::time_point now) {
     endpoint_.assert_liveliness(Topic::Control);
     next_liveliness_ = now + liveliness_period_;
   }
-  if (now >= next_status_) {
+  const bool before_run = life_.state() == LifeState::Starting || life_.state() == LifeState::Ready;
+  if (now >= next_status_ || (before_run && matched_total(endpoint_.matches()) != status_matched_)) {
     publish_status();
     next_status_ = now + options_.status_period;
   }

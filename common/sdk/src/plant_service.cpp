@@ -3,6 +3,7 @@
 #include "dobcsim/config/readers.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -95,7 +96,9 @@ void PlantService::handle(const Delivery& delivery) {
                                   std::to_string(d->d.rows()) + " disturbance inputs, the plant " + std::to_string(m));
     }
     if (batches_.find_if([&](const Disturbance& b) { return b.stamp.step == d->stamp.step; }) == nullptr) {
+      hint_ = nullptr;  // acquire() may move the entries, and the new batch may be the answer
       batches_.acquire() = *d;  // the first batch from a step is kept (as a repeat is the same batch)
+      release_at_ = std::min(release_at_, d->stamp.step + d->count());
     }
   }
   if (realtime_) {
@@ -157,12 +160,18 @@ void PlantService::on_resend() {
 }
 
 const Disturbance* PlantService::batch_for(std::uint64_t k) const {
-  // The batch with the latest first sample ≤ k, if it covers k.
+  // The batch with the latest first sample ≤ k, if it covers k. The last answer stands while no batch starts in
+  // (its first sample, k] and batches_ has not changed: a scan per batch, not per step.
+  if (hint_ != nullptr && hint_->stamp.step <= k && k < hint_next_) return hint_->covers(k) ? hint_ : nullptr;
   const Disturbance* best = nullptr;
+  std::uint64_t next = std::numeric_limits<std::uint64_t>::max();
   batches_.find_if([&](const Disturbance& b) {
     if (b.stamp.step <= k && (best == nullptr || b.stamp.step > best->stamp.step)) best = &b;
+    if (b.stamp.step > k) next = std::min(next, b.stamp.step);
     return false;
   });
+  hint_ = best;
+  hint_next_ = next;
   return best != nullptr && best->covers(k) ? best : nullptr;
 }
 
@@ -291,7 +300,15 @@ void PlantService::integrate(const ControlCommand* cmd, const std::string& who) 
   commands_.release_if([&](const ControlCommand& e) { return e.stamp.step <= k_; });
   ++k_;
   published_ = false;
-  batches_.release_if([&](const Disturbance& b) { return b.stamp.step + b.count() <= k_; });
+  if (k_ >= release_at_) {  // a batch has ended: release those that have, and find the next end
+    batches_.release_if([&](const Disturbance& b) { return b.stamp.step + b.count() <= k_; });
+    hint_ = nullptr;
+    release_at_ = std::numeric_limits<std::uint64_t>::max();
+    batches_.find_if([&](const Disturbance& b) {
+      release_at_ = std::min(release_at_, b.stamp.step + b.count());
+      return false;
+    });
+  }
 }
 
 void PlantService::see_segment(const Disturbance& batch, std::uint64_t k) {

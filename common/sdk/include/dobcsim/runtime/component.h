@@ -177,7 +177,9 @@ class Component {
   /// One turn of the loop: the event (if any), then, if `timers`, the timers. Never throws.
   void step(const Event* event, bool timers = true);
   /// The wall-clock upkeep among the timers, driven by time, not by steps: the re-send, the flush of a partial
-  /// record batch (record_latency), the liveliness assertion, the status heartbeat. It may allocate (a status is
+  /// record batch (record_latency), the liveliness assertion, the status heartbeat; and before the run, a status
+  /// as soon as its endpoints' matches change (the runner releases the run once every member reports all its
+  /// matches: it need not wait for the next heartbeat). It may allocate (a status is
   /// built afresh; a partial batch has another size); the step path does not (tests/system/allocation_test.cpp).
   void housekeeping(Clock::time_point now);
   /// Inbox::Handler of run(): handles a transport thread's event at once, or returns false to have it queued.
@@ -222,6 +224,7 @@ class Component {
   Clock::duration resend_first_{}, resend_max_{}, resend_after_{};
   bool asserts_ = false;  // writes dobcsim/control: asserts its liveliness
   Clock::time_point next_status_, next_liveliness_, last_input_;
+  std::int64_t status_matched_ = -1;  // the peers matched over every topic, as the last status reported them
   Clock::duration liveliness_period_{};  ///< from the endpoint: a quarter of the control writer's lease
   bool have_members_ = false;                        // a run command with the members has arrived
   bool data_open_ = false;                           // this component was admitted: its data endpoints exist

@@ -108,7 +108,10 @@ class PlantService final : public runtime::Component {
   Eigen::VectorXd d_k_, row_, u_;  // per-step scratch: d_k, the record row, u_k as applied
   Eigen::VectorXd u_prev_, u_cmd_prev_;  // u_{k−1} applied and as commanded, and its owner, for output k
   std::string u_prev_source_;
-  runtime::Recycled<runtime::Disturbance> batches_;
+  runtime::Recycled<runtime::Disturbance> batches_;  // up to lookahead / batch of them (500 by default): scanned per batch, not per step
+  std::uint64_t release_at_ = 0;  // the earliest end (first sample + count) of a batch in batches_: none ends before
+  mutable const runtime::Disturbance* hint_ = nullptr;  // batch_for's last answer; null after batches_ changes
+  mutable std::uint64_t hint_next_ = 0;                 // the earliest first sample of a batch after hint_'s
   sim::ExosystemSegment seen_;                              // the segment of step k_, once output k_ is published
   bool seen_shifted_ = false;                               // seen_ is not the generator's (delayed or held)
   // Network (lockstep): the actuator link and the commands in flight on it; the disturbance link.
