@@ -26,7 +26,7 @@ inproc=$(best in-process)
 dist=$(best distributed)
 # The plant step of the scenario's own integrator (plant.integrator.method of the resolved scenario).
 method=$(sed -n 's/^ *method: *\([a-z0-9]*\).*/\1/p' "$out/in-process-1/scenario.yaml" | head -1)
-per_step_ns=$("$bin/dobcsim-bench-core" --benchmark_filter="PlantStep/$method\$|ObserverUpdate|ControlLaw" \
+per_step_ns=$("$bin/dobcsim-bench-core" --benchmark_filter="PlantStep/$method/|ObserverUpdate|ControlLaw" \
   --benchmark_format=json --benchmark_min_time=0.5 2>/dev/null |
   python3 -c 'import json,sys; b=json.load(sys.stdin)["benchmarks"]; assert len(b) == 3, b; print(sum(x["real_time"] for x in b))')
 cmp -s "$out/in-process-1/recording.csv" "$out/distributed-1/recording.csv" && same=yes || same=NO
