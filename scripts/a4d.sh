@@ -5,10 +5,13 @@
 #         out/a4d/comparison_states.png and out/a4d/comparison.md.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/install-deps.sh"
-# Only what the comparison runs (not the tests or benchmarks).
+"$root/scripts/install-deps.sh" --run  # not what only the tests need (scripts/test.sh installs that)
+# Only what the comparison runs. A tree configured before with the tests keeps them; a new one is configured without
+# them, which need packages --run does not install.
+configure=()
+[[ -f $root/build/CMakeCache.txt ]] || configure=(-DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF)
 "$root/scripts/build.sh" --target dobcsim-run --target dobcsim-plant --target dobcsim-disturbance \
-  --target dobcsim-observer --target dobcsim-controller
+  --target dobcsim-observer --target dobcsim-controller "${configure[@]}"
 out=${DOBCSIM_OUT:-$root/out/a4d}
 "$root/build/bin/dobcsim-run" "$root/scenarios/a4d/robust.yaml" "$root/scenarios/a4d/dobc.yaml" --out "$out" \
   --domain "${DOBCSIM_DOMAIN:-0}" "$@"

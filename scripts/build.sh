@@ -15,5 +15,9 @@ if command -v ccache >/dev/null; then
   # build in /src (docker/Dockerfile, CCACHE_DIR), reuses the cache.
   export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
 fi
-cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "$@" >/dev/null
+# Everything (no --target) is the tests and benchmarks too: say so, as a build of some targets may have configured
+# the tree without them (scripts/a4d.sh, on a machine that has only what --run installs).
+everything=()
+((${#targets[@]} == 0)) && everything=(-DDOBCSIM_BUILD_TESTS=ON -DDOBCSIM_BUILD_BENCH=ON)
+cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "${everything[@]}" "$@" >/dev/null
 cmake --build "$root/build" -j "$(nproc)" "${targets[@]}"
