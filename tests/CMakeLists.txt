@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # dobcsim_add_gtest(<name> SOURCES ... LIBS ...): one test executable, its cases registered with ctest.
 function(dobcsim_add_gtest name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE DOBCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -12,8 +12,12 @@ function(dobcsim_add_gtest name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
+  set(serial)
+  if(ARG_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+                       PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" ${serial})
 endfunction()
 
 dobcsim_add_gtest(core_tests
@@ -67,9 +71,16 @@ if(DOBCSIM_SANITIZE)
 endif()
 dobcsim_add_gtest(system_tests
   SOURCES system/distributed_test.cpp system/scenarios_test.cpp system/swap_test.cpp system/isolation_test.cpp
-          system/nothing_lost_test.cpp system/timing_test.cpp system/realtime_network_test.cpp ${dobcsim_valgrind_tests}
+          system/nothing_lost_test.cpp system/timing_test.cpp ${dobcsim_valgrind_tests}
   LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
+# The network model paced by the wall clock runs alone: its loop holds samples on the monotonic clock, and beside
+# other tests on 2 cores (CI, 2026-12-21) 616 of 1004 plant outputs came late and the A4D loop diverged at 1.1 s.
+# That is what a paced loop does when its cores are taken, not a fault of the model this test checks.
+dobcsim_add_gtest(realtime_tests
+  SOURCES system/realtime_network_test.cpp
+  LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
+  LABELS system TIMEOUT 600 SERIAL)
 # DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that
 # neither the reliable protocol nor the components' re-sends brought to the observer for 10 s; Fast DDS 2.9's secure
 # path, cause not found: docs/security.md). Alone, it has not stalled. Under stress-ng it stalled once in 87 secure runs
@@ -84,6 +95,7 @@ dobcsim_set_warnings(security_tests)
 gtest_discover_tests(security_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS system RUN_SERIAL TRUE)
 add_dependencies(security_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller
                  dobcsim-rogue dobcsim-pki)
+add_dependencies(realtime_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller)
 add_dependencies(system_tests dobcsim-run dobcsim-plant dobcsim-disturbance dobcsim-observer dobcsim-controller dobcsim-design
                  dobcsim-rogue dobcsim-pki)
 

@@ -75,7 +75,10 @@ std::map<std::string, Split> count_run(const fs::path& dir, std::uint64_t steps,
   const double duration = static_cast<double>(steps) / 1000.0;
   std::ofstream(scenario) << "include: " << testing::a4d("dobc.yaml") << "\ntime: {duration: " << duration
                           << "}\nmetrics: {window_start: " << duration / 2 << ", estimate_window: " << duration / 4
-                          << "}\ndisturbance: {lookahead: 200}\n";
+                          << "}\ndisturbance: {lookahead: 200}\n"
+                          // Three processes start under valgrind: beside other tests on 2 cores (CI, 2026-12-21)
+                          // they took more than the default 30 s to start and match. The count does not depend on it.
+                          << "run: {start_timeout: 300, stall_timeout: 120}\n";
   const std::vector<std::string> names = {"plant", "dob", "dobc"};
   std::vector<std::string> args = {DOBCSIM_BIN_DIR "/dobcsim-run", scenario.string(), "--out", (dir / ("out-" + tag)).string(),
                                    "--domain", std::to_string(domain), "-q", "--no-plots"};
