@@ -33,6 +33,8 @@ add_library(dobcsim_core
   src/sdp.cpp
   src/lmi.cpp
   src/dobc_design.cpp
+  src/linalg.cpp
+  src/matrix_exp.cpp
 )
 add_library(dobcsim::core ALIAS dobcsim_core)
 target_include_directories(dobcsim_core PUBLIC

@@ -14,7 +14,7 @@
 
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
 
 #include <cstdio>
 #include <sstream>

@@ -12,7 +12,7 @@ set(core_src ${PROJECT_SOURCE_DIR}/common/core/src)
 add_library(dobcsim-dobc-fmu MODULE
   dobc_fmu.cpp
   ${core_src}/nonlinear_term.cpp ${core_src}/plant_model.cpp ${core_src}/zoh.cpp
-  ${core_src}/disturbance_observer.cpp ${core_src}/control_law.cpp)
+  ${core_src}/disturbance_observer.cpp ${core_src}/control_law.cpp ${core_src}/matrix_exp.cpp)
 set_target_properties(dobcsim-dobc-fmu PROPERTIES
   PREFIX "" OUTPUT_NAME dobcsim_dobc LIBRARY_OUTPUT_DIRECTORY ${dobc_fmu_dir}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

@@ -1,6 +1,6 @@
 #include "dobcsim/estimation/disturbance_observer.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include "dobcsim/linalg/linalg.h"
 
 #include "dobcsim/estimation/zoh.h"
 
@@ -27,7 +27,7 @@ DisturbanceObserver::DisturbanceObserver(const model::PlantModel& plant, Eigen::
 
   // M = W + L B0 V;  v̇ = M v + G ξ,  ξ = [x; u; f01],  G = [L A0 − M L,  L B0,  L F01]
   M_ = W_ + L_ * plant_.B0 * V_;
-  W_step_ = (W_ * h_).exp();
+  W_step_ = linalg::expm(W_ * h_);
   G_.resize(q, n + m + q1);
   G_ << L_ * plant_.A0 - M_ * L_, L_ * plant_.B0, L_ * plant_.F01;
 

@@ -1,10 +1,7 @@
 #include "dobcsim/design/dobc_design.h"
 
 #include "dobcsim/design/lmi.h"
-
-#include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
-#include <unsupported/Eigen/KroneckerProduct>
+#include "dobcsim/linalg/linalg.h"
 
 #include <cmath>
 #include <limits>
@@ -17,10 +14,10 @@ using V = Variables;
 
 Mat I(Eigen::Index n) { return Mat::Identity(n, n); }
 
-Eigen::VectorXcd eig(const Mat& M) { return Eigen::EigenSolver<Mat>(M, false).eigenvalues(); }
+Eigen::VectorXcd eig(const Mat& M) { return linalg::eigenvalues(M); }
 double decay(const Eigen::VectorXcd& e) { return -e.real().maxCoeff(); }
 double lambda_min(const Mat& M) {
-  return Eigen::SelfAdjointEigenSolver<Mat>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  return linalg::symmetric_eigenvalues(0.5 * (M + M.transpose())).minCoeff();
 }
 
 std::string fmt(double v) {
@@ -93,7 +90,7 @@ bool observable(const Mat& A, const Mat& C, double* sigma_min) {
   for (const auto& l : eig(A)) {
     Eigen::MatrixXcd M(n + C.rows(), n);
     M << l * Eigen::MatrixXcd::Identity(n, n) - A.cast<std::complex<double>>(), C.cast<std::complex<double>>();
-    worst = std::min(worst, Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues().minCoeff() / scale);
+    worst = std::min(worst, linalg::singular_values(M).minCoeff() / scale);
   }
   if (sigma_min) *sigma_min = worst;
   return worst > 1e-10;
@@ -154,8 +151,8 @@ GainDesign design_state_feedback(const model::PlantModel& p, const DesignOptions
   if (r.status == SdpStatus::Optimal || r.status == SdpStatus::Inaccurate) {
     const Mat Q1 = V::value(Q, r.y), R1 = V::value(R, r.y);
     c.bound = V::value(s, r.y);
-    out.gain = R1 * Q1.inverse();  // K = R1 Q1⁻¹
-    c.P = Q1.inverse();
+    out.gain = R1 * linalg::inverse(Q1);  // K = R1 Q1⁻¹
+    c.P = linalg::inverse(Q1);
     c.margin = std::min(lambda_min(-lmi16(A, p.B0, p.F01, p.U1, Q1, R1)) / scale, lambda_min(Q1));
     c.eigenvalues = eig(p.A0 + p.B0 * out.gain);
     c.decay_rate = decay(c.eigenvalues);
@@ -169,8 +166,8 @@ GainDesign design_state_feedback(const model::PlantModel& p, const DesignOptions
     const double best = rr.status == SdpStatus::Failed ? std::nan("") : V::value(s, rr.y);
     if (best > o.margin) {
       const Mat Q1 = V::value(Q, rr.y), R1 = V::value(R, rr.y);
-      out.gain = R1 * Q1.inverse();
-      c.P = Q1.inverse();
+      out.gain = R1 * linalg::inverse(Q1);
+      c.P = linalg::inverse(Q1);
       c.margin = std::min(lambda_min(-lmi16(A, p.B0, p.F01, p.U1, Q1, R1)) / scale, lambda_min(Q1));
       c.eigenvalues = eig(p.A0 + p.B0 * out.gain);
       c.decay_rate = decay(c.eigenvalues);
@@ -232,7 +229,7 @@ Certificate verify_state_feedback(const model::PlantModel& p, const Mat& K, doub
   c.decay_rate = decay(c.eigenvalues);
   if (r.status != SdpStatus::Failed) {
     const Mat Q1 = V::value(Q, r.y);
-    c.P = Q1.inverse();
+    c.P = linalg::inverse(Q1);
     c.margin = std::min(lambda_min(-lmi16(Acl, Mat::Zero(n, 0), p.F01, p.U1, Q1, Mat::Zero(0, n))) / scale, lambda_min(Q1));
   }
   c.holds = c.margin > 0.0 && c.decay_rate > alpha;
@@ -286,7 +283,7 @@ GainDesign design_disturbance_observer(const model::PlantModel& p, const Mat& W,
   if (r.status == SdpStatus::Optimal || r.status == SdpStatus::Inaccurate) {
     const Mat P2 = V::value(P, r.y), R2 = V::value(R, r.y);
     c.bound = V::value(t, r.y);
-    out.gain = P2.ldlt().solve(R2);  // L = P2⁻¹ R2
+    out.gain = linalg::ldlt_solve(P2, R2);  // L = P2⁻¹ R2
     c.P = P2;
     c.margin = std::min(lambda_min(-sym(P2 * Wa + R2 * p.B0 * Vd)) / scale, lambda_min(P2));
     c.eigenvalues = eig(W + out.gain * p.B0 * Vd);
@@ -317,11 +314,12 @@ Certificate verify_disturbance_observer(const model::PlantModel& p, const Mat& W
   const Mat Ma = M + alpha * I(q);
   if (decay(eig(Ma)) > 0.0) {
     // (17) holds iff M + αI is Hurwitz; P2 from the Lyapunov equation Maᵀ P2 + P2 Ma = −I (Kronecker form).
-    const Mat K = Eigen::kroneckerProduct(I(q), Ma.transpose()) + Eigen::kroneckerProduct(Ma.transpose(), I(q));
-    const Eigen::VectorXd vecP = K.fullPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(I(q).data(), q * q));
+    const Mat MaT = Ma.transpose();
+    const Mat K = linalg::kronecker(I(q), MaT) + linalg::kronecker(MaT, I(q));
+    const Eigen::VectorXd vecP = linalg::full_piv_lu_solve(K, -Eigen::Map<const Eigen::VectorXd>(I(q).data(), q * q));
     Mat P2 = Eigen::Map<const Mat>(vecP.data(), q, q);
     P2 = 0.5 * (P2 + P2.transpose()).eval();
-    const double scale = Eigen::SelfAdjointEigenSolver<Mat>(P2, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+    const double scale = linalg::symmetric_eigenvalues(P2).maxCoeff();
     c.P = P2 / scale;
     c.margin = std::min(lambda_min(-sym(c.P * Ma)), lambda_min(c.P));
   } else {
@@ -416,7 +414,7 @@ GainDesign design_full_order_observer(const model::PlantModel& p, const Mat& W, 
     (v1 < v2 ? b : a) = v1 < v2 ? x2 : x1;
   }
   GainDesign out;
-  out.gain = best.P2.ldlt().solve(best.R2);  // L = P2⁻¹ R2
+  out.gain = linalg::ldlt_solve(best.P2, best.R2);  // L = P2⁻¹ R2
   auto& c = out.certificate;
   c.lmi = "(12)";
   c.status = best.r.status;

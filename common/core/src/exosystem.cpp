@@ -2,7 +2,7 @@
 
 #include "dobcsim/model/plant_model.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include "dobcsim/linalg/linalg.h"
 
 #include <stdexcept>
 
@@ -15,7 +15,7 @@ Exosystem::Exosystem(Eigen::MatrixXd W, Eigen::MatrixXd V) : W_(std::move(W)), V
   require_finite(V_, "V");
 }
 
-Eigen::MatrixXd Exosystem::transition(double tau) const { return (W_ * tau).exp(); }
+Eigen::MatrixXd Exosystem::transition(double tau) const { return linalg::expm(W_ * tau); }
 
 Eigen::VectorXd Exosystem::state_after(double tau, const Eigen::Ref<const Eigen::VectorXd>& w0) const {
   return transition(tau) * w0;

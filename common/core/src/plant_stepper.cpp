@@ -1,6 +1,6 @@
 #include "dobcsim/sim/plant_stepper.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include "dobcsim/linalg/linalg.h"
 
 #include <stdexcept>
 
@@ -16,7 +16,7 @@ PlantStepper::PlantStepper(std::shared_ptr<const model::PlantDynamics> dynamics,
 
 ExosystemSegment delayed(const ExosystemSegment& segment, double tau) {
   if (tau == 0.0) return segment;
-  return {segment.W, segment.V, (segment.W * -tau).exp() * segment.w};
+  return {segment.W, segment.V, linalg::expm(segment.W * -tau) * segment.w};
 }
 
 Eigen::VectorXd PlantStepper::step(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& x0,

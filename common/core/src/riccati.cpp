@@ -1,9 +1,7 @@
 #include "dobcsim/control/riccati.h"
 
+#include "dobcsim/linalg/linalg.h"
 #include "dobcsim/model/plant_model.h"
-
-#include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 
 #include <cmath>
 #include <limits>
@@ -42,13 +40,13 @@ Eigen::MatrixXd matrix_sign(const Eigen::MatrixXd& H, int max_iterations, int& i
   Eigen::MatrixXd Z = H;
   bool scaling = true;
   for (iterations = 1; iterations <= max_iterations; ++iterations) {
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu(Z);
-    const Eigen::MatrixXd& LU = lu.matrixLU();
+    Eigen::VectorXd U_diagonal;
+    const Eigen::MatrixXd Z_inverse = linalg::lu_inverse(Z, &U_diagonal);  // P Z = L U
     double log_det = 0.0;
-    for (Eigen::Index i = 0; i < LU.rows(); ++i) log_det += std::log(std::abs(LU(i, i)));
+    for (Eigen::Index i = 0; i < U_diagonal.size(); ++i) log_det += std::log(std::abs(U_diagonal(i)));
     if (!std::isfinite(log_det)) throw RiccatiError("the sign iteration met a singular matrix (an eigenvalue of the Hamiltonian on the imaginary axis)");
     const double c = scaling ? std::exp(log_det / N) : 1.0;
-    Eigen::MatrixXd next = 0.5 * (Z / c + c * lu.inverse());
+    Eigen::MatrixXd next = 0.5 * (Z / c + c * Z_inverse);
     const double change = (next - Z).lpNorm<1>() / std::max(1.0, next.lpNorm<1>());
     Z = std::move(next);
     if (!Z.allFinite()) throw RiccatiError("the sign iteration diverged");
@@ -77,7 +75,7 @@ CareResult solve_care(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::R
   H << A, -G, -Q, -A.transpose();
 
   CareResult result;
-  const Eigen::VectorXcd h_eigs = Eigen::EigenSolver<Eigen::MatrixXd>(H, false).eigenvalues();
+  const Eigen::VectorXcd h_eigs = linalg::eigenvalues(H);
   result.min_hamiltonian_real = std::numeric_limits<double>::infinity();
   for (const auto& l : h_eigs) result.min_hamiltonian_real = std::min(result.min_hamiltonian_real, std::abs(l.real()));
   if (result.min_hamiltonian_real <= options.axis_tolerance * std::max(1.0, H.norm())) {
@@ -93,16 +91,18 @@ CareResult solve_care(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::R
   Eigen::MatrixXd lhs(2 * n, n), rhs(2 * n, n);
   lhs << S.topRightCorner(n, n), S.bottomRightCorner(n, n) + I;
   rhs << -(S.topLeftCorner(n, n) + I), -S.bottomLeftCorner(n, n);
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(lhs);
-  if (qr.rank() < n) throw RiccatiError("the stable invariant subspace is not a graph [I; P]: no stabilising solution");
-  Eigen::MatrixXd P = qr.solve(rhs);
+  auto qr = linalg::col_piv_qr_solve(lhs, rhs);
+  if (qr.rank < n) throw RiccatiError("the stable invariant subspace is not a graph [I; P]: no stabilising solution");
+  Eigen::MatrixXd P = std::move(qr.X);
   P = 0.5 * (P + P.transpose()).eval();
   if (!P.allFinite()) throw RiccatiError("the computed P is not finite");
 
   const Eigen::MatrixXd residual = A.transpose() * P + P * A - P * G * P + Q;
   const double scale = Q.norm() + 2.0 * A.norm() * P.norm() + G.norm() * P.squaredNorm();
   result.relative_residual = residual.norm() / std::max(1.0, scale);
-  result.closed_loop_eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(A - G * P, false).eigenvalues();
+  // A − G P, formed as Eigen formed it inside EigenSolver (the product into a temporary, then the difference).
+  const Eigen::MatrixXd GP = G * P;
+  result.closed_loop_eigenvalues = linalg::eigenvalues(A - GP);
   if (!(result.relative_residual <= options.residual_tolerance)) {
     std::ostringstream os;
     os << "the Riccati residual is " << result.relative_residual << " (accepted ≤ " << options.residual_tolerance << ")";
@@ -126,7 +126,7 @@ RobustGainResult petersen_hollot_gain(const Eigen::Ref<const Eigen::MatrixXd>& A
   if (!(design.epsilon > 0.0) || !std::isfinite(design.epsilon)) throw std::invalid_argument("ε must be finite and > 0");
   model::require_finite(design.D, "D");
   model::require_finite(design.E, "E");
-  if (Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(design.Q, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <= 0.0) {
+  if (linalg::symmetric_eigenvalues(design.Q).minCoeff() <= 0.0) {
     throw std::invalid_argument("Q must be symmetric positive definite");
   }
 
@@ -146,7 +146,7 @@ RobustGainResult petersen_hollot_gain(const Eigen::Ref<const Eigen::MatrixXd>& A
   out.epsilon = eps;
   out.P = care.P;
   out.relative_residual = care.relative_residual;
-  out.min_eigenvalue_P = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(out.P, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  out.min_eigenvalue_P = linalg::symmetric_eigenvalues(out.P).minCoeff();
   std::ostringstream os;
   os << "Petersen–Hollot Riccati equation with ε = " << eps << ": ";
   if (!(out.min_eigenvalue_P > 0.0)) {
@@ -154,7 +154,8 @@ RobustGainResult petersen_hollot_gain(const Eigen::Ref<const Eigen::MatrixXd>& A
     throw RiccatiError(os.str());
   }
   out.K = -(0.5 / eps) * B0.transpose() * out.P;  // K_r = −(1/(2ε)) B0ᵀ P
-  out.closed_loop_eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(A0 + B0 * out.K, false).eigenvalues();
+  const Eigen::MatrixXd BK = B0 * out.K;  // as in A − G P above
+  out.closed_loop_eigenvalues = linalg::eigenvalues(A0 + BK);
   if (!(max_real(out.closed_loop_eigenvalues) < 0.0)) {
     os << "A0 + B0 K_r is not Hurwitz: eigenvalues " << format_eigs(out.closed_loop_eigenvalues);
     throw RiccatiError(os.str());

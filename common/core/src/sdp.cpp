@@ -4,8 +4,6 @@ extern "C" {
 #include <csdp/declarations.h>
 }
 
-#include <Eigen/Eigenvalues>
-
 #include <fcntl.h>
 #include <unistd.h>
 

@@ -3,8 +3,7 @@
 #include "scenario_sections.h"
 
 #include "dobcsim/config/builtin_params.h"
-
-#include <Eigen/Eigenvalues>
+#include "dobcsim/linalg/linalg.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -14,7 +13,7 @@
 
 namespace dobcsim::config::sections {
 
-Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) { return Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues(); }
+Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) { return linalg::eigenvalues(M); }
 bool hurwitz(const Eigen::MatrixXd& M) { return eigenvalues(M).real().maxCoeff() < 0.0; }
 
 std::string format_eigenvalues(const Eigen::VectorXcd& eigs) {

@@ -1,6 +1,6 @@
 #include "dobcsim/estimation/zoh.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include "dobcsim/linalg/linalg.h"
 
 namespace dobcsim::estimation {
 
@@ -9,7 +9,7 @@ ZohMatrices zoh_discretize(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, d
   Eigen::MatrixXd block = Eigen::MatrixXd::Zero(n + cols, n + cols);
   block.topLeftCorner(n, n) = M * h;
   block.topRightCorner(n, cols) = G * h;
-  const Eigen::MatrixXd e = block.exp();
+  const Eigen::MatrixXd e = linalg::expm(block);
   return {e.topLeftCorner(n, n), e.topRightCorner(n, cols)};
 }
 

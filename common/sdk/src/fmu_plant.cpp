@@ -7,7 +7,7 @@
 #include "dobcsim/fmi/fmu.hpp"
 #include "dobcsim/sim/integrator.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include "dobcsim/linalg/linalg.h"
 
 #include <algorithm>
 #include <cmath>
@@ -436,7 +436,7 @@ class FmuPlant final : public sim::PlantSimulator {
     for (std::int64_t i = 0; i < substeps; ++i) {
       const double ts = a + h * static_cast<double>(i);
       const double mid = ts + h / 2;
-      interval_.d.noalias() = segment.V * ((segment.W * (mid - t0)).exp() * segment.w);
+      interval_.d.noalias() = segment.V * (linalg::expm(segment.W * (mid - t0)) * segment.w);
       fmu_.set_inputs(interval_.u, interval_.d);
       const auto r = fmu_.instance().do_step(ts, h);
       if (r.terminate || r.early_return) {
@@ -444,7 +444,7 @@ class FmuPlant final : public sim::PlantSimulator {
                                  (r.terminate ? "it asked to terminate" : "early return") + ")");
       }
     }
-    interval_.w = (segment.W * (b - t0)).exp() * segment.w;
+    interval_.w = linalg::expm(segment.W * (b - t0)) * segment.w;
   }
 
   model::PlantModel nominal_;
