@@ -43,7 +43,7 @@ ARG LC_MESSAGES
 # like scripts/build.sh, so the container's binaries compute the same bytes as a native build; installed stripped. runtime-packages.txt: the Debian packages of the libraries they load.
 RUN if [ -n "$CCACHE_DIR" ]; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache; else launcher=; fi \
  && for v in LANG LC_ALL LC_CTYPE LC_MESSAGES; do eval "[ -n \"\${$v:-}\" ] || unset $v"; done \
- && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 \
+ && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 CCACHE_SLOPPINESS=pch_defines,time_macros \
  && cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/opt/dobcsim \
       -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF $launcher >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
@@ -79,7 +79,7 @@ RUN DOBCSIM_SKIP_TEST_READERS=0 DOBCSIM_SKIP_SLURM=1 /src/scripts/install-deps.s
 # docs/scenarios.md holds the generated key reference a test compares with the declarations.
 COPY docs docs
 RUN for v in LANG LC_ALL LC_CTYPE LC_MESSAGES; do eval "[ -n \"\${$v:-}\" ] || unset $v"; done \
- && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 \
+ && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 CCACHE_SLOPPINESS=pch_defines,time_macros \
  && cmake -S /src -B /src/build -DDOBCSIM_BUILD_TESTS=ON >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
  && ctest --test-dir /src/build -j 2 --output-on-failure --timeout 900 -E '^Load[.]' ${CTEST_LABELS:+-L "$CTEST_LABELS"}

@@ -14,6 +14,9 @@ if command -v ccache >/dev/null; then
   # Paths relative to the checkout and the working directory not hashed: a fresh clone elsewhere, or the image's
   # build in /src (docker/Dockerfile, CCACHE_DIR), reuses the cache.
   export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
+  # The libraries' precompiled headers (common/core/CMakeLists.txt) are cached only with these (ccache's manual,
+  # "Precompiled headers": CMake includes the PCH with -include, the form ccache needs no -fpch-preprocess for).
+  export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:+$CCACHE_SLOPPINESS,}pch_defines,time_macros
 fi
 # Everything (no --target) is the tests and benchmarks too: say so, as a build of some targets may have configured
 # the tree without them (scripts/a4d.sh, on a machine that has only what --run installs).

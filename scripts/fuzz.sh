@@ -14,6 +14,8 @@ if [ -z "${2:-}" ]; then
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   export CCACHE_BASEDIR="$root"
+  # precompiled headers (scripts/build.sh)
+  export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:+$CCACHE_SLOPPINESS,}pch_defines,time_macros
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
     -DDOBCSIM_FUZZ=ON -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
 elif ! grep -q '^DOBCSIM_FUZZ:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null; then

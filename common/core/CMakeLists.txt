@@ -60,3 +60,15 @@ if(CMAKE_RUNTIME_OUTPUT_DIRECTORY)
 endif()
 set_target_properties(dobcsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 dobcsim_set_warnings(dobcsim_core)
+# Precompiled headers: the third-party and standard headers nearly every file of core, sdk, formats and orchestrator
+# parses, compiled once here and reused by those (REUSE_FROM: the same flags; their extra -D macros appear in none of
+# these headers). Not the project's own headers, so that a change to one rebuilds only its includers. Off with
+# -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON. ccache caches PCH builds only with sloppiness pch_defines,time_macros
+# (scripts/build.sh sets it); clang stores the headers' mtimes in a PCH and would refuse one ccache restored, hence
+# -fno-pch-timestamp.
+target_precompile_headers(dobcsim_core PRIVATE
+  <Eigen/Core> <algorithm> <chrono> <cmath> <cstdint> <cstdio> <filesystem> <functional> <limits> <map> <memory>
+  <mutex> <optional> <sstream> <stdexcept> <string> <string_view> <utility> <vector>)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_compile_options(dobcsim_core PRIVATE "SHELL:-Xclang -fno-pch-timestamp")
+endif()

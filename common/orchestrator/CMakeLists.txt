@@ -23,3 +23,4 @@ target_include_directories(dobcsim_orchestrator PUBLIC
 target_link_libraries(dobcsim_orchestrator PUBLIC dobcsim::sdk PRIVATE dobcsim::formats nlohmann_json::nlohmann_json)
 set_target_properties(dobcsim_orchestrator PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME orchestrator)
 dobcsim_set_warnings(dobcsim_orchestrator)
+target_precompile_headers(dobcsim_orchestrator REUSE_FROM dobcsim_core)  # core's precompiled headers (common/core/CMakeLists.txt)
