@@ -7,6 +7,8 @@ string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" DOBCSIM_IS_TO
 option(DOBCSIM_BUILD_TESTS "Build dobcsim's tests" ${DOBCSIM_IS_TOP_LEVEL})
 option(DOBCSIM_BUILD_BENCH "Build dobcsim's benchmarks" ${DOBCSIM_IS_TOP_LEVEL})
 option(DOBCSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(DOBCSIM_UNITY_BUILD "Compile the libraries core, sdk and orchestrator in unity batches of 8 files: a cold build \
+needs much less CPU (shared templates instantiated once a batch), an edit recompiles its whole batch" OFF)
 option(DOBCSIM_FUZZ "Build the fuzz targets (clang: libFuzzer, ASan, UBSan on everything; scripts/fuzz.sh)" OFF)
 set(DOBCSIM_SANITIZE "" CACHE STRING
     "Sanitizers for every target: address,undefined or thread (scripts/sanitize.sh); empty: none")

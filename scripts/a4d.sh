@@ -6,10 +6,12 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh" --run  # not what only the tests need (scripts/test.sh installs that)
-# Only what the comparison runs. A tree configured before with the tests keeps them; a new one is configured without
-# them, which need packages --run does not install.
+# Only what the comparison runs. A tree configured before keeps its settings (and its tests); a new one is configured
+# without the tests, which need packages --run does not install, and, being a cold build, with the libraries in unity
+# batches, which need less compile CPU (DOBCSIM_UNITY_BUILD, top-level CMakeLists.txt). The setting stays in ./build's
+# cache, so a later scripts/build.sh there recompiles a whole batch for an edit (-DDOBCSIM_UNITY_BUILD=OFF to undo).
 configure=()
-[[ -f $root/build/CMakeCache.txt ]] || configure=(-DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF)
+[[ -f $root/build/CMakeCache.txt ]] || configure=(-DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF -DDOBCSIM_UNITY_BUILD=ON)
 "$root/scripts/build.sh" --target dobcsim-run --target dobcsim-plant --target dobcsim-disturbance \
   --target dobcsim-observer --target dobcsim-controller "${configure[@]}"
 out=${DOBCSIM_OUT:-$root/out/a4d}

@@ -60,6 +60,11 @@ if(CMAKE_RUNTIME_OUTPUT_DIRECTORY)
 endif()
 set_target_properties(dobcsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 dobcsim_set_warnings(dobcsim_core)
+if(DOBCSIM_UNITY_BUILD)
+  set_target_properties(dobcsim_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # Their Impl holds types of an anonymous namespace: in a unity file that is -Wsubobject-linkage (and 2-3 s each).
+  set_source_files_properties(src/cvode_integrator.cpp src/erk_integrator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 # Precompiled headers: the third-party and standard headers nearly every file of core, sdk, formats and orchestrator
 # parses, compiled once here and reused by those (REUSE_FROM: the same flags; their extra -D macros appear in none of
 # these headers). Not the project's own headers, so that a change to one rebuilds only its includers. Off with

@@ -23,4 +23,9 @@ target_include_directories(dobcsim_orchestrator PUBLIC
 target_link_libraries(dobcsim_orchestrator PUBLIC dobcsim::sdk PRIVATE dobcsim::formats nlohmann_json::nlohmann_json)
 set_target_properties(dobcsim_orchestrator PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME orchestrator)
 dobcsim_set_warnings(dobcsim_orchestrator)
+if(DOBCSIM_UNITY_BUILD)
+  set_target_properties(dobcsim_orchestrator PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)  # top-level CMakeLists.txt
+  # Runner::Impl derives from a type of an anonymous namespace: in a unity file that is -Wsubobject-linkage.
+  set_source_files_properties(src/runner.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 target_precompile_headers(dobcsim_orchestrator REUSE_FROM dobcsim_core)  # core's precompiled headers (common/core/CMakeLists.txt)

@@ -45,4 +45,7 @@ target_compile_definitions(dobcsim_sdk PRIVATE DOBCSIM_SOURCE_SHARE_DIR="${DOBCS
                                                DOBCSIM_INSTALL_SHARE_DIR="${DOBCSIM_INSTALL_SHARE_DIR}")
 set_target_properties(dobcsim_sdk PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sdk)
 dobcsim_set_warnings(dobcsim_sdk)
+if(DOBCSIM_UNITY_BUILD)
+  set_target_properties(dobcsim_sdk PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)  # top-level CMakeLists.txt
+endif()
 target_precompile_headers(dobcsim_sdk REUSE_FROM dobcsim_core)  # core's precompiled headers (common/core/CMakeLists.txt)
