@@ -30,6 +30,7 @@ if ((run_only == 0)); then
     openssl                                    # DDS Security: the PKI of a run (dobcsim-pki)
     stress-ng                                  # CPU load for the determinism-under-load test
     valgrind                                   # DHAT: who allocates on the step path (tests/system/allocation_test.cpp)
+    time                                       # /usr/bin/time: bench/cold_build.sh
     pybind11-dev python3-dev python3-numpy      # Python control laws (dobcsim-py-controller)
     cyclonedds-tools                           # idlc: checks that idl/dobcsim.idl is standard IDL 4
   )
