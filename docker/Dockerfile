@@ -41,11 +41,13 @@ ARG LC_MESSAGES
 # Everything that is installed but the SDK (install component sdk: headers, static libraries, CMake package); the
 # tests are added in the test stage, in the same build folder, so only they are compiled there; RelWithDebInfo
 # like scripts/build.sh, so the container's binaries compute the same bytes as a native build; installed stripped. runtime-packages.txt: the Debian packages of the libraries they load.
+# A cold build, so the libraries in unity batches (DOBCSIM_UNITY_BUILD, top-level CMakeLists.txt: about a third
+# less compile CPU, the same bytes).
 RUN if [ -n "$CCACHE_DIR" ]; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache; else launcher=; fi \
  && for v in LANG LC_ALL LC_CTYPE LC_MESSAGES; do eval "[ -n \"\${$v:-}\" ] || unset $v"; done \
  && export CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 CCACHE_SLOPPINESS=pch_defines,time_macros \
  && cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/opt/dobcsim \
-      -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF $launcher >/dev/null \
+      -DDOBCSIM_BUILD_TESTS=OFF -DDOBCSIM_BUILD_BENCH=OFF -DDOBCSIM_UNITY_BUILD=ON $launcher >/dev/null \
  && cmake --build /src/build -j "${JOBS:-$(nproc)}" \
  && cmake --install /src/build --strip --component Unspecified >/dev/null \
  && for f in /opt/dobcsim/bin/*; do ldd "$f" 2>/dev/null | awk '/=> \// { print $3 }'; done | sort -u >/tmp/libs \
