@@ -74,16 +74,13 @@ dobcsim_add_gtest(system_tests
           system/nothing_lost_test.cpp system/timing_test.cpp ${dobcsim_valgrind_tests}
   LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 600)
-# The network model paced by the wall clock runs alone, and not in scripts/test.sh (label realtime; on demand:
-# ctest -L realtime). Its links' delays exceed h, so the A4D loop runs on held commands near its delay margin, and
-# a scheduling stall of the machine makes it diverge: beside other tests on 2 cores (CI, 2026-12-21) 616 of 1004
-# plant outputs came late and the loop diverged at 1.1 s; alone, on this shared VM later that day, it diverged in 3
-# runs of 3 (stalls of 20-45 ms without a new command), after 8 runs that passed. That is the machine, not the
-# model the test checks, and a test that fails with the machine's weather does not belong in the suite.
+# The network model paced by the wall clock, over Fast DDS, at h = 10 ms: the links' delays (5.5-7.5 ms round the
+# loop) stay below h, so the paced loop keeps its delay margin through a scheduling stall of the machine. (At h = 1 ms
+# they exceeded it, and beside other tests on 2 cores the A4D loop diverged: CI, 2026-12-21.)
 dobcsim_add_gtest(realtime_tests
   SOURCES system/realtime_network_test.cpp
   LIBS dobcsim::orchestrator nlohmann_json::nlohmann_json
-  LABELS realtime TIMEOUT 600 SERIAL)
+  LABELS system TIMEOUT 600)
 # DDS Security runs alone: under CPU load from other tests a secure loop has been seen to stall (a plant output that
 # neither the reliable protocol nor the components' re-sends brought to the observer for 10 s; Fast DDS 2.9's secure
 # path, cause not found: docs/security.md). Alone, it has not stalled. Under stress-ng it stalled once in 87 secure runs

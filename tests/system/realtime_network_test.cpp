@@ -9,7 +9,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <map>
 
 namespace dobcsim {
@@ -30,27 +29,25 @@ class RealtimeNetwork : public testing::ProcessTest {
 };
 
 TEST_F(RealtimeNetwork, EachLinkIsHeldOnTheClockLosesTheLockstepSamplesAndReportsWhatItMeasured) {
-  // 3 s at h = 1 ms: 3001 plant outputs, 3001 estimates, 3000 commands.
-  const auto s = write("rt-net.yaml", "include: " + testing::a4d("dobc.yaml") +
-                                          "\nname: rt-net\ntime: {duration: 3}\nmetrics: {window_start: 1, estimate_window: 0.5}\n"
+  // 3 s at h = 1 ms: 3001 plant outputs, 3001 estimates, 3000 commands. The links' delays (5.5-7.5 ms round the
+  // loop) exceed h, so the paced loop runs on held commands, and a scheduling stall of this shared VM holds a command
+  // for 20-100 ms. The A4D loop did not survive that (CI and alone, 2026-12-21: |x3| > 1e6 at t = 1.1 s), and what
+  // is checked here is the links, not a loop's delay margin: so the plant is ẋ = −x + u + d, stable with any input
+  // held for any time, under the paper's DOBC u = −d̂ + K x with the Section 4 observer (13) of the harmonic
+  // d = w1, ẇ = [[0, 5], [−5, 0]] w; L = [−4; −0.8] puts the error's eigenvalues, of W + L B0 V, at −2 ± 5i.
+  const auto s = write("rt-net.yaml", "name: rt-net\ntime: {step: 0.001, duration: 3}\n"
+                                          "plant: {A0: [[-1]], B0: [[1]], x0: [1]}\n"
+                                          "disturbance: {W: [[0, 5], [-5, 0]], V: [[1, 0]], w0: [1, 0]}\n"
+                                          "observers: {dob: {kind: disturbance, L: [[-4], [-0.8]]}}\n"
+                                          "controllers: {dobc: {law: dobc, K: [[-1]], observer: dob}}\n"
+                                          "metrics: {window_start: 1, estimate_window: 0.5}\n"
                                           "network:\n  seed: 11\n  links:\n"
                                           "    plant->observer: {delay: 0.004, loss: 0.1}\n"
                                           "    observer->controller: {delay: {uniform: [0, 0.002]}}\n"
                                           "    controller->plant: {delay: 0.0015, loss: {gilbert_elliott: {p: 0.02, r: 0.3}}}\n");
   const auto lockstep = run(s, "lockstep", {"--in-process"});
   ASSERT_EQ(lockstep.exit_code, 0) << lockstep.output;
-  // The links' delays (5.5-7.5 ms round the loop) exceed h = 1 ms, so the paced loop runs on held commands: about
-  // half its steps miss their deadline even on an idle machine, and it is near its delay margin. A scheduling
-  // stall of this VM (up to 45 ms without a new command, seen even with the test alone, RUN_SERIAL) then makes the
-  // A4D loop diverge (CI and a fresh clone, 2026-12-21: |x3| > 1e6 at t = 1.1 s, in about 1 run of 5). That is what
-  // such a loop does, not a fault of the model checked here, so a run that diverged is run again, at most twice
-  // more, and says so; any other failure, or a third divergence, fails the test.
-  auto rt = run(s, "rt", {"--domain", "216", "--realtime", "--accept-degraded"});
-  for (int again = 0; again < 2 && rt.exit_code != 0 && rt.output.find("the loop diverged") != std::string::npos; ++again) {
-    std::printf("[realtime-network] the paced loop diverged, run again (%d of 2): %s\n", again + 1, rt.output.c_str());
-    fs::remove_all(dir_ / "rt");
-    rt = run(s, "rt", {"--domain", "216", "--realtime", "--accept-degraded"});
-  }
+  const auto rt = run(s, "rt", {"--domain", "216", "--realtime", "--accept-degraded"});
   ASSERT_EQ(rt.exit_code, 0) << rt.output;
   const auto j = json(dir_ / "rt/run.json");
   ASSERT_EQ(j["mode"], "realtime");
@@ -82,13 +79,15 @@ TEST_F(RealtimeNetwork, EachLinkIsHeldOnTheClockLosesTheLockstepSamplesAndReport
       EXPECT_GT(lost, 0u);
     }
     EXPECT_EQ(sent, delivered + lost + late + unarrived);
-    EXPECT_GT(delivered, sent / 3);
+    // At least a tenth are used; the rest are late: a receiver that comes to an instant late (a loaded machine) takes
+    // only the newest sample due. Beside stress-ng --cpu 2, 747-986 of plant->dob's 3001 were used (2026-12-22).
+    EXPECT_GT(delivered, sent / 10);
     // Measured from the sender's write to the use: at least the configured delay. The median is at most it plus the
     // wait for the next instant (h = 1 ms, sample-instant receivers only) and 2 ms of transport and scheduling on a
     // loaded machine; the mean, which a loaded machine's outliers pull up, at most 10 ms more.
     const double mean = m["delay_ms"]["mean"], p50 = m["delay_ms"]["p50"], transport = m["transport_mean_ms"];
     const double want = configured.at(name).first;
-    const double wait = name == "controller->plant" ? 0.0 : 1.0;
+    const double wait = name == "controller->plant" ? 0.0 : 1.0;  // h [ms]
     // The samples used on the uniform link are biased to its shorter delays (a long one is overtaken: late), so
     // there the floor is its least delay, 0; the constant links never overtake.
     const double least = name == "dob->dobc" ? 0.0 : want;
