@@ -8,6 +8,8 @@
 #include "dobcsim/control/control_law.h"
 #include "dobcsim/estimation/disturbance_observer.h"
 #include "dobcsim/sim/plant_stepper.h"
+#include "dobcsim/sdk/disturbance.h"
+#include "dobcsim/sdk/observer.h"
 
 #include "dobcsim/runtime/in_memory_bus.h"
 #include "dobcsim/runtime/wiring.h"
@@ -86,6 +88,39 @@ void ControlLaw(benchmark::State& state) {
   count.report(state, static_cast<double>(state.iterations()));
 }
 BENCHMARK(ControlLaw);
+
+// The numerics of the A4D DOBC loop closed, 20,000 steps, in the order and with the calls the services make,
+// without the services, the bus or the recorder: the disturbance source's segment of sample k (e^{W t_k} w0), the
+// observer's estimate from (x_k, y_k, u_{k−1}), the law u_k = −d̂_k + K x_k, and the plant's step to x_{k+1}. Its
+// rhs_per_step is the closed loop's (PlantStep above runs open loop, u = 0.5, and needs fewer), so this is the
+// ceiling a run of the loop could reach with no overhead at all (bench/inprocess_ceiling.sh reports both).
+void ClosedLoopNumerics(benchmark::State& state) {
+  const auto& s = scenario();
+  const auto& model = s.plant.model;
+  for (auto _ : state) {
+    sim::PlantStepper stepper(model, s.plant.integrator);
+    auto source = sdk::make_disturbance(sdk::builtin_disturbances(), s);
+    auto observer = sdk::make_observer(sdk::builtin_observers(), s, s.observer(s.controllers.at(0).observer));
+    const control::ControlLaw law(control::LawKind::Dobc, s.controllers.at(0).K());
+    Eigen::VectorXd x = s.plant.x0, y(model.outputs()), u(model.inputs()), u_previous;
+    sdk::EstimateValue estimate;
+    const std::vector<sim::InputSwitch> none;
+    for (std::uint64_t k = 0; k < s.time.steps; ++k) {
+      const double t = s.time.time_of(k);
+      const auto segment = source->segment(k, t);
+      const Eigen::VectorXd d = segment.V * segment.w;
+      stepper.output_into(t, x, d, y);
+      observer->update_into({k, t, x, y, u_previous}, estimate);
+      law.evaluate(x, estimate.d_hat, u);
+      stepper.advance(t, s.time.time_of(k + 1), x, u, none, {segment.W, segment.V, segment.w});
+      u_previous = u;
+    }
+    benchmark::DoNotOptimize(x);
+    state.counters["rhs_per_step"] = static_cast<double>(stepper.rhs_evaluations()) / static_cast<double>(s.time.steps);
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(s.time.steps * state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(ClosedLoopNumerics)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // The A4D DOBC loop, 2 s (2000 steps), every service in this process on the in-memory bus: the messages, the
 // services' bookkeeping and the recorder included (its CSV goes to a temporary folder).
