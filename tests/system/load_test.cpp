@@ -90,5 +90,38 @@ TEST_F(Load, AnActiveControllerFrozenPastItsLeaseKeepsTheLoopInLockstep) {
       << testing::read_file(dir_ / "frozen/logs/plant.log");
 }
 
+// A stuck writer renewed (component.h, "Stuck writers"): the observer is frozen (SIGSTOP) for 2.2 s, under the
+// runner's 3 s heartbeat limit, so the plant makes no progress for longer than the 1.5 s after which it replaces its
+// output writer. The test cannot make Fast DDS's writer get stuck; it shows that a renewal keeps the run whole: the
+// run completes with the bytes of the undisturbed run, and the plant said it renewed (a run that renewed nothing
+// would not show the path it claims).
+TEST_F(Load, AnObserverFrozenForTwoSecondsMakesThePlantRenewItsOutputWriterAndTheRunKeepsItsBytes) {
+  const auto s = scenario("dobc.yaml", 20.0);
+  auto args = [&](const std::string& out) {
+    return std::vector<std::string>{kBin + "/dobcsim-run", s, "--out", (dir_ / out).string(), "--domain", "191", "--no-plots", "-q"};
+  };
+  const auto undisturbed = testing::run(args("undisturbed"), dir_ / "undisturbed.log");
+  ASSERT_EQ(undisturbed.exit_code, 0) << undisturbed.output;
+  testing::Child runner(args("frozen"), dir_ / "frozen.log");
+  pid_t dob = 0;
+  for (int i = 0; i < 100 && dob == 0; ++i) {
+    std::this_thread::sleep_for(50ms);
+    for (const auto& p : testing::processes_mentioning((dir_ / "frozen").string())) {
+      if (p.find("dobcsim-observer") != std::string::npos) dob = std::stoi(p);
+    }
+  }
+  ASSERT_NE(dob, 0) << "observer 'dob' not found";
+  std::this_thread::sleep_for(1500ms);  // running by now (the run takes several seconds)
+  ASSERT_EQ(::kill(dob, SIGSTOP), 0);
+  std::this_thread::sleep_for(2200ms);
+  ::kill(dob, SIGCONT);
+  ASSERT_EQ(runner.wait(120s), 0) << testing::read_file(dir_ / "frozen.log");
+  EXPECT_EQ(testing::read_file(dir_ / "frozen/recording.csv"), testing::read_file(dir_ / "undisturbed/recording.csv"));
+  const auto plant_log = testing::read_file(dir_ / "frozen/logs/plant.log");
+  EXPECT_NE(plant_log.find("renewed its dobcsim/plant/output writer"), std::string::npos) << plant_log;
+  EXPECT_EQ(testing::read_file(dir_ / "undisturbed/logs/plant.log").find("renewed"), std::string::npos)
+      << "the undisturbed run renewed a writer";
+}
+
 }  // namespace
 }  // namespace dobcsim

@@ -8,9 +8,18 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <thread>
+#include <utility>
 
 namespace dobcsim::runtime {
 using Clock = std::chrono::steady_clock;
+// The stuck-writer renewal (component.h): after this long without progress, and again every kRenewAgain.
+constexpr auto kRenewAfter = std::chrono::milliseconds(1500);
+constexpr auto kRenewAgain = std::chrono::milliseconds(3000);
+// The lockstep outputs: one sample outstanding at a time, the latest re-sent (on_resend). Not the commands (their
+// writer's liveliness is the controller's, for failover), the disturbance batches or the records (every sample
+// of those is needed, not only the latest).
+bool renewed_when_stuck(Topic t) { return t == Topic::PlantOutput || t == Topic::Estimate; }
 
 namespace {
 constexpr std::size_t kMaxHeld = 100000;  // data events held before the first run command (a few in practice)
@@ -236,6 +245,7 @@ void Component::begin() {
   resend_after_ = resend_first_;
   const auto& writes = endpoint_.spec().writes;
   asserts_ = std::find(writes.begin(), writes.end(), Topic::Control) != writes.end();
+  renews_ = std::any_of(writes.begin(), writes.end(), renewed_when_stuck);
   const auto now = Clock::now();
   next_status_ = now + options_.status_period;
   record_since_ = now;
@@ -244,6 +254,8 @@ void Component::begin() {
   liveliness_period_ = lease_quarter.count() > 0 ? std::chrono::duration_cast<Clock::duration>(lease_quarter)
                                                  : std::chrono::hours(24);  // no lease: asserting changes nothing
   last_input_ = now;
+  progress_at_ = now;
+  next_renewal_ = now + kRenewAfter;
   try {
     configure();
     life_.apply(LifeEvent::Configure);
@@ -293,6 +305,14 @@ void Component::step(const Event* event, bool timers) {
 }
 
 void Component::housekeeping(Clock::time_point now) {
+  if (step_ != progress_step_ || !has_output_ || life_.state() != LifeState::Running) {
+    progress_step_ = step_;
+    progress_at_ = now;
+    next_renewal_ = now + kRenewAfter;
+  } else if (now >= next_renewal_ && step_ < until_ && renews_ && endpoint_.delivers_on_transport_threads()) {
+    renew_due_ = true;
+    next_renewal_ = now + kRenewAgain;
+  }
   if (has_output_ && now >= last_input_ + resend_after_) {
     on_resend();
     last_input_ = now;
@@ -395,7 +415,15 @@ bool Component::deliver(Event& event) {
   // - run commands (they may create those endpoints) and what comes on the control topics;
   // - liveliness changes (Fast DDS's timer thread, which may hold its locks; a failover may publish) and local
   //   events (this process's own).
-  if (t_stepping > 0 || !direct_ready_.load(std::memory_order_acquire)) return false;
+  if (t_stepping > 0) return false;
+  // Counted before direct_ready_ is read (both sequentially consistent): once renew_stuck_writers has cleared
+  // direct_ready_ and then seen no thread here, none can be inside a step, nor wait for the lock.
+  in_deliver_.fetch_add(1);
+  struct Leave {
+    std::atomic<int>& n;
+    ~Leave() { n.fetch_sub(1); }
+  } leave{in_deliver_};
+  if (!direct_ready_.load()) return false;
   if (std::holds_alternative<LocalEvent>(event) || std::holds_alternative<WriterLiveliness>(event)) return false;
   if (const auto* d = std::get_if<Delivery>(&event); d != nullptr && std::holds_alternative<RunCommand>(d->message)) return false;
   if (const auto* r = std::get_if<Rejected>(&event); r != nullptr && (r->topic == Topic::RunCommand || r->topic == Topic::Status)) {
@@ -417,6 +445,33 @@ bool Component::deliver(Event& event) {
   } catch (...) {  // the lock or the queue failed (step() catches everything): let push() queue it
     return false;
   }
+}
+
+void Component::renew_stuck_writers() {
+  // Creating a DDS writer takes Fast DDS's locks, which a transport thread waiting in deliver() for loop_mutex_
+  // holds: so direct dispatch is suspended first (new events are queued), and the lock is taken only once no
+  // transport thread is inside deliver() any more.
+  const bool direct = direct_ready_.exchange(false);
+  while (in_deliver_.load() != 0) std::this_thread::yield();
+  {
+    std::lock_guard lock(loop_mutex_);
+    const double stuck_s = std::chrono::duration<double>(Clock::now() - progress_at_).count();
+    try {
+      if (!life_.finished()) {
+        for (const Topic t : endpoint_.spec().writes) {
+          if (!renewed_when_stuck(t)) continue;
+          endpoint_.renew_writer(t);
+          std::fprintf(stderr, "%s: no progress for %.1f s at step %llu: renewed its %s writer (docs/protocol.md, \"Stuck writers\")\n",
+                       name_.c_str(), stuck_s, static_cast<unsigned long long>(step_), std::string(topic_name(t)).c_str());
+        }
+        on_resend();  // its latest output again, on the new writer
+      }
+    } catch (const std::exception& e) {
+      fail(std::string("renewing a stuck writer: ") + e.what());
+    }
+  }
+  if (direct) direct_ready_.store(true);
+  endpoint_.inbox().wake();  // what was queued meanwhile is run()'s to take
 }
 
 int Component::run() {
@@ -446,10 +501,15 @@ int Component::run() {
       waiting_until_ = next_deadline();
     }
     inbox.wait_until(waiting_until_);  // an event queued, a wake(), or the deadline; waiting_until_ is this thread's
-    std::lock_guard lock(loop_mutex_);
-    if (life_.finished()) break;  // a transport thread's event ended it while this one waited
-    const auto event = inbox.try_pop();  // taken under the lock: see deliver()
-    step(event ? &*event : nullptr);
+    bool renew = false;
+    {
+      std::lock_guard lock(loop_mutex_);
+      if (life_.finished()) break;  // a transport thread's event ended it while this one waited
+      const auto event = inbox.try_pop();  // taken under the lock: see deliver()
+      step(event ? &*event : nullptr);
+      renew = std::exchange(renew_due_, false);
+    }
+    if (renew) renew_stuck_writers();
   }
   handler.clear();  // later events are queued, unread
   return end();

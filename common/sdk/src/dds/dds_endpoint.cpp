@@ -371,6 +371,18 @@ class DdsEndpoint final : public runtime::Endpoint {
 
   bool delivers_on_transport_threads() const override { return true; }
 
+  void renew_writer(Topic t) override {
+    const auto it = writers_.find(t);
+    if (it == writers_.end()) return;
+    if (publisher_->delete_datawriter(it->second.writer) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot delete the DDS writer for " + std::string(runtime::topic_name(t)) + " to renew it");
+    }
+    // Fast DDS calls no listener of a deleted writer; the old one is kept all the same, until the endpoint goes.
+    retired_.push_back(std::move(it->second.listener));
+    writers_.erase(it);
+    create_writer(t);
+  }
+
   void assert_liveliness(Topic topic) override {
     const auto it = writers_.find(topic);
     if (it != writers_.end()) it->second.writer->assert_liveliness();
@@ -446,6 +458,7 @@ class DdsEndpoint final : public runtime::Endpoint {
   // Listeners are declared before the participant's entities are deleted in the destructor body, and are
   // destroyed only after it (members are destroyed after the body runs).
   std::map<Topic, Writer> writers_;
+  std::vector<std::unique_ptr<WriterListener>> retired_;  // the listeners of renewed writers (renew_writer)
   std::map<Topic, Reader> readers_;
   std::map<Topic, fdds::Topic*> topics_;
   fdds::DomainParticipant* participant_ = nullptr;

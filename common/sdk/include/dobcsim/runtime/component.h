@@ -23,6 +23,14 @@
 // recovers from a sample lost during discovery. Receivers ignore samples for steps they have completed,
 // so a re-sent sample is harmless. The wall clock is used for these timeouts only, never for results.
 //
+// Stuck writers (DDS): a re-sent sample travels on the same reliable writer, so re-sending cannot help when that
+// writer's protocol state with a reader has gone wrong. Fast DDS 2.9.1 has been seen to get there after a reader
+// that matched the writer left (docs/protocol.md, "Stuck writers"): the reader then never takes another sample of
+// it. So a running component that has made no progress for kRenewAfter (1.5 s), its step before the run's hold,
+// replaces the writer of its lockstep output (the plant's output, an observer's estimate) with a new one
+// and re-sends its latest output there; again every kRenewAgain (3 s) while it stays stuck. It says so on stderr.
+// Results do not change: a renewal only changes which writer carries the same samples.
+//
 // Who may talk to it: every run command lists the members the runner admitted, each bound to the participant
 // identity it was admitted as. A sample is handled only if its participant is a member whose role writes that
 // topic; others are dropped and counted per topic (Status::drops). A malformed sample (Rejected) from such a
@@ -182,6 +190,9 @@ class Component {
   /// matches: it need not wait for the next heartbeat). It may allocate (a status is
   /// built afresh; a partial batch has another size); the step path does not (tests/system/allocation_test.cpp).
   void housekeeping(Clock::time_point now);
+  /// The stuck-writer renewal (above), from run()'s thread without the component's lock: it suspends direct
+  /// dispatch and waits until no transport thread is inside deliver(), then renews under the lock.
+  void renew_stuck_writers();
   /// Inbox::Handler of run(): handles a transport thread's event at once, or returns false to have it queued.
   bool deliver(Event& event);
   /// Fails it (never throws: called from the handlers' catch blocks). A failed component stays failed.
@@ -233,6 +244,11 @@ class Component {
   std::vector<TopicDrops> drops_;
   std::mutex loop_mutex_;                            // held by whichever thread runs step()
   std::atomic<bool> direct_ready_{false};            // the data endpoints exist: deliver() may handle events
+  std::atomic<int> in_deliver_{0};                   // transport threads inside deliver() (renew_stuck_writers)
+  std::uint64_t progress_step_ = 0;                  // step_ when it last changed, and when that was seen:
+  Clock::time_point progress_at_, next_renewal_;     // the stuck-writer renewal's clock
+  bool renew_due_ = false;                           // housekeeping found it stuck: run() renews
+  bool renews_ = false;                              // it writes a lockstep output (renewed_when_stuck)
   Clock::time_point waiting_until_ = Clock::time_point::max();  // the deadline run()'s thread waits for
   std::unique_ptr<record::StepTiming> timing_;       // options_.timing_file set: the steps' compute times
 };

@@ -146,6 +146,13 @@ class Endpoint {
   /// in those threads (Inbox::set_handler). False for the in-memory bus, which pushes from the publisher's thread
   /// under its own lock.
   virtual bool delivers_on_transport_threads() const { return false; }
+  /// Replaces this endpoint's writer on `topic` by a new one with the same QoS profile: a new GUID, which every
+  /// matched reader meets afresh, with no protocol state from the old one. What the old writer had not delivered
+  /// is dropped with it, so this is only for a topic whose latest sample the caller sends again at once (a
+  /// lockstep output: Component's stuck-writer renewal). A no-op where a writer cannot get stuck (the in-memory
+  /// bus). The caller must ensure that no transport thread waits for a lock it holds (creating a DDS writer takes
+  /// Fast DDS's locks, which such a thread holds: Component::renew_stuck_writers).
+  virtual void renew_writer(Topic /*topic*/) {}
 
   const EndpointSpec& spec() const { return spec_; }
   Inbox& inbox() { return inbox_; }
